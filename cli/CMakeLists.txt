@@ -1,0 +1,10 @@
+add_executable(gmaponet
+  main.cpp
+  cmd_bench.cpp
+  cmd_plan.cpp
+  planner_options.cpp
+  progress.cpp
+  scenario_source.cpp
+)
+target_link_libraries(gmaponet PRIVATE gmaponet::experiments CLI11::CLI11)
+gmaponet_warnings(gmaponet)

@@ -1,0 +1,129 @@
+// `gmaponet bench`: every planner on many problems; raw rows to CSV, a JSON summary on stdout.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/planner_options.hpp"
+#include "cli/progress.hpp"
+#include "cli/scenario_source.hpp"
+#include "core/builtin_scenarios.hpp"
+#include "core/error.hpp"
+#include "core/io/scenario_json.hpp"
+#include "core/output_files.hpp"
+#include "experiments/bench.hpp"
+
+namespace gmaponet::cli {
+
+namespace {
+
+struct BenchOptions {
+  std::vector<std::string> planners{"astar"};
+  std::vector<std::string> scen_files;
+  std::string map_dir;
+  std::vector<std::string> builtins;
+  std::vector<std::string> scenario_files;
+  ScenarioSource procedural;  // --procedural/--density/--moving/--map-seed
+  int count = 1;
+  std::size_t max_problems = 0;
+  std::uint64_t sample_seed = 1;
+  int repeats = 1;
+  PlannerCliOptions planner_options;
+  std::string out_csv;
+};
+
+std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
+  std::vector<experiments::BenchProblem> problems;
+  for (const auto& scen : o.scen_files) {
+    auto p = experiments::movingAiProblems(scen, o.map_dir, o.max_problems, o.sample_seed);
+    problems.insert(problems.end(), p.begin(), p.end());
+  }
+  std::vector<core::Scenario> scenarios;
+  for (const auto& name : o.builtins) {
+    try {
+      scenarios.push_back(core::builtinScenario(name));
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError("command line", "--builtin", e.what());
+    }
+  }
+  for (const auto& file : o.scenario_files) scenarios.push_back(core::io::loadScenario(file));
+  if (!o.procedural.procedural_size.empty()) {
+    if (o.count < 1) throw core::InputError("command line", "--count", "must be >= 1");
+    core::ProceduralSettings ps = o.procedural.proceduralSettings();
+    const std::uint64_t first = ps.seed;
+    for (int k = 0; k < o.count; ++k) {
+      ps.seed = first + static_cast<std::uint64_t>(k);
+      try {
+        scenarios.push_back(core::generateProcedural(ps));
+      } catch (const std::runtime_error& e) {
+        throw core::InputError("command line", "--procedural", e.what());
+      }
+    }
+  }
+  auto more = experiments::scenarioProblems(scenarios);
+  problems.insert(problems.end(), more.begin(), more.end());
+  if (problems.empty()) {
+    throw core::InputError("command line", "--scen", "give --scen, --builtin, --scenario or --procedural");
+  }
+  return problems;
+}
+
+int runBenchCommand(const BenchOptions& o) {
+  if (o.repeats < 1) throw core::InputError("command line", "--repeat", "must be >= 1");
+  experiments::BenchSettings settings;
+  settings.planners = o.planners;
+  settings.planner_options = o.planner_options.resolve();
+  settings.repeats = o.repeats;
+  for (const auto& name : settings.planners) (void)experiments::makePlanner(name, settings.planner_options);
+  const auto problems = collectProblems(o);
+  for (const auto& p : problems) o.planner_options.checkFits(p.world->grid(), p.map);
+
+  Progress progress("bench");
+  const auto rows = experiments::runBench(problems, settings,
+                                          [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+  const auto summaries = experiments::summarize(rows);
+  nlohmann::json out = experiments::benchJson(summaries);
+  // Per map as well, inside each planner's entry.
+  std::map<std::string, std::vector<experiments::BenchRow>> by_map;
+  for (const auto& r : rows) by_map[r.map].push_back(r);
+  if (by_map.size() > 1) {
+    for (const auto& [map, map_rows] : by_map) {
+      for (const auto& s : experiments::summarize(map_rows)) {
+        out[s.planner]["by_map"][map] = experiments::benchJson({s})[s.planner];
+      }
+    }
+  }
+  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::benchCsv(rows));
+  std::cout << out.dump(2) << std::endl;
+  bool any_solved = false;
+  for (const auto& s : summaries) any_solved = any_solved || s.solved > 0;
+  return any_solved ? 0 : 1;
+}
+
+}  // namespace
+
+CommandFn addBenchCommand(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Run planners on benchmark problems; JSON summary on stdout");
+  cmd->add_option("--planners", o->planners, "Comma-separated planners")->delimiter(',')->capture_default_str();
+  cmd->add_option("--scen", o->scen_files, "Moving AI .scen or .3dscen file (repeatable)");
+  cmd->add_option("--map-dir", o->map_dir, "Folder of the maps named in --scen (default: the scenario's folder)");
+  cmd->add_option("--builtin", o->builtins, "Built-in scenarios, comma-separated")->delimiter(',');
+  cmd->add_option("--scenario", o->scenario_files, "Scenario JSON files (repeatable)");
+  cmd->add_option("--procedural", o->procedural.procedural_size, "Procedural maps of WxH or WxHxD cells");
+  cmd->add_option("--count", o->count, "Procedural: number of maps (seeds map-seed, map-seed+1, …)")->capture_default_str();
+  cmd->add_option("--density", o->procedural.density, "Procedural: fraction of blocked cells")->capture_default_str();
+  cmd->add_option("--moving", o->procedural.moving, "Procedural: moving obstacles per map")->capture_default_str();
+  cmd->add_option("--map-seed", o->procedural.map_seed, "Procedural: seed of the first map")->capture_default_str();
+  cmd->add_option("--max-problems", o->max_problems, "Seeded sample of N problems per --scen file (0: all)");
+  cmd->add_option("--sample-seed", o->sample_seed, "Seed of the --max-problems sample")->capture_default_str();
+  cmd->add_option("--repeat", o->repeats, "Runs per problem (seed, seed+1, …)")->capture_default_str();
+  o->planner_options.addOptions(*cmd);
+  cmd->add_option("--out", o->out_csv, "CSV file with one row per planner, problem and run");
+  return [o] { return runBenchCommand(*o); };
+}
+
+}  // namespace gmaponet::cli

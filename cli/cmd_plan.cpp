@@ -1,0 +1,100 @@
+// `gmaponet plan`: one scenario, one planner, path files and a summary.
+
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "cli/planner_options.hpp"
+#include "cli/scenario_source.hpp"
+#include "core/error.hpp"
+#include "core/io/path_io.hpp"
+#include "core/output_files.hpp"
+#include "core/validator.hpp"
+#include "experiments/bench.hpp"
+
+namespace gmaponet::cli {
+
+namespace {
+
+struct PlanOptions {
+  ScenarioSource source;
+  PlannerCliOptions planner_options;
+  std::string planner = "astar";
+  std::string out_dir;
+};
+
+nlohmann::json cellJson(const core::Cell& c) { return {c.x, c.y, c.z}; }
+
+int runPlan(const PlanOptions& o) {
+  const core::Scenario scenario = o.source.resolve();
+  const experiments::PlannerOptions popts = o.planner_options.resolve();
+  o.planner_options.checkFits(scenario.world.grid(), scenario.name);
+  const auto planner = experiments::makePlanner(o.planner, popts);
+  const core::PlanResult result = planner->plan(scenario.world, {scenario.start, scenario.goal});
+
+  nlohmann::json summary = {{"status", core::toString(result.status)},
+                            {"message", result.message},
+                            {"planner", planner->name()},
+                            {"scenario", scenario.name},
+                            {"start", cellJson(scenario.start)},
+                            {"goal", cellJson(scenario.goal)},
+                            {"length_m", result.length_m},
+                            {"planning_ms", result.planning_ms},
+                            {"waypoints", result.waypoints_m.size()},
+                            {"counters", result.counters}};
+  core::OutputSet out(o.out_dir);
+  if (result) {
+    const double grid_speed = scenario.world.cellSize() / scenario.world.timeStep();
+    const std::vector<double> times = !result.times_s.empty() || !scenario.world.hasMovers()
+                                          ? result.times_s
+                                          : experiments::constantSpeedTimes(result.waypoints_m, grid_speed, 0.0);
+    const core::ValidationReport report = core::validatePath(scenario.world, result.waypoints_m, times);
+    nlohmann::json violations = nlohmann::json::array();
+    for (const auto& v : report.violations) {
+      violations.push_back({{"kind", core::toString(v.kind)}, {"segment", v.segment}, {"what", v.what}});
+    }
+    summary["validation"] = {{"ok", report.ok()},
+                             {"violations", violations},
+                             {"min_static_clearance_m", report.min_static_clearance_m},
+                             {"timed", !times.empty()}};
+    out.add("path.csv", core::io::pathCsv(result));
+    out.add("path.json", core::io::pathJson(result).dump(1) + "\n");
+  }
+  std::vector<std::string> files = out.names();
+  files.push_back("summary.json");
+  summary["files"] = files;
+  out.add("summary.json", summary.dump(1) + "\n");
+  out.commit();
+
+  std::cout << scenario.name << ": " << planner->name() << " " << core::toString(result.status);
+  if (result) {
+    std::cout << ", length " << result.length_m << " m, " << result.waypoints_m.size() << " waypoints, "
+              << result.planning_ms << " ms, validation " << (summary["validation"]["ok"].get<bool>() ? "ok" : "FAILED");
+  } else if (!result.message.empty()) {
+    std::cout << " (" << result.message << ")";
+  }
+  std::cout << "\n  wrote " << o.out_dir << "/{";
+  for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? "," : "") << files[i];
+  std::cout << "}\n";
+  return result ? 0 : 1;
+}
+
+}  // namespace
+
+CommandFn addPlanCommand(CLI::App& app) {
+  auto opts = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand("plan", "Plan one path and write path.csv, path.json and summary.json");
+  opts->source.addOptions(*cmd);
+  cmd->add_option("--planner", opts->planner, "Planner: " + [] {
+    std::string s;
+    for (const auto& n : experiments::plannerNames()) s += (s.empty() ? "" : ", ") + n;
+    return s;
+  }())->capture_default_str();
+  opts->planner_options.addOptions(*cmd);
+  cmd->add_option("--out", opts->out_dir, "Output folder")->required();
+  return [opts] { return runPlan(*opts); };
+}
+
+}  // namespace gmaponet::cli

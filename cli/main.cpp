@@ -1,0 +1,48 @@
+// The `gmaponet` executable: thin argument parsing over the libraries.
+
+#include <iostream>
+#include <map>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  using namespace gmaponet;
+  CLI::App app{"gmaponet: learned + optimised path planning for logistics UAVs (G-MAPONet, Drones 2025, 9, 871)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "gmaponet 0.1.0");
+  std::map<CLI::App*, cli::CommandFn> commands;
+  const auto add = [&](const char* name, cli::CommandFn (*adder)(CLI::App&)) {
+    cli::CommandFn fn = adder(app);
+    commands[app.get_subcommand(name)] = std::move(fn);
+  };
+  add("plan", &cli::addPlanCommand);
+  add("bench", &cli::addBenchCommand);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    for (auto* sub : app.get_subcommands()) {
+      const auto it = commands.find(sub);
+      if (it != commands.end()) return it->second();
+    }
+    std::cerr << "gmaponet: error: no command given (see --help)\n";
+    return 2;
+  } catch (const core::InputError& e) {
+    std::cerr << "gmaponet: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "gmaponet: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "gmaponet: internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

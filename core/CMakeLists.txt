@@ -1,0 +1,30 @@
+add_library(gmaponet_core
+  builtin_scenarios.cpp
+  geometry.cpp
+  grid_moves.cpp
+  moving_obstacle.cpp
+  objective.cpp
+  output_files.cpp
+  planner.cpp
+  procedural.cpp
+  reachability.cpp
+  scenario.cpp
+  trajectory.cpp
+  uav.cpp
+  validator.cpp
+  voxel_grid.cpp
+  world.cpp
+  io/json_reader.cpp
+  io/movingai.cpp
+  io/octomap_io.cpp
+  io/path_io.cpp
+  io/scenario_json.cpp
+)
+add_library(gmaponet::core ALIAS gmaponet_core)
+target_include_directories(gmaponet_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(gmaponet_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE gmaponet::dep::octomap)
+target_compile_features(gmaponet_core PUBLIC cxx_std_17)
+set_target_properties(gmaponet_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+gmaponet_warnings(gmaponet_core)

@@ -1,0 +1,135 @@
+#include "core/io/octomap_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <octomap/OcTree.h>
+
+#include "core/error.hpp"
+#include "core/output_files.hpp"
+
+namespace gmaponet::core::io {
+
+namespace {
+
+constexpr const char* kFileHeader = "# Octomap OcTree binary file";
+
+struct Header {
+  std::string id;
+  std::size_t size = 0;
+  double resolution = 0.0;
+};
+
+// Reads the text header up to and including the "data" line, checking every field.
+Header readHeader(std::istream& in, const std::string& path) {
+  std::string line;
+  int number = 0;
+  auto fail = [&](const std::string& problem) { throw InputError(path, "line " + std::to_string(number), problem); };
+  ++number;
+  if (!std::getline(in, line)) fail("empty file");
+  if (line.rfind(kFileHeader, 0) != 0) fail("not an OctoMap binary file (expected \"" + std::string(kFileHeader) + "\")");
+  Header h;
+  bool have_size = false;
+  bool have_res = false;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "data") {
+      if (h.id.empty()) fail("header has no \"id\" line");
+      if (!have_size) fail("header has no \"size\" line");
+      if (!have_res) fail("header has no \"res\" line");
+      return h;
+    }
+    if (key == "id") {
+      ls >> h.id;
+      if (h.id != "OcTree") fail("unsupported tree type \"" + h.id + "\" (expected OcTree)");
+    } else if (key == "size") {
+      long long n = -1;
+      if (!(ls >> n) || n < 0) fail("bad node count in \"" + line + "\"");
+      h.size = static_cast<std::size_t>(n);
+      have_size = true;
+    } else if (key == "res") {
+      if (!(ls >> h.resolution) || !(h.resolution > 0.0) || !std::isfinite(h.resolution)) {
+        fail("bad resolution in \"" + line + "\"");
+      }
+      have_res = true;
+    } else {
+      fail("unknown header line \"" + line + "\"");
+    }
+  }
+  throw InputError(path, "line " + std::to_string(number + 1), "file ends before the \"data\" line");
+}
+
+}  // namespace
+
+OctomapGrid readOctomap(const std::string& path, double resolution_m) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  const Header header = readHeader(in, path);
+  octomap::OcTree tree(header.resolution);
+  if (header.size > 0) {
+    tree.readBinaryData(in);
+    if (!in) throw InputError(path, "data", "truncated or corrupt tree data");
+    if (tree.size() != header.size) {
+      throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, data holds " +
+                                         std::to_string(tree.size()));
+    }
+  }
+  char extra = 0;
+  if (in.get(extra)) throw InputError(path, "data", "unexpected bytes after the tree data");
+  if (header.size == 0 || tree.size() == 0) throw InputError(path, "size", "the tree is empty");
+
+  const double res = resolution_m > 0.0 ? resolution_m : header.resolution;
+  double min_x, min_y, min_z, max_x, max_y, max_z;
+  tree.getMetricMin(min_x, min_y, min_z);
+  tree.getMetricMax(max_x, max_y, max_z);
+  const Vec3 lo(std::floor(min_x / res + 1e-9) * res, std::floor(min_y / res + 1e-9) * res,
+                std::floor(min_z / res + 1e-9) * res);
+  const Vec3 extent = Vec3(max_x, max_y, max_z) - lo;
+  const auto cells = [&](double e) { return std::max(1, static_cast<int>(std::ceil(e / res - 1e-9))); };
+  const int nx = cells(extent.x());
+  const int ny = cells(extent.y());
+  const int nz = cells(extent.z());
+  if (static_cast<double>(nx) * ny * nz > 2.0e9) {
+    throw InputError(path, "res", "a " + std::to_string(res) + " m grid over this map would be too large");
+  }
+  OctomapGrid out{VoxelGrid(nx, ny, nz, res), lo, header.resolution, header.size};
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (!tree.isNodeOccupied(*it)) continue;
+    const double half = 0.5 * it.getSize();
+    const Vec3 c(it.getX(), it.getY(), it.getZ());
+    const Vec3 a = (c - Vec3::Constant(half) - lo) / res;
+    const Vec3 b = (c + Vec3::Constant(half) - lo) / res;
+    const int x0 = std::max(0, static_cast<int>(std::floor(a.x() + 1e-9)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(a.y() + 1e-9)));
+    const int z0 = std::max(0, static_cast<int>(std::floor(a.z() + 1e-9)));
+    const int x1 = std::min(nx, static_cast<int>(std::ceil(b.x() - 1e-9)));
+    const int y1 = std::min(ny, static_cast<int>(std::ceil(b.y() - 1e-9)));
+    const int z1 = std::min(nz, static_cast<int>(std::ceil(b.z() - 1e-9)));
+    for (int z = z0; z < z1; ++z)
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) out.grid.setOccupied({x, y, z});
+  }
+  return out;
+}
+
+void writeOctomap(const VoxelGrid& grid, const Vec3& min_corner_m, const std::string& path) {
+  octomap::OcTree tree(grid.cellSize());
+  for (std::size_t i = 0; i < grid.cellCount(); ++i) {
+    const Vec3 p = grid.center(grid.cellOf(i)) + min_corner_m;
+    tree.updateNode(octomap::point3d(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())),
+                    grid.occupiedIndex(i), true);
+  }
+  tree.updateInnerOccupancy();
+  std::ostringstream os(std::ios::binary);
+  if (!tree.writeBinary(os)) throw std::runtime_error(path + ": OctoMap could not serialise the tree");
+  writeFileAtomic(path, os.str());
+}
+
+}  // namespace gmaponet::core::io

@@ -1,0 +1,32 @@
+#pragma once
+/// @file Atomic output: every file appears complete or not at all.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace gmaponet::core {
+
+/// Writes `content` to `path` through a temporary file in the same folder and a rename, creating the
+/// folder when needed. Throws std::runtime_error naming the path on failure (no partial file stays).
+void writeFileAtomic(const std::filesystem::path& path, const std::string& content);
+
+/// Collects the files of one command and writes them together at the end, so that a run that fails
+/// before `commit()` leaves nothing behind. A failure while committing removes the files already written.
+class OutputSet {
+ public:
+  explicit OutputSet(std::filesystem::path folder) : folder_(std::move(folder)) {}
+  /// Queues a file, relative to the folder. A later add of the same name replaces it.
+  void add(const std::string& name, std::string content);
+  /// Writes every queued file atomically; returns their paths.
+  std::vector<std::filesystem::path> commit();
+  const std::filesystem::path& folder() const { return folder_; }
+  /// Names queued so far, in order.
+  std::vector<std::string> names() const;
+
+ private:
+  std::filesystem::path folder_;
+  std::vector<std::pair<std::string, std::string>> files_;
+};
+
+}  // namespace gmaponet::core

@@ -1,0 +1,71 @@
+#include "core/planner.hpp"
+
+#include <sstream>
+
+namespace gmaponet::core {
+
+std::string toString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Success: return "success";
+    case PlanStatus::NoPath: return "no_path";
+    case PlanStatus::Timeout: return "timeout";
+    case PlanStatus::InvalidStart: return "invalid_start";
+    case PlanStatus::InvalidGoal: return "invalid_goal";
+    case PlanStatus::Failed: return "failed";
+  }
+  return "failed";
+}
+
+namespace {
+
+std::string describeEnd(const World& world, const Cell& c, double t) {
+  std::ostringstream os;
+  os << "cell " << c;
+  if (!world.grid().inBounds(c)) {
+    os << " is outside the " << world.grid().nx() << "x" << world.grid().ny() << "x" << world.grid().nz() << " map";
+  } else if (!world.staticFree(c)) {
+    os << " is inside an obstacle";
+  } else if (world.movingOccupied(c, t)) {
+    os << " is covered by a moving obstacle at t = " << t << " s";
+  } else {
+    return {};
+  }
+  return os.str();
+}
+
+}  // namespace
+
+PlanStatus checkQueryEnds(const World& world, const PlanQuery& query, std::string* message) {
+  if (auto why = describeEnd(world, query.start, query.start_time_s); !why.empty()) {
+    if (message) *message = "start " + why;
+    return PlanStatus::InvalidStart;
+  }
+  // The goal is checked statically: a mover may well leave it before the vehicle arrives.
+  if (!world.grid().inBounds(query.goal) || !world.staticFree(query.goal)) {
+    if (message) *message = "goal " + describeEnd(world, query.goal, -1.0);
+    return PlanStatus::InvalidGoal;
+  }
+  return PlanStatus::Success;
+}
+
+std::vector<Vec3> cellCenters(const VoxelGrid& grid, const std::vector<Cell>& cells) {
+  std::vector<Vec3> out;
+  out.reserve(cells.size());
+  for (const auto& c : cells) out.push_back(grid.center(c));
+  return out;
+}
+
+std::vector<std::size_t> turnIndices(const std::vector<Cell>& cells) {
+  std::vector<std::size_t> keep;
+  if (cells.empty()) return keep;
+  keep.push_back(0);
+  for (std::size_t i = 1; i + 1 < cells.size(); ++i) {
+    const Cell a{cells[i].x - cells[i - 1].x, cells[i].y - cells[i - 1].y, cells[i].z - cells[i - 1].z};
+    const Cell b{cells[i + 1].x - cells[i].x, cells[i + 1].y - cells[i].y, cells[i + 1].z - cells[i].z};
+    if (a != b) keep.push_back(i);
+  }
+  if (cells.size() > 1) keep.push_back(cells.size() - 1);
+  return keep;
+}
+
+}  // namespace gmaponet::core

@@ -1,0 +1,35 @@
+#pragma once
+/// @file Seeded random maps of any size, density and number of moving obstacles — for training on
+/// many maps and testing on unseen ones (the paper trains and tests on one fixed map).
+
+#include <cstdint>
+
+#include "core/grid_moves.hpp"
+#include "core/scenario.hpp"
+
+namespace gmaponet::core {
+
+/// What to generate. The same settings (seed included) give the same scenario.
+struct ProceduralSettings {
+  int nx = 16;                          ///< cells along x
+  int ny = 16;                          ///< cells along y
+  int nz = 1;                           ///< cells along z (1 = a 2D map)
+  double cell_size_m = 100.0;           ///< side of a cell, metres
+  double density = 0.2;                 ///< target fraction of blocked cells, [0, 0.6]
+  int moving = 0;                       ///< number of moving obstacles
+  double mover_min_cells_per_step = 0.3;  ///< slowest mover, cells per time step
+  double mover_max_cells_per_step = 1.0;  ///< fastest mover, cells per time step
+  double min_start_goal_fraction = 0.5; ///< start–goal distance ≥ this × the grid diagonal
+  std::uint64_t seed = 1;
+  int max_attempts = 500;               ///< maps tried before giving up
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// A solvable scenario: start and goal are statically connected (default connectivity of the grid:
+/// 8 in 2D, 26 in 3D) and, with moving obstacles, a space–time path with waiting exists.
+/// Throws std::runtime_error when no solvable map is found within max_attempts.
+Scenario generateProcedural(const ProceduralSettings& settings);
+
+}  // namespace gmaponet::core

@@ -1,0 +1,7 @@
+add_library(gmaponet_experiments
+  bench.cpp
+  planner_factory.cpp
+)
+add_library(gmaponet::experiments ALIAS gmaponet_experiments)
+target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines)
+gmaponet_warnings(gmaponet_experiments)

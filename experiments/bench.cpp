@@ -1,0 +1,241 @@
+#include "experiments/bench.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "baselines/astar.hpp"
+#include "core/error.hpp"
+#include "core/io/movingai.hpp"
+#include "core/validator.hpp"
+
+namespace gmaponet::experiments {
+
+namespace fs = std::filesystem;
+
+std::vector<BenchProblem> movingAiProblems(const std::string& scen_path, const std::string& map_dir,
+                                           std::size_t max_problems, std::uint64_t seed) {
+  std::vector<core::io::MovingAiProblem> entries = core::io::readMovingAiAnyScen(scen_path);
+  if (max_problems > 0 && max_problems < entries.size()) {
+    std::mt19937_64 rng(seed);
+    std::shuffle(entries.begin(), entries.end(), rng);
+    entries.resize(max_problems);
+    std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.line < b.line; });
+  }
+  const fs::path folder = map_dir.empty() ? fs::path(scen_path).parent_path() : fs::path(map_dir);
+  std::map<std::string, std::shared_ptr<const core::World>> maps;
+  std::vector<BenchProblem> out;
+  for (const auto& e : entries) {
+    auto& world = maps[e.map_name];
+    if (!world) {
+      const fs::path map_path = folder / e.map_name;
+      if (!fs::exists(map_path)) {
+        throw core::InputError(scen_path, "line " + std::to_string(e.line),
+                               "map '" + e.map_name + "' not found in " + folder.string());
+      }
+      world = std::make_shared<const core::World>(core::io::readMovingAiAnyMap(map_path.string()));
+    }
+    if (!world->grid().inBounds(e.start) || !world->grid().inBounds(e.goal)) {
+      throw core::InputError(scen_path, "line " + std::to_string(e.line),
+                             "start or goal outside map '" + e.map_name + "'");
+    }
+    out.push_back({e.map_name, world, e.start, e.goal, e.optimal_length * world->cellSize(), e.line});
+  }
+  return out;
+}
+
+std::vector<BenchProblem> scenarioProblems(const std::vector<core::Scenario>& scenarios) {
+  std::vector<BenchProblem> out;
+  for (const auto& s : scenarios) {
+    out.push_back({s.name, std::make_shared<const core::World>(s.world), s.start, s.goal, std::nullopt, 0});
+  }
+  return out;
+}
+
+std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& waypoints, double speed_mps, double t0_s) {
+  std::vector<double> t;
+  t.reserve(waypoints.size());
+  double now = t0_s;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (i > 0) now += (waypoints[i] - waypoints[i - 1]).norm() / speed_mps;
+    t.push_back(now);
+  }
+  return t;
+}
+
+namespace {
+
+struct Optimum {
+  double length_m = 0.0;
+  std::string source;
+  bool exists = false;
+};
+
+Optimum optimumFor(const BenchProblem& p, const PlannerOptions& options) {
+  const core::Connectivity conn = options.connectivity.value_or(core::defaultConnectivity(p.world->grid()));
+  const bool benchmark_rule = conn == core::defaultConnectivity(p.world->grid());
+  if (p.published_optimum_m && benchmark_rule && !p.world->hasMovers()) return {*p.published_optimum_m, "scenario", true};
+  baselines::AStarSettings s;
+  s.connectivity = conn;
+  s.time_aware = true;
+  const auto r = baselines::AStar(s).plan(*p.world, {p.start, p.goal});
+  return {r.length_m, "astar", static_cast<bool>(r)};
+}
+
+std::string cellText(const core::Cell& c) {
+  std::ostringstream os;
+  os << c.x << ' ' << c.y << ' ' << c.z;
+  return os.str();
+}
+
+std::string optionalText(const std::optional<double>& v) {
+  if (!v) return "";
+  std::ostringstream os;
+  os << *v;
+  return os.str();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
+                               const BenchProgress& progress) {
+  // One planner object per (planner, run), built once: planners keep search memory between queries.
+  std::vector<std::vector<std::unique_ptr<core::Planner>>> planners(settings.planners.size());
+  for (std::size_t k = 0; k < settings.planners.size(); ++k) {
+    for (int run = 0; run < settings.repeats; ++run) {
+      PlannerOptions o = settings.planner_options;
+      o.seed = settings.planner_options.seed + static_cast<std::uint64_t>(run);
+      planners[k].push_back(makePlanner(settings.planners[k], o));
+    }
+  }
+  std::vector<BenchRow> rows;
+  const std::size_t total = problems.size() * settings.planners.size() * static_cast<std::size_t>(settings.repeats);
+  std::size_t done = 0;
+  for (std::size_t pi = 0; pi < problems.size(); ++pi) {
+    const BenchProblem& p = problems[pi];
+    const Optimum opt = optimumFor(p, settings.planner_options);
+    const double grid_speed = p.world->cellSize() / p.world->timeStep();
+    for (std::size_t k = 0; k < settings.planners.size(); ++k) {
+      const std::string& name = settings.planners[k];
+      for (int run = 0; run < settings.repeats; ++run) {
+        const core::PlanResult r = planners[k][static_cast<std::size_t>(run)]->plan(*p.world, {p.start, p.goal});
+        BenchRow row;
+        row.planner = name;
+        row.map = p.map;
+        row.problem = pi;
+        row.run = run;
+        row.start = p.start;
+        row.goal = p.goal;
+        row.optimal_length_m = opt.exists ? opt.length_m : 0.0;
+        row.optimum_source = opt.exists ? opt.source : "none";
+        row.status = core::toString(r.status);
+        row.time_ms = r.planning_ms;
+        if (r) {
+          const std::vector<double> times =
+              !r.times_s.empty() || !p.world->hasMovers() ? r.times_s : constantSpeedTimes(r.waypoints_m, grid_speed, 0.0);
+          const core::ValidationReport report = core::validatePath(*p.world, r.waypoints_m, times);
+          row.valid = report.ok();
+          row.solved = row.valid;
+          row.length_m = r.length_m;
+          row.min_clearance_m = report.min_static_clearance_m;
+        }
+        const auto counter = [&](const char* key) -> std::optional<double> {
+          const auto it = r.counters.find(key);
+          return it == r.counters.end() ? std::nullopt : std::optional<double>(it->second);
+        };
+        row.iterations = counter("iterations");
+        row.tree_size = counter("tree_size");
+        row.expansions = counter("expansions");
+        rows.push_back(std::move(row));
+        if (progress) progress(++done, total);
+      }
+    }
+  }
+  return rows;
+}
+
+std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
+  std::vector<BenchSummary> out;
+  std::map<std::string, std::size_t> index;
+  std::vector<std::vector<double>> times;
+  std::vector<std::size_t> ratio_count;
+  for (const auto& r : rows) {
+    auto it = index.find(r.planner);
+    if (it == index.end()) {
+      it = index.emplace(r.planner, out.size()).first;
+      out.push_back({});
+      out.back().planner = r.planner;
+      times.emplace_back();
+      ratio_count.push_back(0);
+    }
+    BenchSummary& s = out[it->second];
+    ++s.problems;
+    times[it->second].push_back(r.time_ms);
+    if (r.status == "success" && !r.valid) ++s.invalid;
+    if (!r.solved) continue;
+    ++s.solved;
+    s.mean_min_clearance_m += r.min_clearance_m;
+    if (r.optimal_length_m > 0.0) {
+      s.mean_length_ratio += r.length_m / r.optimal_length_m;
+      s.max_rel_length_error =
+          std::max(s.max_rel_length_error, std::abs(r.length_m - r.optimal_length_m) / r.optimal_length_m);
+      ++ratio_count[it->second];
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    BenchSummary& s = out[i];
+    s.success_rate = s.problems ? static_cast<double>(s.solved) / s.problems : 0.0;
+    s.mean_length_ratio = ratio_count[i] ? s.mean_length_ratio / ratio_count[i] : 0.0;
+    s.mean_min_clearance_m = s.solved ? s.mean_min_clearance_m / s.solved : 0.0;
+    s.median_time_ms = median(times[i]);
+    double sum = 0.0;
+    for (double t : times[i]) sum += t;
+    s.mean_time_ms = times[i].empty() ? 0.0 : sum / times[i].size();
+  }
+  return out;
+}
+
+std::string benchCsv(const std::vector<BenchRow>& rows) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "planner,map,problem,run,start,goal,optimal_length,optimum_source,status,solved,valid,length,length_ratio,"
+        "time_ms,min_clearance_m,iterations,tree_size,expansions\n";
+  for (const auto& r : rows) {
+    const bool ratio = r.solved && r.optimal_length_m > 0.0;
+    os << r.planner << ',' << r.map << ',' << r.problem << ',' << r.run << ',' << cellText(r.start) << ','
+       << cellText(r.goal) << ',' << r.optimal_length_m << ',' << r.optimum_source << ',' << r.status << ','
+       << (r.solved ? 1 : 0) << ',' << (r.valid ? 1 : 0) << ',' << (r.status == "success" ? std::to_string(r.length_m) : "")
+       << ',' << (ratio ? std::to_string(r.length_m / r.optimal_length_m) : "") << ',' << r.time_ms << ','
+       << (r.status == "success" ? std::to_string(r.min_clearance_m) : "") << ',' << optionalText(r.iterations) << ','
+       << optionalText(r.tree_size) << ',' << optionalText(r.expansions) << '\n';
+  }
+  return os.str();
+}
+
+nlohmann::json benchJson(const std::vector<BenchSummary>& summaries) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& s : summaries) {
+    j[s.planner] = {{"problems", s.problems},
+                    {"solved", s.solved},
+                    {"invalid", s.invalid},
+                    {"success_rate", s.success_rate},
+                    {"mean_length_ratio", s.mean_length_ratio},
+                    {"max_rel_length_error", s.max_rel_length_error},
+                    {"median_time_ms", s.median_time_ms},
+                    {"mean_time_ms", s.mean_time_ms},
+                    {"mean_min_clearance_m", s.mean_min_clearance_m}};
+  }
+  return j;
+}
+
+}  // namespace gmaponet::experiments

@@ -1,0 +1,98 @@
+#pragma once
+/// @file The planner benchmark: many problems, every planner, each path re-checked by the validator
+/// and compared against an optimum. Raw rows go to CSV; the summary is computed from the rows.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/scenario.hpp"
+#include "experiments/planner_factory.hpp"
+
+namespace gmaponet::experiments {
+
+/// One benchmark problem.
+struct BenchProblem {
+  std::string map;                              ///< map or scenario name
+  std::shared_ptr<const core::World> world;
+  core::Cell start;
+  core::Cell goal;
+  std::optional<double> published_optimum_m;    ///< the benchmark file's own optimum, metres
+  int line = 0;                                 ///< line in the scenario file (0 when none)
+};
+
+/// Problems of a Moving AI `.scen` / `.3dscen`. Maps are looked up by file name in `map_dir`
+/// (empty: the scenario file's folder) and loaded once each. With `max_problems` > 0, a seeded
+/// uniform sample of that many problems is taken. Throws core::InputError on bad files.
+std::vector<BenchProblem> movingAiProblems(const std::string& scen_path, const std::string& map_dir,
+                                           std::size_t max_problems, std::uint64_t seed);
+
+/// One problem per scenario (its start and goal).
+std::vector<BenchProblem> scenarioProblems(const std::vector<core::Scenario>& scenarios);
+
+/// Benchmark options.
+struct BenchSettings {
+  std::vector<std::string> planners = {"astar"};
+  PlannerOptions planner_options;
+  int repeats = 1;  ///< runs per problem and planner; run r uses seed planner_options.seed + r
+};
+
+/// One run of one planner on one problem.
+struct BenchRow {
+  std::string planner;
+  std::string map;
+  std::size_t problem = 0;
+  int run = 0;
+  core::Cell start;
+  core::Cell goal;
+  double optimal_length_m = 0.0;
+  std::string optimum_source;  ///< "scenario" (published) or "astar" (exact A*, same connectivity)
+  std::string status;
+  bool solved = false;         ///< Success and the validator found nothing
+  bool valid = false;          ///< the validator found nothing (meaningful when a path came back)
+  double length_m = 0.0;
+  double time_ms = 0.0;
+  double min_clearance_m = 0.0;
+  std::optional<double> iterations;
+  std::optional<double> tree_size;
+  std::optional<double> expansions;
+};
+
+/// Per-planner summary over the rows.
+struct BenchSummary {
+  std::string planner;
+  std::size_t problems = 0;     ///< runs
+  std::size_t solved = 0;
+  std::size_t invalid = 0;      ///< paths returned as Success that the validator rejected
+  double success_rate = 0.0;
+  double mean_length_ratio = 0.0;     ///< mean of length / optimal over solved runs
+  double max_rel_length_error = 0.0;  ///< max of |length − optimal| / optimal over solved runs
+  double median_time_ms = 0.0;
+  double mean_time_ms = 0.0;
+  double mean_min_clearance_m = 0.0;  ///< over solved runs
+};
+
+/// Progress: (runs done, runs in total).
+using BenchProgress = std::function<void(std::size_t, std::size_t)>;
+
+/// Runs every planner on every problem. The optimum of a problem is its published one when the
+/// connectivity is the benchmark's (8 in 2D, 26 in 3D) and the world is static; otherwise exact A*
+/// with the same connectivity (space–time A* with moving obstacles) is run once per problem.
+std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
+                               const BenchProgress& progress = {});
+
+std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows);
+std::string benchCsv(const std::vector<BenchRow>& rows);
+/// {"<planner>": {problems, solved, success_rate, mean_length_ratio, …}, …}
+nlohmann::json benchJson(const std::vector<BenchSummary>& summaries);
+
+/// Arrival times for an untimed path flown at constant speed from t0 (used to check planners that
+/// ignore time against moving obstacles).
+std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& waypoints, double speed_mps, double t0_s);
+
+}  // namespace gmaponet::experiments

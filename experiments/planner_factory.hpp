@@ -1,0 +1,31 @@
+#pragma once
+/// @file Planners by name: the one place that knows every Planner implementation.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/grid_moves.hpp"
+#include "core/planner.hpp"
+
+namespace gmaponet::experiments {
+
+/// Options common to all planners, as the CLI and the benchmark runner expose them.
+struct PlannerOptions {
+  std::optional<core::Connectivity> connectivity;  ///< grid planners; empty: 8 in 2D, 26 in 3D
+  double time_budget_ms = 1000.0;                  ///< sampling planners and searches: wall-time budget
+  std::uint64_t seed = 1;                          ///< randomised planners
+  bool time_aware = true;                          ///< respect moving obstacles where the planner can
+  std::string policy_dir;                          ///< learned planners: checkpoint folder
+};
+
+/// Names accepted by makePlanner(), in display order.
+std::vector<std::string> plannerNames();
+
+/// Builds a planner. Throws core::InputError("command line", "--planner", …) for an unknown name and
+/// for options the planner cannot use.
+std::unique_ptr<core::Planner> makePlanner(const std::string& name, const PlannerOptions& options);
+
+}  // namespace gmaponet::experiments

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs every Debian package gmaponet needs (skipping those already present), then configures
+# and builds in Release. Idempotent: a second run installs nothing and rebuilds only what changed.
+#
+#   scripts/setup.sh [BUILD_DIR]        (default BUILD_DIR: build)
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${1:-${here}/build}"
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libgeographiclib-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  coinor-libipopt-dev libnlopt-cxx-dev
+  liboctomap-dev libdynamicedt3d-dev
+  libtorch-dev
+  python3 python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#packages[@]} packages present"
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+cmake -S "${here}" -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release
+cmake --build "${build_dir}" --parallel "${jobs}"

@@ -1,0 +1,40 @@
+include(GoogleTest)
+
+# One test executable per library folder, mirroring the source tree.
+function(gmaponet_test_suite name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE GMAPONET_DATA_DIR="${GMAPONET_DATA_DIR}"
+                                             GMAPONET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gmaponet_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+gmaponet_test_suite(core_tests
+  SOURCES
+    core/grid_moves_test.cpp
+    core/moving_obstacle_test.cpp
+    core/movingai_io_test.cpp
+    core/octomap_io_test.cpp
+    core/procedural_test.cpp
+    core/raycast_test.cpp
+    core/scenario_test.cpp
+    core/uav_objective_test.cpp
+    core/validator_test.cpp
+  LIBS gmaponet::core)
+
+gmaponet_test_suite(baselines_tests
+  SOURCES
+    baselines/astar_movingai_test.cpp
+    baselines/astar_test.cpp
+  LIBS gmaponet::baselines)
+
+if(TARGET gmaponet)
+  gmaponet_test_suite(cli_tests
+    SOURCES cli/cli_test.cpp
+    LIBS gmaponet::core)
+  target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  add_dependencies(cli_tests gmaponet)
+endif()

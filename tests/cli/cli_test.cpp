@@ -1,0 +1,196 @@
+// End-to-end tests of the gmaponet executable: outputs, exit codes and bad input.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/builtin_scenarios.hpp"
+#include "core/io/scenario_json.hpp"
+#include "tests/cli/cli_runner.hpp"
+
+namespace gmaponet {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runGmaponet;
+
+TEST(Cli, HelpOnEveryCommand) {
+  test::TempDir tmp;
+  for (const char* cmd : {"", "plan", "bench"}) {
+    const auto r = runGmaponet(std::string(cmd) + " --help", tmp);
+    EXPECT_EQ(r.code, 0) << cmd;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
+  }
+  EXPECT_EQ(runGmaponet("", tmp).code, 2);
+  EXPECT_EQ(runGmaponet("fly", tmp).code, 2);
+}
+
+TEST(Cli, PlanWritesPathAndSummary) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("flight");
+  const auto r = runGmaponet("plan --builtin paper-flight --planner astar --out " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"path.csv", "path.json", "summary.json"}) EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  EXPECT_EQ(summary["status"], "success");
+  EXPECT_EQ(summary["planner"], "astar");
+  EXPECT_GT(summary["length_m"].get<double>(), 1000.0);
+  EXPECT_GE(summary["planning_ms"].get<double>(), 0.0);
+  EXPECT_TRUE(summary["validation"]["ok"].get<bool>());
+  const std::string csv = test::readAll(out + "/path.csv");
+  EXPECT_EQ(csv.rfind("index,x_m,y_m,z_m,t_s\n", 0), 0u);
+}
+
+TEST(Cli, PlanFromScenarioFileAndFromMap) {
+  test::TempDir tmp;
+  const std::string scen = tmp.file("p3.json");
+  core::io::saveScenario(core::builtinScenario("paper-3d"), scen);
+  EXPECT_EQ(runGmaponet("plan --scenario " + scen + " --out " + tmp.file("a"), tmp).code, 0);
+  const auto r = runGmaponet("plan --map " + test::dataPath("movingai/2d/arena.map") +
+                                 " --start 1,3 --goal 20,30 --connectivity 4 --out " + tmp.file("b"),
+                             tmp);
+  EXPECT_EQ(r.code, 0) << r.err;
+  const auto bt = runGmaponet("plan --map " + test::dataPath("octomap/geb079.bt") +
+                                  " --resolution 0.4 --start 3,3,3 --goal 20,10,3 --out " + tmp.file("c"),
+                              tmp);
+  EXPECT_NE(bt.code, 2) << bt.err;  // 0 or 1 depending on the map; never a usage error
+}
+
+TEST(Cli, NoPathExitsOne) {
+  test::TempDir tmp;
+  nlohmann::json j = core::io::toJson(core::builtinScenario("paper-2d"));
+  j["world"]["obstacles"].push_back({5, 6, 0});
+  j["world"]["obstacles"].push_back({6, 5, 0});
+  j["world"]["obstacles"].push_back({5, 5, 0});
+  const std::string f = tmp.write("walled.json", j.dump());
+  const std::string out = tmp.file("o");
+  const auto r = runGmaponet("plan --scenario " + f + " --out " + out, tmp);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/summary.json"));
+  EXPECT_FALSE(fs::exists(out + "/path.csv"));
+}
+
+TEST(Cli, BenchOnMovingAiMatchesTheOptimum) {
+  test::TempDir tmp;
+  const std::string csv = tmp.file("rows.csv");
+  const auto r = runGmaponet("bench --planners astar --scen " + test::dataPath("movingai/2d/arena.map.scen") +
+                                 " --max-problems 25 --seed 3 --out " + csv,
+                             tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["astar"]["problems"], 25);
+  EXPECT_EQ(j["astar"]["solved"], 25);
+  EXPECT_NEAR(j["astar"]["mean_length_ratio"].get<double>(), 1.0, 1e-4);
+  EXPECT_LE(j["astar"]["max_rel_length_error"].get<double>(), 1e-4);
+  EXPECT_GE(j["astar"]["median_time_ms"].get<double>(), 0.0);
+  const std::string rows = test::readAll(csv);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 26);
+  EXPECT_EQ(rows.rfind("planner,map,problem,run,start,goal,optimal_length,", 0), 0u);
+}
+
+TEST(Cli, BenchFindsMapsInMapDirAndOnBuiltins) {
+  test::TempDir tmp;
+  fs::copy_file(test::dataPath("movingai/3d/Simple.3dmap.3dscen"), tmp.file("s.3dscen"));
+  const auto missing = runGmaponet("bench --scen " + tmp.file("s.3dscen") + " --max-problems 5", tmp);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("Simple.3dmap"), std::string::npos) << missing.err;
+  const auto found = runGmaponet("bench --scen " + tmp.file("s.3dscen") + " --map-dir " +
+                                     test::dataPath("movingai/3d") + " --max-problems 5",
+                                 tmp);
+  EXPECT_EQ(found.code, 0) << found.err;
+  const auto builtin = runGmaponet("bench --builtin paper-2d,paper-3d --planners astar", tmp);
+  ASSERT_EQ(builtin.code, 0) << builtin.err;
+  const auto j = nlohmann::json::parse(builtin.out);
+  EXPECT_EQ(j["astar"]["solved"], 2);
+  EXPECT_TRUE(j["astar"]["by_map"].contains("paper-3d"));
+}
+
+// Bad input: exit code 2, one line on stderr naming the file and the field or line, no output left.
+struct BadInput {
+  const char* label;
+  const char* file_name;     // written into the temp folder ("" for none)
+  const char* file_content;
+  const char* args;          // "{f}" is replaced by the file path, "{data}" by the data folder
+  const char* expect_in_err; // must appear in the message
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+std::string substitute(std::string s, const std::string& key, const std::string& value) {
+  for (auto pos = s.find(key); pos != std::string::npos; pos = s.find(key, pos + value.size())) {
+    s.replace(pos, key.size(), value);
+  }
+  return s;
+}
+
+TEST_P(CliBadInput, ExitTwoOneMessageNoOutput) {
+  test::TempDir tmp;
+  const BadInput b = GetParam();
+  std::string file;
+  if (*b.file_name) file = tmp.write(b.file_name, b.file_content);
+  std::string args = substitute(b.args, "{f}", file);
+  args = substitute(args, "{data}", GMAPONET_DATA_DIR);
+  const std::string out = tmp.file("out");
+  const auto r = runGmaponet(args + " --out " + out, tmp);
+  EXPECT_EQ(r.code, 2) << b.label << ": " << r.out << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(b.expect_in_err), std::string::npos) << b.label << ": " << r.err;
+  if (*b.file_name) {
+    EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out)) << b.label;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadInput{"missing_file", "", "", "plan --scenario /nonexistent/s.json", "/nonexistent/s.json"},
+        BadInput{"malformed_json", "s.json", "{\"version\": 1,", "plan --scenario {f}", "malformed JSON"},
+        BadInput{"wrong_type", "s.json",
+                 R"({"version": 1, "world": {"size": [4, "4"], "cell_size_m": 10}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "world.size[1]"},
+        BadInput{"missing_field", "s.json", R"({"version": 1, "world": {"size": [4, 4]}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "world.cell_size_m"},
+        BadInput{"zero_size", "s.json",
+                 R"({"version": 1, "world": {"size": [0, 4], "cell_size_m": 10}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "world.size[0]"},
+        BadInput{"negative_cell", "s.json",
+                 R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": -10}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "world.cell_size_m"},
+        BadInput{"start_outside", "s.json", R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10}, "start": [4,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "start"},
+        BadInput{"start_blocked", "s.json",
+                 R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10, "obstacles": [[0, 0]]}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "start: inside an obstacle"},
+        BadInput{"goal_blocked", "s.json",
+                 R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10, "obstacles": [[3, 3]]}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "goal: inside an obstacle"},
+        BadInput{"map_truncated", "m.map", "type octile\nheight 3\nwidth 2\nmap\n..\n", "plan --map {f} --start 0,0 --goal 1,0",
+                 "line 6"},
+        BadInput{"map_bad_char", "m.map", "type octile\nheight 1\nwidth 2\nmap\n.?\n", "plan --map {f} --start 0,0 --goal 1,0",
+                 "bad map character"},
+        BadInput{"map_start_blocked", "m.map", "type octile\nheight 1\nwidth 3\nmap\n@..\n",
+                 "plan --map {f} --start 0,0 --goal 2,0", "--start"},
+        BadInput{"map_goal_outside", "m.map", "type octile\nheight 1\nwidth 3\nmap\n...\n",
+                 "plan --map {f} --start 0,0 --goal 5,0", "--goal"},
+        BadInput{"3dmap_bad", "m.3dmap", "voxel 2 2 2\n0 0 x\n", "plan --map {f} --start 0,0,0 --goal 1,1,1", "line 2"},
+        BadInput{"3dmap_size", "m.3dmap", "voxel 0 2 2\n", "plan --map {f} --start 0,0,0 --goal 1,1,1", "line 1"},
+        BadInput{"scen_bad", "s.scen", "version 1\n0\tarena.map\t49\t49\t1\t1\n", "bench --scen {f} --map-dir {data}/movingai/2d",
+                 "line 2"},
+        BadInput{"3dscen_bad", "s.3dscen", "version 1\nSimple.3dmap\n1 2 3 4 5 6 7\n",
+                 "bench --scen {f} --map-dir {data}/movingai/3d", "line 3"},
+        BadInput{"bt_garbage", "m.bt", "# Octomap OcTree binary file\nid OcTree\nsize 10\nres 0.1\ndata\nxx",
+                 "plan --map {f} --start 0,0,0 --goal 1,1,1", "data"},
+        BadInput{"bt_header", "m.bt", "not an octomap\n", "plan --map {f} --start 0,0,0 --goal 1,1,1", "line 1"},
+        BadInput{"unknown_planner", "", "", "plan --builtin paper-2d --planner dijkstra9", "--planner"},
+        BadInput{"unknown_builtin", "", "", "plan --builtin paper-9d", "--builtin"},
+        BadInput{"bad_connectivity", "", "", "plan --builtin paper-2d --connectivity 7", "--connectivity"},
+        BadInput{"wrong_connectivity_for_grid", "", "", "bench --builtin paper-3d --connectivity 8", "--connectivity"},
+        BadInput{"procedural_zero", "", "", "plan --procedural 0x5", "--procedural"},
+        BadInput{"procedural_negative", "", "", "bench --procedural 8x-8", "--procedural"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
+
+}  // namespace
+}  // namespace gmaponet
