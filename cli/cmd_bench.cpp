@@ -1,6 +1,7 @@
 // `gmaponet bench`: every planner on many problems; raw rows to CSV, a JSON summary on stdout.
 
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 

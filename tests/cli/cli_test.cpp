@@ -179,6 +179,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"3dmap_size", "m.3dmap", "voxel 0 2 2\n", "plan --map {f} --start 0,0,0 --goal 1,1,1", "line 1"},
         BadInput{"scen_bad", "s.scen", "version 1\n0\tarena.map\t49\t49\t1\t1\n", "bench --scen {f} --map-dir {data}/movingai/2d",
                  "line 2"},
+        BadInput{"scen_start_blocked", "s.scen", "version 1\n0\tarena.map\t49\t49\t0\t0\t5\t5\t7.07\n",
+                 "bench --scen {f} --map-dir {data}/movingai/2d", "start inside an obstacle"},
         BadInput{"3dscen_bad", "s.3dscen", "version 1\nSimple.3dmap\n1 2 3 4 5 6 7\n",
                  "bench --scen {f} --map-dir {data}/movingai/3d", "line 3"},
         BadInput{"bt_garbage", "m.bt", "# Octomap OcTree binary file\nid OcTree\nsize 10\nres 0.1\ndata\nxx",
