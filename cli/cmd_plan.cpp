@@ -46,10 +46,8 @@ int runPlan(const PlanOptions& o) {
                             {"counters", result.counters}};
   core::OutputSet out(o.out_dir);
   if (result) {
-    const double grid_speed = scenario.world.cellSize() / scenario.world.timeStep();
-    const std::vector<double> times = !result.times_s.empty() || !scenario.world.hasMovers()
-                                          ? result.times_s
-                                          : experiments::constantSpeedTimes(result.waypoints_m, grid_speed, 0.0);
+    const std::vector<double> times =
+        scenario.world.hasMovers() ? core::planTimes(result, scenario.world) : result.times_s;
     const core::ValidationReport report = core::validatePath(scenario.world, result.waypoints_m, times);
     nlohmann::json violations = nlohmann::json::array();
     for (const auto& v : report.violations) {

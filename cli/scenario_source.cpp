@@ -110,10 +110,10 @@ core::Scenario ScenarioSource::resolve() const {
   s.name = std::filesystem::path(map_file).stem().string();
   if (std::filesystem::path(map_file).extension() == ".bt") {
     const core::io::OctomapGrid m = core::io::readOctomap(map_file, resolution_m);
-    s.world = core::World(m.grid, {}, {}, {}, m.grid.cellSize() / s.uav.cruise_speed_mps);
+    s.world = core::World(m.grid, {}, {}, {}, core::defaultTimeStep(s.uav, m.grid.cellSize(), m.grid.is2D()));
   } else {
     const core::VoxelGrid g = core::io::readMovingAiAnyMap(map_file);
-    s.world = core::World(g, {}, {}, {}, g.cellSize() / s.uav.cruise_speed_mps);
+    s.world = core::World(g, {}, {}, {}, core::defaultTimeStep(s.uav, g.cellSize(), g.is2D()));
   }
   // Grid maps carry no flight altitudes: the whole map height is usable.
   const double height = s.world.grid().extent().z();

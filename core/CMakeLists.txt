@@ -14,6 +14,9 @@ add_library(gmaponet_core
   validator.cpp
   voxel_grid.cpp
   world.cpp
+  export/flight_formats.cpp
+  export/flight_track.cpp
+  export/geo_frame.cpp
   io/json_reader.cpp
   io/movingai.cpp
   io/octomap_io.cpp
@@ -24,7 +27,7 @@ add_library(gmaponet::core ALIAS gmaponet_core)
 target_include_directories(gmaponet_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(gmaponet_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE gmaponet::dep::octomap)
+  PRIVATE gmaponet::dep::octomap gmaponet::dep::geographiclib)
 target_compile_features(gmaponet_core PUBLIC cxx_std_17)
 set_target_properties(gmaponet_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 gmaponet_warnings(gmaponet_core)

@@ -26,7 +26,7 @@ Scenario paper2d() {
   Scenario s;
   s.name = "paper-2d";
   s.uav = UavParams{};
-  s.world = World(std::move(grid), {}, {}, GeoOrigin{}, 100.0 / s.uav.cruise_speed_mps);
+  s.world = World(std::move(grid), {}, {}, GeoOrigin{}, defaultTimeStep(s.uav, 100.0, true));
   s.start = {0, 0, 0};
   s.goal = {6, 6, 0};
   s.load_kg = 1.0;
@@ -66,7 +66,7 @@ Scenario paper3d() {
   s.uav = UavParams{};
   s.uav.rel_max_altitude_m = 400.0;  // the 4 × 100 m layers are all usable in this grid world
   s.uav.min_clearance_m = 10.0;
-  s.world = World(std::move(grid), {}, std::move(movers), GeoOrigin{}, cs / s.uav.cruise_speed_mps);
+  s.world = World(std::move(grid), {}, std::move(movers), GeoOrigin{}, defaultTimeStep(s.uav, cs, false));
   s.start = {0, 0, 0};
   s.goal = {5, 5, 3};
   s.load_kg = 1.0;
@@ -136,7 +136,7 @@ Scenario paperFlight() {
   s.name = "paper-flight";
   s.uav = UavParams{};
   blockOutsideAltitudeBand(grid, {}, s.uav);  // the lowest 10 m layer is below the eq 33 floor
-  s.world = World(std::move(grid), {}, {patrol, loop}, GeoOrigin{}, kCell / s.uav.cruise_speed_mps);
+  s.world = World(std::move(grid), {}, {patrol, loop}, GeoOrigin{}, defaultTimeStep(s.uav, kCell, false));
   s.start = start;
   s.goal = goal;
   s.load_kg = 2.0;

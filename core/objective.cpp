@@ -6,7 +6,8 @@ ObjectiveTerms evaluateObjective(const Trajectory& trajectory, const UavParams& 
   ObjectiveTerms terms;
   for (std::size_t i = 0; i < trajectory.segmentCount(); ++i) {
     const double g = trajectory.segmentLength(i);
-    terms.time_s += g / trajectory.speeds_mps[i];
+    terms.time_s += trajectory.isHover(i) ? trajectory.times_s[i + 1] - trajectory.times_s[i]
+                                          : g / trajectory.speeds_mps[i];
     terms.energy += uav.energy_coeff * trajectory.load_kg * g;
   }
   return terms;

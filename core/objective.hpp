@@ -10,7 +10,7 @@ namespace gmaponet::core {
 
 /// The two terms of eq 32 and their sum.
 struct ObjectiveTerms {
-  double time_s = 0.0;   ///< "MTCR" term: Σ segment length / segment speed, seconds
+  double time_s = 0.0;   ///< "MTCR" term: Σ segment length / segment speed (plus hover time), seconds
   double energy = 0.0;   ///< "MEC" term: ρ · Σ load × segment length, seconds (ρ is in s/(kg·m))
   double total() const { return time_s + energy; }
 };

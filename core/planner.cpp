@@ -55,6 +55,35 @@ std::vector<Vec3> cellCenters(const VoxelGrid& grid, const std::vector<Cell>& ce
   return out;
 }
 
+std::vector<double> constantSpeedTimes(const std::vector<Vec3>& waypoints, double speed_mps, double t0_s) {
+  std::vector<double> t;
+  t.reserve(waypoints.size());
+  double now = t0_s;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (i > 0) now += (waypoints[i] - waypoints[i - 1]).norm() / speed_mps;
+    t.push_back(now);
+  }
+  return t;
+}
+
+std::vector<double> planTimes(const PlanResult& result, const World& world, double start_time_s) {
+  if (!result.times_s.empty()) return result.times_s;
+  return constantSpeedTimes(result.waypoints_m, world.cellSize() / world.timeStep(), start_time_s);
+}
+
+Trajectory flyAsPlanned(const PlanResult& result, const World& world, double load_kg, double start_time_s) {
+  Trajectory t;
+  t.positions_m = result.waypoints_m;
+  t.times_s = planTimes(result, world, start_time_s);
+  t.load_kg = load_kg;
+  for (std::size_t i = 0; i + 1 < t.positions_m.size(); ++i) {
+    const double len = t.segmentLength(i);
+    const double dt = t.times_s[i + 1] - t.times_s[i];
+    t.speeds_mps.push_back(len > 1e-12 && dt > 0.0 ? len / dt : 0.0);
+  }
+  return t;
+}
+
 std::vector<std::size_t> turnIndices(const std::vector<Cell>& cells) {
   std::vector<std::size_t> keep;
   if (cells.empty()) return keep;

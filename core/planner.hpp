@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "core/trajectory.hpp"
 #include "core/world.hpp"
 
 namespace gmaponet::core {
@@ -59,6 +60,19 @@ PlanStatus checkQueryEnds(const World& world, const PlanQuery& query, std::strin
 
 /// Centres of the cells, metres.
 std::vector<Vec3> cellCenters(const VoxelGrid& grid, const std::vector<Cell>& cells);
+
+/// Arrival times for an untimed path flown at constant speed from t0.
+std::vector<double> constantSpeedTimes(const std::vector<Vec3>& waypoints, double speed_mps, double t0_s);
+
+/// The planner's timing, or — for planners that do not reason about time — constant-speed timing at
+/// the world's grid speed (cell size / time step) from `start_time_s`. This is the timing every
+/// untimed path is checked against moving obstacles with.
+std::vector<double> planTimes(const PlanResult& result, const World& world, double start_time_s = 0.0);
+
+/// The coarse path flown exactly as planned: straight segments between the waypoints with the speeds
+/// that planTimes() implies, and a hover (speed 0) wherever the planner waits. No smoothing: turn and
+/// acceleration limits are not considered (the optimisation stage exists for that).
+Trajectory flyAsPlanned(const PlanResult& result, const World& world, double load_kg, double start_time_s = 0.0);
 
 /// Drops interior cells that lie on a straight line between their neighbours (same move direction),
 /// keeping start, goal and every turn: the waypoint form of a grid path.

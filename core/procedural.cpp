@@ -124,7 +124,7 @@ Scenario generateProcedural(const ProceduralSettings& s) {
     u.min_clearance_m = std::min(u.min_clearance_m, 0.5 * s.cell_size_m);
     return u;
   }();
-  const double time_step = s.cell_size_m / uav.cruise_speed_mps;
+  const double time_step = defaultTimeStep(uav, s.cell_size_m, s.nz == 1);
   const double diagonal = std::sqrt(static_cast<double>(s.nx * s.nx + s.ny * s.ny + s.nz * s.nz));
   for (int attempt = 0; attempt < s.max_attempts; ++attempt) {
     VoxelGrid grid(s.nx, s.ny, s.nz, s.cell_size_m);

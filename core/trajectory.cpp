@@ -18,9 +18,13 @@ Trajectory Trajectory::constantSpeed(std::vector<Vec3> points, double speed_mps,
 }
 
 void Trajectory::retime() {
+  const std::vector<double> old = times_s;
   const double t0 = times_s.empty() ? 0.0 : times_s.front();
   times_s.assign(positions_m.size(), t0);
-  for (std::size_t i = 0; i < segmentCount(); ++i) times_s[i + 1] = times_s[i] + segmentLength(i) / speeds_mps[i];
+  for (std::size_t i = 0; i < segmentCount(); ++i) {
+    const double hover = old.size() == positions_m.size() ? old[i + 1] - old[i] : 0.0;
+    times_s[i + 1] = times_s[i] + (isHover(i) ? hover : segmentLength(i) / speeds_mps[i]);
+  }
 }
 
 Vec3 Trajectory::positionAt(double t_s) const {
@@ -37,8 +41,13 @@ Vec3 Trajectory::positionAt(double t_s) const {
 void Trajectory::validateShape() const {
   if (speeds_mps.size() != segmentCount()) throw std::invalid_argument("trajectory needs one speed per segment");
   if (times_s.size() != positions_m.size()) throw std::invalid_argument("trajectory needs one time per waypoint");
-  for (double v : speeds_mps) {
-    if (!(v > 0.0) || !std::isfinite(v)) throw std::invalid_argument("trajectory speeds must be > 0");
+  for (std::size_t i = 0; i < speeds_mps.size(); ++i) {
+    const double v = speeds_mps[i];
+    if (v == 0.0) {
+      if (segmentLength(i) > 1e-9) throw std::invalid_argument("trajectory hover segment (speed 0) must not move");
+    } else if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument("trajectory speeds must be > 0 (or 0 for a hover)");
+    }
   }
   for (std::size_t i = 1; i < times_s.size(); ++i) {
     if (!(times_s[i] >= times_s[i - 1])) throw std::invalid_argument("trajectory times must not decrease");

@@ -9,6 +9,8 @@ namespace gmaponet::core {
 
 /// Waypoints p_0 … p_N with one speed per segment; the vehicle flies p_i → p_{i+1} in a straight
 /// line at `speeds_mps[i]`, so times_s[i+1] = times_s[i] + |p_{i+1} − p_i| / speeds_mps[i].
+/// A segment with speed 0 joins two equal points: the vehicle hovers there for times_s[i+1] − times_s[i]
+/// (space–time planners wait for moving obstacles this way).
 struct Trajectory {
   std::vector<Vec3> positions_m;   ///< local frame, metres (N + 1 points)
   std::vector<double> speeds_mps;  ///< N segment speeds, m/s
@@ -24,11 +26,15 @@ struct Trajectory {
   double length() const { return polylineLength(positions_m); }
   /// Time from the first to the last waypoint, seconds.
   double duration() const { return times_s.empty() ? 0.0 : times_s.back() - times_s.front(); }
-  /// Recomputes times_s from the positions and speeds, keeping times_s[0] (0 when empty).
+  /// Recomputes times_s from the positions and speeds, keeping times_s[0] (0 when empty) and the
+  /// duration of every hover.
   void retime();
+  /// True when segment i is a hover (speed 0, zero length).
+  bool isHover(std::size_t i) const { return speeds_mps[i] == 0.0; }
   /// Position at time t, clamped to the ends.
   Vec3 positionAt(double t_s) const;
-  /// Throws std::invalid_argument when the sizes disagree, a speed is not > 0 or times decrease.
+  /// Throws std::invalid_argument when the sizes disagree, a moving segment's speed is not > 0, a
+  /// hover moves, or times decrease.
   void validateShape() const;
 };
 

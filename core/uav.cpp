@@ -72,6 +72,14 @@ double maxFeasibleSpeed(const UavParams& uav, double load_kg) {
   return std::min(uav.max_speed_mps, thrustSpeedLimit(uav, load_kg));
 }
 
+double gridSpeed(const UavParams& uav, bool planar) {
+  return std::min(uav.cruise_speed_mps, uav.max_speed_mps / std::sqrt(planar ? 2.0 : 3.0));
+}
+
+double defaultTimeStep(const UavParams& uav, double cell_size_m, bool planar) {
+  return cell_size_m / gridSpeed(uav, planar);
+}
+
 double transitionAcceleration(double v0_mps, double v1_mps, double l0_m, double l1_m) {
   const double span = l0_m + l1_m;
   if (span <= 0.0) return 0.0;

@@ -64,6 +64,16 @@ double thrustSpeedLimit(const UavParams& uav, double load_kg);
 /// Highest speed satisfying both eq 34 and eq 35, m/s (may be below v_min: then no speed is feasible).
 double maxFeasibleSpeed(const UavParams& uav, double load_kg);
 
+/// Speed at which the discrete planners' timing is flown: one grid move per time step, so a move of
+/// L ∈ {1, √2, √3} cells takes the same step and is flown at L · cell / step. The grid speed
+/// cell / step is min(cruise, v_max / √d) with d = 2 on 2D and 3 on 3D grids, so that even the
+/// longest diagonal stays within v_max (eq 35); with the defaults (14 m/s) that is 9.9 m/s in 2D and
+/// 8.08 m/s in 3D, above v_min.
+double gridSpeed(const UavParams& uav, bool planar);
+
+/// Duration of one discrete move on a grid of `cell_size_m` cells: cell / gridSpeed().
+double defaultTimeStep(const UavParams& uav, double cell_size_m, bool planar);
+
 /// Along-track acceleration implied by a speed change from v0 on a segment of length l0 to v1 on the
 /// next segment of length l1, taken as uniform over the two half segments: |v1² − v0²| / (l0 + l1).
 double transitionAcceleration(double v0_mps, double v1_mps, double l0_m, double l1_m);

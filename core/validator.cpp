@@ -186,19 +186,24 @@ ValidationReport validateTrajectory(const World& world, const Trajectory& trajec
     const double v = trajectory.speeds_mps[i];
     const double len = trajectory.segmentLength(i);
     const double t = trajectory.times_s[i];
-    if (v < uav.min_speed_mps - tol) {
+    if (trajectory.isHover(i)) {  // hovering needs thrust G (eq 34 at v = 0); speed limits do not apply
+      if (weight(uav, trajectory.load_kg) > uav.max_thrust_n * (1.0 + tol)) {
+        out.add(ViolationKind::Thrust, i, t, p[i], weight(uav, trajectory.load_kg), uav.max_thrust_n, true,
+                "the load is too heavy to hover (eq 34)");
+      }
+    } else if (v < uav.min_speed_mps - tol) {
       out.add(ViolationKind::SpeedLow, i, t, p[i], v, uav.min_speed_mps, false, "segment speed below v_min (eq 35)");
     }
     if (v > uav.max_speed_mps + tol) {
       out.add(ViolationKind::SpeedHigh, i, t, p[i], v, uav.max_speed_mps, true, "segment speed above v_max (eq 35)");
     }
     const double thrust = requiredThrust(uav, trajectory.load_kg, v);
-    if (thrust > uav.max_thrust_n * (1.0 + tol)) {
+    if (!trajectory.isHover(i) && thrust > uav.max_thrust_n * (1.0 + tol)) {
       out.add(ViolationKind::Thrust, i, t, p[i], thrust, uav.max_thrust_n, true,
               "load and speed need more thrust than F_max (eq 34); speed limit " + std::to_string(thrust_v) + " m/s");
     }
     const double dt = trajectory.times_s[i + 1] - trajectory.times_s[i];
-    if (std::abs(dt - len / v) > tol * std::max(1.0, dt)) {
+    if (!trajectory.isHover(i) && std::abs(dt - len / v) > tol * std::max(1.0, dt)) {
       out.add(ViolationKind::Timing, i, t, p[i], dt, len / v, true, "segment duration disagrees with length / speed");
     }
     if (i + 1 < trajectory.segmentCount()) {

@@ -60,17 +60,6 @@ std::vector<BenchProblem> scenarioProblems(const std::vector<core::Scenario>& sc
   return out;
 }
 
-std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& waypoints, double speed_mps, double t0_s) {
-  std::vector<double> t;
-  t.reserve(waypoints.size());
-  double now = t0_s;
-  for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    if (i > 0) now += (waypoints[i] - waypoints[i - 1]).norm() / speed_mps;
-    t.push_back(now);
-  }
-  return t;
-}
-
 namespace {
 
 struct Optimum {
@@ -129,7 +118,6 @@ std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const 
   for (std::size_t pi = 0; pi < problems.size(); ++pi) {
     const BenchProblem& p = problems[pi];
     const Optimum opt = optimumFor(p, settings.planner_options);
-    const double grid_speed = p.world->cellSize() / p.world->timeStep();
     for (std::size_t k = 0; k < settings.planners.size(); ++k) {
       const std::string& name = settings.planners[k];
       for (int run = 0; run < settings.repeats; ++run) {
@@ -146,8 +134,7 @@ std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const 
         row.status = core::toString(r.status);
         row.time_ms = r.planning_ms;
         if (r) {
-          const std::vector<double> times =
-              !r.times_s.empty() || !p.world->hasMovers() ? r.times_s : constantSpeedTimes(r.waypoints_m, grid_speed, 0.0);
+          const std::vector<double> times = p.world->hasMovers() ? core::planTimes(r, *p.world) : r.times_s;
           const core::ValidationReport report = core::validatePath(*p.world, r.waypoints_m, times);
           row.valid = report.ok();
           row.solved = row.valid;

@@ -91,8 +91,4 @@ std::string benchCsv(const std::vector<BenchRow>& rows);
 /// {"<planner>": {problems, solved, success_rate, mean_length_ratio, …}, …}
 nlohmann::json benchJson(const std::vector<BenchSummary>& summaries);
 
-/// Arrival times for an untimed path flown at constant speed from t0 (used to check planners that
-/// ignore time against moving obstacles).
-std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& waypoints, double speed_mps, double t0_s);
-
 }  // namespace gmaponet::experiments

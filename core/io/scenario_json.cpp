@@ -133,8 +133,8 @@ json toJson(const Scenario& s) {
   return j;
 }
 
-Scenario scenarioFromJson(const json& json_value, const std::string& source) {
-  const JsonField root(json_value, source);
+Scenario scenarioFromJson(const json& json_value, const std::string& source, const std::string& path) {
+  const JsonField root(json_value, source, path);
   root.allowOnly({"format", "version", "name", "world", "start", "goal", "uav", "load_kg"});
   if (root.has("format") && root.at("format").string() != kScenarioFormat) {
     root.at("format").fail(std::string("expected \"") + kScenarioFormat + "\"");
@@ -247,7 +247,7 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source) {
   }
 
   s.uav = root.has("uav") ? uavFromJson(root.at("uav")) : UavParams{};
-  const double step = wf.has("time_step_s") ? wf.at("time_step_s").positive() : cell / s.uav.cruise_speed_mps;
+  const double step = wf.has("time_step_s") ? wf.at("time_step_s").positive() : defaultTimeStep(s.uav, cell, nz == 1);
   try {
     s.world = World(std::move(grid), std::move(terrain), std::move(movers), origin, step);
   } catch (const std::invalid_argument& e) {

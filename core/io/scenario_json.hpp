@@ -19,8 +19,9 @@ inline constexpr const char* kScenarioFormat = "gmaponet.scenario";
 inline constexpr int kScenarioVersion = 1;
 
 nlohmann::json toJson(const Scenario& scenario);
-/// Throws InputError naming `source` and the field on any problem.
-Scenario scenarioFromJson(const nlohmann::json& json, const std::string& source);
+/// Throws InputError naming `source` and the field on any problem. `path` prefixes field names when
+/// the scenario is embedded in a larger document (e.g. "scenario" → "scenario.world.size").
+Scenario scenarioFromJson(const nlohmann::json& json, const std::string& source, const std::string& path = "");
 /// Reads and parses a scenario file.
 Scenario loadScenario(const std::string& path);
 /// Writes a scenario file atomically.

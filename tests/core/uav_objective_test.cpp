@@ -81,3 +81,57 @@ TEST(Trajectory, PositionAtAndShape) {
 
 }  // namespace
 }  // namespace gmaponet::core
+
+#include "core/planner.hpp"
+#include "core/validator.hpp"
+
+namespace gmaponet::core {
+namespace {
+
+TEST(Uav, GridSpeedKeepsEveryDiagonalWithinTheSpeedBounds) {
+  const UavParams u;
+  EXPECT_NEAR(gridSpeed(u, true), 14.0 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(gridSpeed(u, false), 14.0 / std::sqrt(3.0), 1e-12);
+  for (bool planar : {true, false}) {
+    const double v = gridSpeed(u, planar);
+    EXPECT_GE(v, u.min_speed_mps);
+    EXPECT_LE(v * std::sqrt(planar ? 2.0 : 3.0), u.max_speed_mps + 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(defaultTimeStep(u, 100.0, false), 100.0 / gridSpeed(u, false));
+}
+
+// A timed plan with a wait becomes a trajectory with a hover: the hover adds time to eq 32, no
+// distance, and no speed violation.
+TEST(Trajectory, HoverFromAPlannerWait) {
+  const World w(VoxelGrid(10, 1, 1, 10.0), {}, {}, {}, 1.25);
+  PlanResult r;
+  r.status = PlanStatus::Success;
+  r.waypoints_m = {{5, 5, 5}, {25, 5, 5}, {25, 5, 5}, {55, 5, 5}};
+  r.times_s = {0.0, 2.5, 7.5, 11.25};
+  const Trajectory t = flyAsPlanned(r, w, 1.0);
+  ASSERT_EQ(t.speeds_mps.size(), 3u);
+  EXPECT_DOUBLE_EQ(t.speeds_mps[0], 8.0);
+  EXPECT_TRUE(t.isHover(1));
+  EXPECT_DOUBLE_EQ(t.speeds_mps[2], 8.0);
+  EXPECT_NO_THROW(t.validateShape());
+  UavParams u;
+  u.energy_coeff = 0.01;
+  const ObjectiveTerms f = evaluateObjective(t, u);
+  EXPECT_DOUBLE_EQ(f.time_s, 11.25);
+  EXPECT_DOUBLE_EQ(f.energy, 0.01 * 1.0 * 50.0);
+  u.safety_radius_m = 0.0;
+  u.max_accel_mps2 = 100.0;
+  const auto report = validateTrajectory(w, t, u);
+  EXPECT_EQ(report.count(ViolationKind::SpeedLow), 0u) << report.brief();
+  EXPECT_EQ(report.count(ViolationKind::Timing), 0u) << report.brief();
+  Trajectory copy = t;
+  copy.retime();
+  EXPECT_EQ(copy.times_s, t.times_s);
+  // Untimed plans are timed at the grid speed.
+  r.times_s.clear();
+  const auto times = planTimes(r, w, 3.0);
+  EXPECT_DOUBLE_EQ(times.back(), 3.0 + 50.0 / 8.0);
+}
+
+}  // namespace
+}  // namespace gmaponet::core
