@@ -20,6 +20,7 @@ add_subdirectory(core)
 add_subdirectory(baselines)
 add_subdirectory(opt)
 add_subdirectory(rl)
+add_subdirectory(logistics)
 add_subdirectory(experiments)
 add_subdirectory(cli)
 

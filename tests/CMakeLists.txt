@@ -31,6 +31,10 @@ gmaponet_test_suite(baselines_tests
     baselines/astar_test.cpp
   LIBS gmaponet::baselines)
 
+gmaponet_test_suite(logistics_tests
+  SOURCES logistics/router_test.cpp
+  LIBS gmaponet::logistics)
+
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
     SOURCES cli/cli_test.cpp
