@@ -2,6 +2,7 @@ add_executable(gmaponet
   main.cpp
   cmd_bench.cpp
   cmd_plan.cpp
+  cmd_solve.cpp
   planner_options.cpp
   progress.cpp
   scenario_source.cpp

@@ -12,5 +12,6 @@ using CommandFn = std::function<int()>;
 
 CommandFn addPlanCommand(CLI::App& app);
 CommandFn addBenchCommand(CLI::App& app);
+CommandFn addSolveCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

@@ -1,7 +1,8 @@
 add_library(gmaponet_experiments
   bench.cpp
+  delivery.cpp
   planner_factory.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)
-target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines)
+target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics)
 gmaponet_warnings(gmaponet_experiments)

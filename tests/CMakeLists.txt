@@ -23,6 +23,8 @@ gmaponet_test_suite(core_tests
     core/scenario_test.cpp
     core/uav_objective_test.cpp
     core/validator_test.cpp
+    core/export_formats_test.cpp
+    core/export_geo_test.cpp
   LIBS gmaponet::core)
 
 gmaponet_test_suite(baselines_tests
@@ -32,8 +34,10 @@ gmaponet_test_suite(baselines_tests
   LIBS gmaponet::baselines)
 
 gmaponet_test_suite(logistics_tests
-  SOURCES logistics/router_test.cpp
-  LIBS gmaponet::logistics)
+  SOURCES
+    logistics/delivery_test.cpp
+    logistics/router_test.cpp
+  LIBS gmaponet::logistics gmaponet::experiments)
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests

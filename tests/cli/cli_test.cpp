@@ -18,7 +18,7 @@ using test::runGmaponet;
 
 TEST(Cli, HelpOnEveryCommand) {
   test::TempDir tmp;
-  for (const char* cmd : {"", "plan", "bench"}) {
+  for (const char* cmd : {"", "plan", "bench", "solve"}) {
     const auto r = runGmaponet(std::string(cmd) + " --help", tmp);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
@@ -70,6 +70,25 @@ TEST(Cli, NoPathExitsOne) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_TRUE(fs::exists(out + "/summary.json"));
   EXPECT_FALSE(fs::exists(out + "/path.csv"));
+}
+
+TEST(Cli, SolveACvrplibInstanceEndToEnd) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("solve");
+  const auto r = runGmaponet("solve --cvrp " + test::dataPath("vrp/cvrp/P-n16-k8.vrp") +
+                                 " --builtin paper-flight --fleet 2 --capacity-kg 3 --ruin-iterations 300 --out " + out,
+                             tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(test::readAll(out + "/delivery.json"));
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["customers"], 15);
+  EXPECT_TRUE(j["all_valid"].get<bool>());
+  EXPECT_GT(j["F"].get<double>(), 0.0);
+  // The instance written out solves again to the same F.
+  const auto again = runGmaponet("solve --instance " + out + "/instance.json --ruin-iterations 300 --out " + tmp.file("again"), tmp);
+  ASSERT_EQ(again.code, 0) << again.err;
+  const auto j2 = nlohmann::json::parse(test::readAll(tmp.file("again") + "/delivery.json"));
+  EXPECT_DOUBLE_EQ(j2["F"].get<double>(), j["F"].get<double>());
 }
 
 TEST(Cli, BenchOnMovingAiMatchesTheOptimum) {
@@ -186,6 +205,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"bt_garbage", "m.bt", "# Octomap OcTree binary file\nid OcTree\nsize 10\nres 0.1\ndata\nxx",
                  "plan --map {f} --start 0,0,0 --goal 1,1,1", "data"},
         BadInput{"bt_header", "m.bt", "not an octomap\n", "plan --map {f} --start 0,0,0 --goal 1,1,1", "line 1"},
+        BadInput{"solve_blocked_depot", "d.json",
+                 R"({"version": 1, "builtin": "paper-3d", "depot": [2, 0, 0], "fleet": {"count": 1, "capacity_kg": 2},
+                     "customers": [{"cell": [5, 5, 3], "load_kg": 1}]})",
+                 "solve --instance {f}", "depot: cell inside an obstacle"},
+        BadInput{"solve_heavy_parcel", "d.json",
+                 R"({"version": 1, "builtin": "paper-3d", "depot": [0, 0, 0], "fleet": {"count": 1, "capacity_kg": 2},
+                     "customers": [{"cell": [5, 5, 3], "load_kg": 2.5}]})",
+                 "solve --instance {f}", "customers[0].load_kg"},
+        BadInput{"solve_cvrp_missing", "", "", "solve --cvrp /nonexistent/x.vrp --builtin paper-flight", "/nonexistent/x.vrp"},
+        BadInput{"solve_cvrp_bad", "x.vrp", "NAME : x\nDIMENSION : two\n", "solve --cvrp {f} --builtin paper-flight",
+                 "line 2"},
         BadInput{"unknown_planner", "", "", "plan --builtin paper-2d --planner dijkstra9", "--planner"},
         BadInput{"unknown_builtin", "", "", "plan --builtin paper-9d", "--builtin"},
         BadInput{"bad_connectivity", "", "", "plan --builtin paper-2d --connectivity 7", "--connectivity"},
