@@ -178,23 +178,50 @@ struct OpenLess {
   }
 };
 
+// Open list as buckets of f (width kBucketCells) with a small binary heap in each. With a consistent
+// heuristic A* pops f in non-decreasing order, so the cursor only moves forward and every pop touches a
+// small, hot heap instead of one heap of all open nodes (millions on A1.3dmap, where each pop of a
+// single heap costs dozens of cache misses). Order inside a bucket is exact, so optimality is kept.
 class OpenList {
  public:
-  void clear() { heap_.clear(); }
-  bool empty() const { return heap_.empty(); }
+  void clear() {
+    for (std::size_t k = cursor_; k < buckets_.size(); ++k) buckets_[k].clear();
+    cursor_ = 0;
+    size_ = 0;
+    have_base_ = false;
+  }
+  bool empty() const { return size_ == 0; }
   void push(const OpenEntry& e) {
-    heap_.push_back(e);
-    std::push_heap(heap_.begin(), heap_.end(), OpenLess{});
+    if (!have_base_) {
+      base_q_ = e.f_q;
+      have_base_ = true;
+    }
+    const double offset = static_cast<double>(e.f_q - base_q_) * 1e-9;
+    std::size_t k = offset <= 0.0 ? 0 : static_cast<std::size_t>(offset / kBucketCells);
+    k = std::max(k, cursor_);  // rounding can put an entry a hair below the current bucket
+    if (k >= buckets_.size()) buckets_.resize(k + 64);
+    auto& b = buckets_[k];
+    b.push_back(e);
+    std::push_heap(b.begin(), b.end(), OpenLess{});
+    ++size_;
   }
   OpenEntry pop() {
-    std::pop_heap(heap_.begin(), heap_.end(), OpenLess{});
-    const OpenEntry e = heap_.back();
-    heap_.pop_back();
+    while (buckets_[cursor_].empty()) ++cursor_;
+    auto& b = buckets_[cursor_];
+    std::pop_heap(b.begin(), b.end(), OpenLess{});
+    const OpenEntry e = b.back();
+    b.pop_back();
+    --size_;
     return e;
   }
 
  private:
-  std::vector<OpenEntry> heap_;
+  static constexpr double kBucketCells = 0.25;
+  std::vector<std::vector<OpenEntry>> buckets_;
+  std::size_t cursor_ = 0;
+  std::size_t size_ = 0;
+  std::int64_t base_q_ = 0;
+  bool have_base_ = false;
 };
 
 }  // namespace
