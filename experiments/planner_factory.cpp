@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "baselines/astar.hpp"
+#include "baselines/ompl_planner.hpp"
 #include "core/error.hpp"
 
 namespace gmaponet::experiments {
@@ -11,6 +12,19 @@ namespace gmaponet::experiments {
 namespace {
 
 using Factory = std::function<std::unique_ptr<core::Planner>(const PlannerOptions&)>;
+
+// The OMPL planners ignore `connectivity` (they are not grid planners); the time budget is their
+// wall-time limit and the seed reseeds OMPL per query.
+Factory omplFactory(baselines::OmplAlgorithm algorithm) {
+  return [algorithm](const PlannerOptions& o) {
+    baselines::OmplSettings s;
+    s.algorithm = algorithm;
+    s.time_budget_ms = o.time_budget_ms;
+    s.seed = o.seed;
+    s.avoid_movers = o.time_aware;
+    return std::make_unique<baselines::OmplPlanner>(s);
+  };
+}
 
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> table = {
@@ -21,6 +35,9 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
          s.time_aware = o.time_aware;
          return std::make_unique<baselines::AStar>(s);
        }},
+      {"rrtstar", omplFactory(baselines::OmplAlgorithm::RRTstar)},
+      {"informed_rrtstar", omplFactory(baselines::OmplAlgorithm::InformedRRTstar)},
+      {"bitstar", omplFactory(baselines::OmplAlgorithm::BITstar)},
   };
   return table;
 }

@@ -31,6 +31,8 @@ gmaponet_test_suite(baselines_tests
   SOURCES
     baselines/astar_movingai_test.cpp
     baselines/astar_test.cpp
+    baselines/ompl_planner_test.cpp
+    baselines/timed_path_test.cpp
   LIBS gmaponet::baselines)
 
 gmaponet_test_suite(logistics_tests

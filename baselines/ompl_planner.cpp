@@ -1,0 +1,519 @@
+#include "baselines/ompl_planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "baselines/timed_path.hpp"
+#include "core/raycast.hpp"
+
+namespace gmaponet::baselines {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using core::Cell;
+using core::PlanResult;
+using core::PlanStatus;
+using core::Vec3;
+using Clock = std::chrono::steady_clock;
+
+std::string toString(OmplAlgorithm algorithm) {
+  switch (algorithm) {
+    case OmplAlgorithm::RRTstar: return "rrtstar";
+    case OmplAlgorithm::InformedRRTstar: return "informed_rrtstar";
+    case OmplAlgorithm::BITstar: return "bitstar";
+  }
+  return "rrtstar";
+}
+
+void OmplSettings::validate() const {
+  if (!(time_budget_ms > 0.0) || !std::isfinite(time_budget_ms)) {
+    throw std::invalid_argument("ompl.time_budget_ms must be > 0");
+  }
+  if (!(range_m >= 0.0) || !std::isfinite(range_m)) throw std::invalid_argument("ompl.range_m must be >= 0");
+  if (!(goal_bias >= 0.0 && goal_bias < 1.0)) throw std::invalid_argument("ompl.goal_bias must be in [0, 1)");
+  if (!(rewire_factor > 0.0) || !std::isfinite(rewire_factor)) {
+    throw std::invalid_argument("ompl.rewire_factor must be > 0");
+  }
+  if (samples_per_batch == 0) throw std::invalid_argument("ompl.samples_per_batch must be > 0");
+  if (cost_threshold_m && !(*cost_threshold_m > 0.0)) throw std::invalid_argument("ompl.cost_threshold_m must be > 0");
+  if (!(stop_ratio == 0.0 || (stop_ratio >= 1.0 && std::isfinite(stop_ratio)))) {
+    throw std::invalid_argument("ompl.stop_ratio must be 0 (off) or >= 1");
+  }
+  if (shortcut_attempts < 0) throw std::invalid_argument("ompl.shortcut_attempts must be >= 0");
+  if (max_replans < 0) throw std::invalid_argument("ompl.max_replans must be >= 0");
+  if (!(replan_window_s >= 0.0) || !std::isfinite(replan_window_s)) {
+    throw std::invalid_argument("ompl.replan_window_s must be >= 0");
+  }
+}
+
+namespace {
+
+// ---- OMPL's console, routed ------------------------------------------------------------------
+
+// The query running on this thread sends OMPL's messages here (OMPL's output handler is global).
+thread_local const std::function<void(const std::string&)>* t_log_sink = nullptr;
+
+class LogSinkScope {
+ public:
+  explicit LogSinkScope(const std::function<void(const std::string&)>* sink) : previous_(t_log_sink) {
+    t_log_sink = sink;
+  }
+  ~LogSinkScope() { t_log_sink = previous_; }
+  LogSinkScope(const LogSinkScope&) = delete;
+  LogSinkScope& operator=(const LogSinkScope&) = delete;
+
+ private:
+  const std::function<void(const std::string&)>* previous_;
+};
+
+class LogForwarder final : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string& text, ompl::msg::LogLevel level, const char* /*filename*/, int /*line*/) override {
+    if (t_log_sink == nullptr || !*t_log_sink) return;
+    const char* tag = level >= ompl::msg::LOG_ERROR ? "error"
+                      : level == ompl::msg::LOG_WARN ? "warning"
+                      : level == ompl::msg::LOG_INFO ? "info"
+                                                     : "debug";
+    (*t_log_sink)(std::string(tag) + ": " + text);
+  }
+};
+
+void routeOmplOutput() {
+  static LogForwarder forwarder;
+  static std::once_flag once;
+  std::call_once(once, [] { ompl::msg::useOutputHandler(&forwarder); });
+}
+
+// One OMPL query at a time: the RNG seed sequence and the output handler are process-wide.
+std::mutex& omplMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::uint32_t omplSeed(std::uint64_t seed, int attempt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(attempt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  const auto s = static_cast<std::uint32_t>(z % 0xFFFFFFFEULL) + 1U;  // OMPL ignores seed 0
+  return s;
+}
+
+// ---- the world as OMPL sees it -----------------------------------------------------------------
+
+// Static occupancy plus the cells blocked after mover conflicts.
+struct GridView {
+  const core::VoxelGrid* grid = nullptr;
+  const std::unordered_set<std::size_t>* blocked = nullptr;
+  unsigned int dim = 3;
+  double z_fixed_m = 0.0;  // 2D worlds: height of every state
+
+  bool cellBlocked(const Cell& c) const {
+    return grid->occupied(c) || (!blocked->empty() && blocked->count(grid->index(c)) != 0);
+  }
+  Vec3 point(const ob::State* s) const {
+    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return {v[0], v[1], dim == 3 ? v[2] : z_fixed_m};
+  }
+};
+
+class CellValidityChecker final : public ob::StateValidityChecker {
+ public:
+  CellValidityChecker(const ob::SpaceInformationPtr& si, const GridView& view)
+      : ob::StateValidityChecker(si), view_(view) {}
+  bool isValid(const ob::State* state) const override { return !view_.cellBlocked(view_.grid->cellAt(view_.point(state))); }
+
+ private:
+  GridView view_;
+};
+
+// Exact: walks every cell the segment passes through; there is no resolution to tunnel through.
+class CellMotionValidator final : public ob::MotionValidator {
+ public:
+  CellMotionValidator(const ob::SpaceInformationPtr& si, const GridView& view, std::uint64_t* checks)
+      : ob::MotionValidator(si), view_(view), checks_(checks) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    ++*checks_;
+    const bool ok = core::forEachCellOnSegment(*view_.grid, view_.point(s1), view_.point(s2),
+                                               [&](const Cell& c) { return !view_.cellBlocked(c); });
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    ++*checks_;
+    const Vec3 a = view_.point(s1);
+    const Vec3 b = view_.point(s2);
+    std::optional<Cell> hit;
+    core::forEachCellOnSegment(*view_.grid, a, b, [&](const Cell& c) {
+      if (!view_.cellBlocked(c)) return true;
+      hit = c;
+      return false;
+    });
+    if (!hit) {
+      ++valid_;
+      return true;
+    }
+    ++invalid_;
+    // The segment's parameter where it enters the first blocked cell (slab entry into its box).
+    const double cs = view_.grid->cellSize();
+    const Vec3 lo(hit->x * cs, hit->y * cs, hit->z * cs);
+    double enter = 0.0;
+    for (unsigned int k = 0; k < view_.dim; ++k) {
+      const double d = b[k] - a[k];
+      if (d == 0.0) continue;
+      enter = std::max(enter, std::min((lo[k] - a[k]) / d, (lo[k] + cs - a[k]) / d));
+    }
+    last_valid.second = std::clamp(enter - 1e-9, 0.0, 1.0);
+    if (last_valid.first != nullptr) {
+      si_->getStateSpace()->interpolate(s1, s2, last_valid.second, last_valid.first);
+    }
+    return false;
+  }
+
+ private:
+  GridView view_;
+  std::uint64_t* checks_;
+};
+
+// ---- one search --------------------------------------------------------------------------------
+
+struct Attempt {
+  bool solved = false;                    // a path that meets no mover (or the static world's path)
+  std::vector<Vec3> path;
+  std::optional<MoverConflict> conflict;  // no such path: where the planner's last one met a mover
+  std::uint64_t iterations = 0;
+  double tree_size = 0.0;
+  double cost_m = 0.0;
+};
+
+template <typename RrtLike>
+void configureRrt(RrtLike& p, const OmplSettings& s) {
+  p.setGoalBias(s.goal_bias);
+  p.setRewireFactor(s.rewire_factor);
+  if (s.range_m > 0.0) p.setRange(s.range_m);
+}
+
+struct AttemptLimits {
+  std::uint32_t seed = 1;
+  Clock::time_point deadline;
+  std::uint64_t iteration_cap = 0;  // 0: none
+  double threshold_m = std::numeric_limits<double>::infinity();
+};
+
+Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const Vec3& start, const Vec3& goal,
+                   double t0, const OmplSettings& s, const AttemptLimits& limits, std::uint64_t* motion_checks) {
+  {
+    // Resets the seed sequence every ompl::RNG created from here on draws from. OMPL reports an
+    // error when seeds were drawn before (they were, by earlier queries) — expected here, and
+    // silenced: every object of this query is created below, after the reset.
+    LogSinkScope quiet(nullptr);
+    ompl::RNG::setSeed(limits.seed);
+  }
+  const core::VoxelGrid& grid = *view.grid;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(view.dim);
+  ob::RealVectorBounds bounds(view.dim);
+  const Vec3 extent = grid.extent();
+  for (unsigned int k = 0; k < view.dim; ++k) {
+    bounds.setLow(k, 0.0);
+    bounds.setHigh(k, extent[k]);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<CellValidityChecker>(si, view));
+  si->setMotionValidator(std::make_shared<CellMotionValidator>(si, view, motion_checks));
+  si->setup();
+
+  ob::ScopedState<ob::RealVectorStateSpace> s0(space);
+  ob::ScopedState<ob::RealVectorStateSpace> g0(space);
+  for (unsigned int k = 0; k < view.dim; ++k) {
+    s0[k] = start[k];
+    g0[k] = goal[k];
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(s0, g0);
+  auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  pdef->setOptimizationObjective(objective);
+
+  // With movers every improved solution the planner reports is checked exactly at its
+  // constant-speed times: the best one that meets no mover is the attempt's result, and a search
+  // whose best path meets a mover, with no mover-free one yet, stops so that the caller can replan.
+  Attempt out;
+  double best_free = std::numeric_limits<double>::infinity();
+  bool stuck_on_conflict = false;
+  const auto consider = [&](std::vector<Vec3> path) {
+    if (path.empty() || path.front() != start) path.insert(path.begin(), start);
+    if (path.back() != goal) path.push_back(goal);
+    const double cost = core::polylineLength(path);
+    if (const auto c = checker.firstMoverConflict(path, t0)) {
+      if (!out.solved) {
+        out.conflict = c;
+        stuck_on_conflict = true;
+      }
+      return;
+    }
+    if (cost < best_free) {
+      best_free = cost;
+      out.solved = true;
+      out.conflict.reset();
+      out.path = std::move(path);
+      out.cost_m = cost;
+    }
+  };
+  if (checker.checksMovers()) {
+    pdef->setIntermediateSolutionCallback(
+        [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost&) {
+          std::vector<Vec3> path;
+          for (auto it = states.rbegin(); it != states.rend(); ++it) path.push_back(view.point(*it));
+          consider(std::move(path));
+        });
+  }
+
+  ob::PlannerPtr planner;
+  std::function<std::uint64_t()> iterations;
+  std::function<double()> best_cost;
+  switch (s.algorithm) {
+    case OmplAlgorithm::RRTstar:
+    case OmplAlgorithm::InformedRRTstar: {
+      std::shared_ptr<og::RRTstar> p = s.algorithm == OmplAlgorithm::RRTstar
+                                           ? std::make_shared<og::RRTstar>(si)
+                                           : std::make_shared<og::InformedRRTstar>(si);
+      configureRrt(*p, s);
+      og::RRTstar* raw = p.get();
+      iterations = [raw] { return static_cast<std::uint64_t>(raw->numIterations()); };
+      best_cost = [raw] { return raw->bestCost().value(); };
+      planner = p;
+      break;
+    }
+    case OmplAlgorithm::BITstar: {
+      auto p = std::make_shared<og::BITstar>(si);
+      p->setRewireFactor(s.rewire_factor);
+      p->setSamplesPerBatch(s.samples_per_batch);
+      og::BITstar* raw = p.get();
+      iterations = [raw] { return static_cast<std::uint64_t>(raw->numIterations()); };
+      best_cost = [raw] { return raw->bestCost().value(); };
+      planner = p;
+      break;
+    }
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  const bool movers = checker.checksMovers();
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (limits.iteration_cap > 0 && iterations() >= limits.iteration_cap) return true;
+    if (std::isfinite(limits.threshold_m) && (movers ? best_free : best_cost()) <= limits.threshold_m) return true;
+    if (stuck_on_conflict) return true;
+    return Clock::now() >= limits.deadline;
+  });
+  planner->solve(ptc);
+
+  out.iterations = iterations();
+  ob::PlannerData data(si);
+  planner->getPlannerData(data);
+  out.tree_size = static_cast<double>(data.numVertices());
+  if (!pdef->hasExactSolution()) return out;
+  const auto solution = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  if (!solution || solution->getStateCount() == 0) return out;
+  std::vector<Vec3> path;
+  for (std::size_t i = 0; i < solution->getStateCount(); ++i) path.push_back(view.point(solution->getState(i)));
+  consider(std::move(path));
+  return out;
+}
+
+// Blocks the cells mover m's box covers during [t − w, t + w], except the kept ones.
+void blockAround(const core::World& world, const core::MovingObstacle& m, double t_s, double window_s,
+                 const Cell& keep_a, const Cell& keep_b, std::unordered_set<std::size_t>& blocked) {
+  const core::VoxelGrid& grid = world.grid();
+  const double cs = grid.cellSize();
+  const double dt = m.speed_mps > 0.0 ? std::min(std::max(window_s, 1e-9), 0.25 * cs / m.speed_mps) : window_s + 1.0;
+  const Vec3 grow = m.half_extent_m + Vec3::Constant(0.5 * m.speed_mps * dt);
+  for (double t = t_s - window_s; t <= t_s + window_s + 0.5 * dt; t += dt) {
+    const Vec3 c = m.positionAt(t);
+    const Cell lo = grid.cellAt(c - grow);
+    const Cell hi = grid.cellAt(c + grow);
+    for (int z = std::max(0, lo.z); z <= std::min(grid.nz() - 1, hi.z); ++z) {
+      for (int y = std::max(0, lo.y); y <= std::min(grid.ny() - 1, hi.y); ++y) {
+        for (int x = std::max(0, lo.x); x <= std::min(grid.nx() - 1, hi.x); ++x) {
+          const Cell cell{x, y, z};
+          if (cell == keep_a || cell == keep_b) continue;
+          blocked.insert(grid.index(cell));
+        }
+      }
+    }
+  }
+}
+
+// True when `goal` can be reached from `start` through face-adjacent cells that are neither occupied
+// nor blocked: the passages a sampling planner can use (a passage only as wide as an edge or a
+// corner has measure zero). Grids above kMaxSearchCells are not searched (assumed connected).
+bool faceConnected(const core::VoxelGrid& grid, const std::unordered_set<std::size_t>& blocked, const Cell& start,
+                   const Cell& goal) {
+  constexpr std::size_t kMaxSearchCells = std::size_t{1} << 23;
+  if (grid.cellCount() > kMaxSearchCells) return true;
+  std::vector<std::uint8_t> seen(grid.cellCount(), 0);
+  std::vector<Cell> frontier{start};
+  seen[grid.index(start)] = 1;
+  const int offsets[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  while (!frontier.empty()) {
+    const Cell c = frontier.back();
+    frontier.pop_back();
+    if (c == goal) return true;
+    for (const auto& o : offsets) {
+      const Cell n{c.x + o[0], c.y + o[1], c.z + o[2]};
+      if (grid.occupied(n)) continue;
+      const std::size_t i = grid.index(n);
+      if (seen[i] || blocked.count(i) != 0) continue;
+      seen[i] = 1;
+      frontier.push_back(n);
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+OmplPlanner::OmplPlanner(OmplSettings settings) : settings_(std::move(settings)) {
+  settings_.validate();
+  routeOmplOutput();
+}
+
+PlanResult OmplPlanner::plan(const core::World& world, const core::PlanQuery& query) {
+  const auto t_begin = Clock::now();
+  PlanResult result;
+  const auto finish = [&]() -> PlanResult {
+    result.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
+    return result;
+  };
+  std::string why;
+  if (const PlanStatus ends = core::checkQueryEnds(world, query, &why); ends != PlanStatus::Success) {
+    result.status = ends;
+    result.message = why;
+    return finish();
+  }
+  const core::VoxelGrid& grid = world.grid();
+  const Vec3 start = grid.center(query.start);
+  const Vec3 goal = grid.center(query.goal);
+  const double t0 = query.start_time_s;
+  const TimedPathChecker checker(world, settings_.avoid_movers);
+  if (query.start == query.goal) {
+    result.status = PlanStatus::Success;
+    result.waypoints_m = {start};
+    if (checker.checksMovers()) result.times_s = {t0};
+    return finish();
+  }
+  double threshold = std::numeric_limits<double>::infinity();
+  if (settings_.cost_threshold_m) threshold = *settings_.cost_threshold_m;
+  if (settings_.stop_ratio > 0.0) threshold = std::min(threshold, settings_.stop_ratio * (goal - start).norm());
+  const auto deadline = t_begin + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double, std::milli>(settings_.time_budget_ms));
+  const double window = settings_.replan_window_s > 0.0 ? settings_.replan_window_s : 0.25 * world.timeStep();
+
+  std::lock_guard<std::mutex> lock(omplMutex());
+  const LogSinkScope sink(&settings_.log);
+  std::unordered_set<std::size_t> blocked;
+  const GridView view{&grid, &blocked, grid.is2D() ? 2U : 3U, start.z()};
+  std::uint64_t iterations = 0;
+  std::uint64_t motion_checks = 0;
+  int replans = 0;
+  Attempt attempt;
+  for (int k = 0;; ++k) {
+    const bool can_replan = checker.checksMovers() && k < settings_.max_replans;
+    const bool out_of_iterations = settings_.max_iterations > 0 && iterations >= settings_.max_iterations;
+    if (Clock::now() >= deadline || out_of_iterations) {
+      result.status = PlanStatus::Timeout;
+      result.message = "budget exhausted after " + std::to_string(replans) + " replans around moving obstacles";
+      break;
+    }
+    AttemptLimits limits;
+    limits.seed = omplSeed(settings_.seed, k);
+    limits.deadline = deadline;
+    limits.iteration_cap = settings_.max_iterations > 0 ? settings_.max_iterations - iterations : 0;
+    limits.threshold_m = threshold;
+    try {
+      attempt = runAttempt(view, checker, start, goal, t0, settings_, limits, &motion_checks);
+    } catch (const std::exception& e) {
+      result.status = PlanStatus::Failed;
+      result.message = std::string("OMPL: ") + e.what();
+      break;
+    }
+    iterations += attempt.iterations;
+    if (attempt.solved) {
+      result.status = PlanStatus::Success;
+      break;
+    }
+    if (!attempt.conflict) {
+      result.status = PlanStatus::Timeout;
+      result.message = "no path within the budget (" + std::to_string(iterations) + " iterations" +
+                       (replans > 0 ? ", " + std::to_string(replans) + " replans around moving obstacles" : "") + ")";
+      break;
+    }
+    if (!can_replan) {
+      result.status = PlanStatus::Timeout;
+      result.message = "every path found met a moving obstacle (" + std::to_string(replans) + " replans)";
+      break;
+    }
+    ++replans;
+    // Block the conflict's surroundings; if that cuts the goal off, block only the instant of the
+    // conflict, and if even that does, replan with a new seed and nothing more blocked.
+    const core::MovingObstacle& mover = world.movers()[attempt.conflict->mover];
+    for (const double w : {window, 0.0}) {
+      std::unordered_set<std::size_t> more = blocked;
+      blockAround(world, mover, attempt.conflict->t_s, w, query.start, query.goal, more);
+      if (faceConnected(grid, more, query.start, query.goal)) {
+        blocked.swap(more);
+        break;
+      }
+    }
+  }
+  result.counters["iterations"] = static_cast<double>(iterations);
+  result.counters["tree_size"] = attempt.tree_size;
+  result.counters["motion_checks"] = static_cast<double>(motion_checks);
+  result.counters["replans"] = static_cast<double>(replans);
+  if (result.status != PlanStatus::Success) return finish();
+
+  result.counters["raw_length_m"] = attempt.cost_m;
+  std::vector<Vec3> path = std::move(attempt.path);
+  if (settings_.simplify) {
+    path = pruneWaypoints(checker, path, t0);
+    path = shortcutPath(checker, path, t0, settings_.shortcut_attempts, settings_.seed);
+    path = pruneWaypoints(checker, path, t0);
+  }
+  if (!checker.pathFree(path, t0)) {
+    // Cannot happen unless a check here disagrees with another; refuse rather than return it.
+    result.status = PlanStatus::Failed;
+    result.message = "internal: the final path failed its exact re-check";
+    return finish();
+  }
+  result.length_m = core::polylineLength(path);
+  if (checker.checksMovers()) result.times_s = checker.times(path, t0);
+  result.waypoints_m = std::move(path);
+  return finish();
+}
+
+}  // namespace gmaponet::baselines

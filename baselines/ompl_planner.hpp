@@ -1,0 +1,119 @@
+#pragma once
+/// @file Sampling-based optimal planners from OMPL 1.5: RRT* (Karaman & Frazzoli 2011), Informed RRT*
+/// (Gammell, Srinivasa & Barfoot 2014) and BIT* (Gammell, Srinivasa & Barfoot 2015), behind the
+/// Planner interface. OMPL types stay in ompl_planner.cpp.
+///
+/// Space and cost: ompl::base::RealVectorStateSpace over the world's extent in metres (2D on
+/// one-layer grids, z fixed at the layer's centre; 3D otherwise), start and goal at the cell
+/// centres, PathLengthOptimizationObjective (path length in metres).
+///
+/// Collision checking cannot tunnel: a state is valid when the cell containing it is free, and a
+/// motion is valid when every cell the straight segment passes through is free (an OMPL
+/// MotionValidator over core::forEachCellOnSegment, the same exact walk the validator uses; there is
+/// no checking resolution).
+///
+/// Moving obstacles (time model of baselines/timed_path.hpp: the path is flown at the constant speed
+/// v = cellSize / timeStep from the query's start time, so a point is reached at
+/// t0 + arc length / v — what `gmaponet bench` validates untimed paths with). OMPL's RRT* and BIT*
+/// cache motion checks and rewire subtrees (which changes arrival times downstream), so a
+/// time-dependent motion validator inside them would not be sound. Instead the planners search the
+/// static world, and every improved solution they report (OMPL's intermediate-solution callback)
+/// is checked exactly against every mover at its constant-speed times; the shortest one that meets
+/// no mover is the result. When the planner's best path meets a mover and no mover-free path has
+/// been found, the search stops, the cells that mover covers during [t − w, t + w] around the first
+/// contact time t are blocked (w = replan_window_s; start and goal cells are never blocked, and a
+/// block that would cut the goal off is narrowed to the instant t, or dropped), and the search runs
+/// again from scratch, up to max_replans times. Only a path that passes the exact check is
+/// returned, with its times_s; when every attempt conflicts the result is Timeout. The blocked
+/// cells only steer the search: simplification and the final check use the true world.
+///
+/// Budgets and termination: a query stops at the first of (1) a (mover-free) path at most
+/// cost_threshold_m long, or at most stop_ratio × the straight-line distance (a lower bound of
+/// every path, so the result is then within that factor of the optimum); (2) max_iterations
+/// planner iterations; (3) time_budget_ms of wall time. (1) and (2) are deterministic; (3) depends
+/// on the machine. With movers the budgets are shared by all attempts.
+///
+/// Determinism: OMPL seeds every ompl::RNG it creates from one process-wide seed sequence, which
+/// ompl::RNG::setSeed resets. plan() resets it from `seed` (and the attempt number) and then builds
+/// every OMPL object of the query afresh (space, planner, samplers, nearest-neighbour structures all
+/// draw their seeds in construction order), so the same settings and seed give the same path
+/// whenever the search stops by (1) or (2). OMPL queries are serialised by a process-wide mutex to
+/// keep that sequence to one query at a time.
+///
+/// Output: OMPL's console messages are routed through ompl::msg to `log` (dropped when empty);
+/// the library never prints.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "core/planner.hpp"
+
+namespace gmaponet::baselines {
+
+/// Which OMPL planner runs.
+enum class OmplAlgorithm {
+  RRTstar,          ///< ompl::geometric::RRTstar (k-nearest rewiring, delayed collision checks)
+  InformedRRTstar,  ///< ompl::geometric::InformedRRTstar (direct informed sampling once a path exists)
+  BITstar,          ///< ompl::geometric::BITstar (batches of informed samples searched in order of cost)
+};
+
+/// "rrtstar", "informed_rrtstar", "bitstar" — the planner names in the CLI and benchmark tables.
+std::string toString(OmplAlgorithm algorithm);
+
+/// OMPL planner options.
+struct OmplSettings {
+  OmplAlgorithm algorithm = OmplAlgorithm::RRTstar;
+  /// Wall-time limit of a query, milliseconds (> 0). Hitting it makes the result machine-dependent.
+  double time_budget_ms = 1000.0;
+  /// Deterministic budget in planner iterations over all attempts (0: none).
+  /// RRT*: one sample per iteration; BIT*: one edge or vertex taken from its queue per iteration.
+  std::uint64_t max_iterations = 0;
+  /// RRT*: longest motion added in one step, metres (0: OMPL's default, a fifth of the map diagonal).
+  double range_m = 0.0;
+  /// RRT*: probability of sampling the goal, [0, 1).
+  double goal_bias = 0.05;
+  /// Scales the rewiring neighbourhood above its asymptotic-optimality minimum (OMPL: ≥ 1 advised).
+  double rewire_factor = 1.1;
+  /// BIT*: samples added per batch.
+  unsigned int samples_per_batch = 100;
+  std::uint64_t seed = 1;
+  /// Stop at the first path at most this long, metres (unset: no absolute threshold).
+  std::optional<double> cost_threshold_m;
+  /// Stop at the first path at most stop_ratio × the straight start–goal distance (0: off, else ≥ 1).
+  double stop_ratio = 1.05;
+  /// Shorten the path (line-of-sight pruning, then seeded random shortcuts, then pruning again).
+  bool simplify = true;
+  /// Random shortcut attempts when simplifying.
+  int shortcut_attempts = 100;
+  /// Respect moving obstacles (false: plan in the static world and return an untimed path).
+  bool avoid_movers = true;
+  /// Attempts after the first one when the path meets a mover.
+  int max_replans = 8;
+  /// Half width of the time window blocked around a conflict, seconds (0: a quarter time step).
+  double replan_window_s = 0.0;
+  /// Receives OMPL's messages ("info: …", "warning: …"); empty drops them.
+  std::function<void(const std::string&)> log;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// RRT*, Informed RRT* or BIT* from OMPL on the grid world. Thread-safe (queries are serialised).
+class OmplPlanner : public core::Planner {
+ public:
+  /// Throws std::invalid_argument on invalid settings.
+  explicit OmplPlanner(OmplSettings settings = {});
+
+  std::string name() const override { return toString(settings_.algorithm); }
+  /// Counters: iterations (all attempts), tree_size (vertices of the last attempt's tree),
+  /// motion_checks, replans, raw_length_m (the planner's path before simplification).
+  core::PlanResult plan(const core::World& world, const core::PlanQuery& query) override;
+  const OmplSettings& settings() const { return settings_; }
+
+ private:
+  OmplSettings settings_;
+};
+
+}  // namespace gmaponet::baselines
