@@ -16,6 +16,9 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev
   liboctomap-dev libdynamicedt3d-dev
   libtorch-dev
+  # Debian's libtorch calls the system BLAS (libblas.so.3); the reference BLAS makes its matrix
+  # products ~15x slower than OpenBLAS. The OpenMP build honours torch::set_num_threads.
+  libopenblas0-openmp
   python3 python3-matplotlib
 )
 
