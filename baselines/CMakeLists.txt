@@ -1,4 +1,5 @@
 add_library(gmaponet_baselines
+  apf.cpp
   astar.cpp
   ompl_planner.cpp
   timed_path.cpp

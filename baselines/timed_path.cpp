@@ -168,17 +168,39 @@ std::vector<Vec3> pruneWaypoints(const TimedPathChecker& checker, const std::vec
   double t_i = t0_s;
   std::vector<Vec3> rest;
   while (i + 1 < path.size()) {
-    std::size_t best = i + 1;
-    for (std::size_t k = i + 2; k < path.size(); ++k) {
-      if (!checker.staticFree(path[i], path[k]) || checker.moverHit(path[i], path[k], t_i)) break;
+    // Galloping search for a far jump: double it until it fails, then bisect (long traces, such as
+    // the APF's, would make a linear scan quadratic). Every jump taken has passed the checks.
+    const auto jumpFree = [&](std::size_t k) {
+      return checker.staticFree(path[i], path[k]) && !checker.moverHit(path[i], path[k], t_i);
+    };
+    const std::size_t last = path.size() - 1;
+    std::size_t best = i + 1;  // the path's own next waypoint: reachable as the path stands
+    std::size_t fail = last + 1;
+    for (std::size_t jump = 2; best < last; jump *= 2) {
+      const std::size_t k = std::min(i + jump, last);
+      if (!jumpFree(k)) {
+        fail = k;
+        break;
+      }
       best = k;
+    }
+    while (fail - best > 1) {
+      const std::size_t mid = best + (fail - best) / 2;
+      if (jumpFree(mid)) {
+        best = mid;
+      } else {
+        fail = mid;
+      }
     }
     // The waypoints after `best` are now reached earlier; with movers that needs a re-check, and
     // when it fails a nearer jump is tried (best = i + 1 changes nothing, so the loop ends).
     while (best > i + 1 && checker.checksMovers()) {
       rest.assign(path.begin() + static_cast<std::ptrdiff_t>(best), path.end());
       if (!checker.firstMoverConflict(rest, t_i + (path[best] - path[i]).norm() / v)) break;
-      --best;  // every jump up to the scanned farthest one passed the segment checks
+      // Nearer jumps were not all checked by the search: step back to the next one that passes.
+      do {
+        --best;
+      } while (best > i + 1 && !jumpFree(best));
     }
     t_i += (path[best] - path[i]).norm() / v;
     out.push_back(path[best]);

@@ -69,10 +69,10 @@ class TimedPathChecker {
   double margin_m_;
 };
 
-/// Greedy line-of-sight pruning: from each kept waypoint, jumps to the farthest later waypoint it
-/// can fly to directly (scanning forward, stopping at the first blocked one) while the rest of the
-/// path, now reached earlier, still meets no mover. A path valid under `checker` stays valid and
-/// never gets longer.
+/// Greedy line-of-sight pruning: from each kept waypoint, jumps to a far later waypoint it can fly
+/// to directly (galloping search: the jump doubles until it is blocked, then bisection between the
+/// last free and the first blocked one) while the rest of the path, now reached earlier, still
+/// meets no mover. A path valid under `checker` stays valid and never gets longer.
 std::vector<core::Vec3> pruneWaypoints(const TimedPathChecker& checker, const std::vector<core::Vec3>& path,
                                        double t0_s);
 

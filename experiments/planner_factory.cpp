@@ -3,6 +3,7 @@
 #include <functional>
 #include <utility>
 
+#include "baselines/apf.hpp"
 #include "baselines/astar.hpp"
 #include "baselines/ompl_planner.hpp"
 #include "core/error.hpp"
@@ -38,6 +39,15 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"rrtstar", omplFactory(baselines::OmplAlgorithm::RRTstar)},
       {"informed_rrtstar", omplFactory(baselines::OmplAlgorithm::InformedRRTstar)},
       {"bitstar", omplFactory(baselines::OmplAlgorithm::BITstar)},
+      {"apf",
+       [](const PlannerOptions& o) {
+         baselines::ApfSettings s;  // connectivity: the moves of its wavefront escape
+         s.connectivity = o.connectivity;
+         s.time_budget_ms = o.time_budget_ms;
+         s.seed = o.seed;
+         s.avoid_movers = o.time_aware;
+         return std::make_unique<baselines::ApfPlanner>(s);
+       }},
   };
   return table;
 }

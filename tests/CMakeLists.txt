@@ -29,6 +29,7 @@ gmaponet_test_suite(core_tests
 
 gmaponet_test_suite(baselines_tests
   SOURCES
+    baselines/apf_test.cpp
     baselines/astar_movingai_test.cpp
     baselines/astar_test.cpp
     baselines/ompl_planner_test.cpp
