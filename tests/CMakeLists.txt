@@ -36,6 +36,11 @@ gmaponet_test_suite(baselines_tests
     baselines/timed_path_test.cpp
   LIBS gmaponet::baselines)
 
+gmaponet_test_suite(rl_tests
+  SOURCES
+    rl/environment_test.cpp
+  LIBS gmaponet::rl)
+
 gmaponet_test_suite(logistics_tests
   SOURCES
     logistics/delivery_test.cpp

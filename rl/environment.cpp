@@ -1,0 +1,136 @@
+#include "rl/environment.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace gmaponet::rl {
+
+void RewardSettings::validate() const {
+  auto fail = [](const std::string& field, const std::string& rule) {
+    throw std::invalid_argument("reward." + field + " " + rule);
+  };
+  if (!std::isfinite(goal_reward)) fail("goal_reward", "must be finite");
+  if (!(collision_penalty >= 0.0) || !std::isfinite(collision_penalty)) fail("collision_penalty", "must be >= 0");
+  if (!(step_cost_per_cell >= 0.0) || !std::isfinite(step_cost_per_cell)) fail("step_cost_per_cell", "must be >= 0");
+  if (!(hover_cost_cells >= 0.0) || !std::isfinite(hover_cost_cells)) fail("hover_cost_cells", "must be >= 0");
+  if (!(shaping_per_cell >= 0.0) || !std::isfinite(shaping_per_cell)) fail("shaping_per_cell", "must be >= 0");
+  if (!(discount > 0.0 && discount <= 1.0)) fail("discount", "must lie in (0, 1]");
+}
+
+void EnvSettings::validate() const {
+  if (max_steps < 0) throw std::invalid_argument("env.max_steps must be >= 0");
+  reward.validate();
+  observation.validate();
+}
+
+core::Connectivity EnvSettings::connectivityFor(const core::VoxelGrid& grid) const {
+  return connectivity.value_or(core::defaultConnectivity(grid));
+}
+
+int EnvSettings::maxStepsFor(const core::VoxelGrid& grid) const {
+  return max_steps > 0 ? max_steps : 4 * (grid.nx() + grid.ny() + grid.nz());
+}
+
+std::shared_ptr<const EpisodeMap> makeEpisodeMap(std::shared_ptr<const core::World> world, const core::Cell& start,
+                                                 const core::Cell& goal, core::Connectivity connectivity,
+                                                 double start_time_s) {
+  auto map = std::make_shared<EpisodeMap>();
+  map->field = GeodesicField(world->grid(), goal, connectivity);
+  map->world = std::move(world);
+  map->start = start;
+  map->goal = goal;
+  map->start_time_s = start_time_s;
+  map->connectivity = connectivity;
+  return map;
+}
+
+std::string toString(StepEvent event) {
+  switch (event) {
+    case StepEvent::None: return "none";
+    case StepEvent::Goal: return "goal";
+    case StepEvent::StaticCollision: return "static_collision";
+    case StepEvent::LeftMap: return "left_map";
+    case StepEvent::MoverCollision: return "mover_collision";
+    case StepEvent::StepLimit: return "step_limit";
+  }
+  return "?";
+}
+
+GridEnv::GridEnv(const EnvSettings& settings, const WindowSpec& window) : settings_(settings), window_(&window) {
+  settings_.validate();
+}
+
+void GridEnv::reset(std::shared_ptr<const EpisodeMap> map) {
+  if (map->connectivity != window_->connectivity() ||
+      map->world->grid().is2D() != core::isPlanar(window_->connectivity())) {
+    throw std::invalid_argument("episode map does not fit the policy's connectivity " +
+                                core::toString(window_->connectivity()));
+  }
+  if (!map_ || map_->world != map->world) movers_ = std::make_unique<core::MoverTimeline>(*map->world);
+  map_ = std::move(map);
+  agent_ = map_->start;
+  steps_ = 0;
+  max_steps_ = settings_.maxStepsFor(map_->world->grid());
+  done_ = false;
+  length_cells_ = 0.0;
+  return_ = 0.0;
+  last_event_ = StepEvent::None;
+  path_.assign(1, agent_);
+}
+
+double GridEnv::potential(const core::Cell& c) const {
+  const double d = map_->field.at(c);
+  return std::isfinite(d) ? -settings_.reward.shaping_per_cell * d : 0.0;
+}
+
+StepResult GridEnv::step(int action) {
+  if (done_) throw std::logic_error("GridEnv::step after the end of the episode");
+  if (action < 0 || action >= window_->actionCount()) throw std::invalid_argument("GridEnv::step: bad action index");
+  const core::Move& m = window_->actionMove(action);
+  const core::World& world = *map_->world;
+  const core::VoxelGrid& grid = world.grid();
+  const RewardSettings& rw = settings_.reward;
+  const bool hovering = m.dx == 0 && m.dy == 0 && m.dz == 0;
+  const double t0 = map_->start_time_s + steps_ * world.timeStep();
+  const core::Cell to{agent_.x + m.dx, agent_.y + m.dy, agent_.z + m.dz};
+
+  StepResult r;
+  r.reward = -rw.step_cost_per_cell * (hovering ? rw.hover_cost_cells : m.length_cells);
+  const auto blocked = [&](const core::Cell& c) { return grid.occupied(c); };
+  if (!grid.inBounds(to)) {
+    r.event = StepEvent::LeftMap;
+  } else if (!core::moveLegal(agent_, m, blocked)) {
+    r.event = StepEvent::StaticCollision;
+  } else if (core::moveCollidesWithMovers(*movers_, agent_, m, t0)) {
+    r.event = StepEvent::MoverCollision;
+  }
+  ++steps_;
+  if (isCollision(r.event)) {
+    r.reward -= rw.collision_penalty;
+    r.terminal = true;
+  } else {
+    r.reward += rw.discount * potential(to) - potential(agent_);
+    agent_ = to;
+    length_cells_ += m.length_cells;
+    path_.push_back(agent_);
+    if (agent_ == map_->goal) {
+      r.reward += rw.goal_reward;
+      r.event = StepEvent::Goal;
+      r.terminal = true;
+    } else if (steps_ >= max_steps_) {
+      r.event = StepEvent::StepLimit;
+      r.truncated = true;
+    }
+  }
+  done_ = r.terminal || r.truncated;
+  last_event_ = r.event;
+  return_ += r.reward;
+  return r;
+}
+
+void GridEnv::observe(const ObservationView& out) {
+  buildObservation(*window_, *map_->world, map_->field, *movers_, agent_, map_->goal, steps_, map_->start_time_s,
+                   max_steps_, settings_.mask_static, out);
+}
+
+}  // namespace gmaponet::rl

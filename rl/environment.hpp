@@ -1,0 +1,141 @@
+#pragma once
+/// @file The training environment: the core world in 2D or 3D, moving obstacles advancing one
+/// step per move, discrete moves, and the documented reward.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/grid_moves.hpp"
+#include "core/reachability.hpp"
+#include "core/world.hpp"
+#include "rl/geodesic.hpp"
+#include "rl/observation.hpp"
+
+namespace gmaponet::rl {
+
+/// Reward of one step (all terms dimensionless):
+///   r = − step_cost_per_cell · c                       c = move length in cells, hover_cost_cells when hovering
+///       + discount · Φ(s′) − Φ(s)                     potential-based shaping, Φ(s) = − shaping_per_cell · d(s)
+///       + goal_reward                                  on arriving at the goal (the episode ends)
+///   r = − step_cost_per_cell · c − collision_penalty   on a collision (the episode ends, no shaping term)
+/// d(s) is the static geodesic distance to the goal in cells (GeodesicField). Shaping of this form
+/// (Ng, Harada & Russell 1999) telescopes along any trajectory, so a loop returns to the same Φ and
+/// can never pay: it changes how fast the policy learns, not which policy is best. Step costs price
+/// length the way exact A* does (a hover costs one cell of time), so the best return is the A* path.
+struct RewardSettings {
+  double goal_reward = 1.0;
+  double collision_penalty = 1.0;
+  double step_cost_per_cell = 0.01;
+  double hover_cost_cells = 1.0;   ///< cost of hovering one step, in cells (exact A*'s wait cost)
+  double shaping_per_cell = 0.1;   ///< slope of Φ per cell of geodesic distance (0 turns shaping off)
+  double discount = 0.95;          ///< γ of the shaping term; the trainer sets it to its own discount
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// How the environment behaves.
+struct EnvSettings {
+  std::optional<core::Connectivity> connectivity;  ///< empty: 8 on 2D maps, 26 on 3D maps
+  bool hover = true;          ///< offer hovering in place as an action (exact A* may wait too)
+  int max_steps = 0;          ///< step limit of an episode; 0: 4 · (nx + ny + nz)
+  bool mask_static = true;    ///< mask moves into static obstacles / out of the map (not moving obstacles)
+  RewardSettings reward;
+  ObservationSettings observation;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+  /// The connectivity used on a grid (the set one, or the grid's default).
+  core::Connectivity connectivityFor(const core::VoxelGrid& grid) const;
+  /// The step limit used on a grid.
+  int maxStepsFor(const core::VoxelGrid& grid) const;
+};
+
+/// One map of an episode: world, start, goal and the goal's geodesic field, shared by the
+/// environments that run on it.
+struct EpisodeMap {
+  std::shared_ptr<const core::World> world;
+  core::Cell start;
+  core::Cell goal;
+  double start_time_s = 0.0;  ///< world time of step 0
+  core::Connectivity connectivity = core::Connectivity::TwentySix;
+  GeodesicField field;
+};
+
+/// Builds the map of an episode (computes the geodesic field).
+std::shared_ptr<const EpisodeMap> makeEpisodeMap(std::shared_ptr<const core::World> world, const core::Cell& start,
+                                                 const core::Cell& goal, core::Connectivity connectivity,
+                                                 double start_time_s = 0.0);
+
+/// What ended a step.
+enum class StepEvent {
+  None,            ///< the episode goes on
+  Goal,            ///< arrived at the goal
+  StaticCollision, ///< moved into a static obstacle or across a blocked bounding-box cell
+  LeftMap,         ///< moved out of the map
+  MoverCollision,  ///< hit a moving obstacle (core::moveCollidesWithMovers)
+  StepLimit,       ///< the step limit was reached (the episode is truncated, not failed by a collision)
+};
+
+std::string toString(StepEvent event);
+inline bool isCollision(StepEvent e) {
+  return e == StepEvent::StaticCollision || e == StepEvent::LeftMap || e == StepEvent::MoverCollision;
+}
+
+/// Result of one step.
+struct StepResult {
+  double reward = 0.0;
+  StepEvent event = StepEvent::None;
+  bool terminal = false;   ///< goal or collision: the value of the next state is zero
+  bool truncated = false;  ///< the step limit ended the episode: the next state still has a value
+};
+
+/// One agent on one map. Step k happens at t = start_time + k · timeStep(); every move is checked
+/// with the same rule as the time-aware A* (core::moveCollidesWithMovers), so a path the
+/// environment accepts is one exact A* could have returned.
+class GridEnv {
+ public:
+  /// `window` fixes the connectivity and the action set; maps must fit it (2D vs 3D).
+  GridEnv(const EnvSettings& settings, const WindowSpec& window);
+
+  /// Starts an episode on a map. Throws std::invalid_argument when the map does not fit the window.
+  void reset(std::shared_ptr<const EpisodeMap> map);
+  /// Applies one action (an index into the window's actions). Throws std::logic_error after the end.
+  StepResult step(int action);
+  /// Writes the observation of the current state.
+  void observe(const ObservationView& out);
+
+  bool done() const { return done_; }
+  int steps() const { return steps_; }
+  const core::Cell& agent() const { return agent_; }
+  const EpisodeMap& map() const { return *map_; }
+  int maxSteps() const { return max_steps_; }
+  /// Cells visited, start first, one per step (hovering repeats the cell).
+  const std::vector<core::Cell>& path() const { return path_; }
+  /// Sum of move lengths so far, cells (hovering adds none).
+  double lengthCells() const { return length_cells_; }
+  double episodeReturn() const { return return_; }
+  StepEvent lastEvent() const { return last_event_; }
+
+ private:
+  double potential(const core::Cell& c) const;
+
+  EnvSettings settings_;
+  const WindowSpec* window_;
+  std::shared_ptr<const EpisodeMap> map_;
+  std::unique_ptr<core::MoverTimeline> movers_;
+  core::Cell agent_;
+  int steps_ = 0;
+  int max_steps_ = 0;
+  bool done_ = true;
+  double length_cells_ = 0.0;
+  double return_ = 0.0;
+  StepEvent last_event_ = StepEvent::None;
+  std::vector<core::Cell> path_;
+};
+
+}  // namespace gmaponet::rl

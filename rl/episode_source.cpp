@@ -1,0 +1,104 @@
+#include "rl/episode_source.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "core/builtin_scenarios.hpp"
+
+namespace gmaponet::rl {
+
+std::string EpisodeSource::describe() const {
+  if (kind == Kind::Builtin) return builtin;
+  std::ostringstream s;
+  s << "procedural " << procedural.nx << "x" << procedural.ny << "x" << procedural.nz << " density "
+    << procedural.density << " moving " << procedural.moving;
+  return s.str();
+}
+
+nlohmann::json EpisodeSource::toJson() const {
+  if (kind == Kind::Builtin) return {{"kind", "builtin"}, {"name", builtin}};
+  return {{"kind", "procedural"},
+          {"size", {procedural.nx, procedural.ny, procedural.nz}},
+          {"cell_size_m", procedural.cell_size_m},
+          {"density", procedural.density},
+          {"moving", procedural.moving},
+          {"mover_min_cells_per_step", procedural.mover_min_cells_per_step},
+          {"mover_max_cells_per_step", procedural.mover_max_cells_per_step},
+          {"min_start_goal_fraction", procedural.min_start_goal_fraction}};
+}
+
+EpisodeSource EpisodeSource::fromJson(const nlohmann::json& j) {
+  EpisodeSource s;
+  try {
+    const std::string kind = j.at("kind").get<std::string>();
+    if (kind == "builtin") {
+      s.kind = Kind::Builtin;
+      s.builtin = j.at("name").get<std::string>();
+    } else if (kind == "procedural") {
+      s.kind = Kind::Procedural;
+      const auto& size = j.at("size");
+      s.procedural.nx = size.at(0).get<int>();
+      s.procedural.ny = size.at(1).get<int>();
+      s.procedural.nz = size.at(2).get<int>();
+      s.procedural.cell_size_m = j.at("cell_size_m").get<double>();
+      s.procedural.density = j.at("density").get<double>();
+      s.procedural.moving = j.at("moving").get<int>();
+      s.procedural.mover_min_cells_per_step = j.at("mover_min_cells_per_step").get<double>();
+      s.procedural.mover_max_cells_per_step = j.at("mover_max_cells_per_step").get<double>();
+      s.procedural.min_start_goal_fraction = j.at("min_start_goal_fraction").get<double>();
+      s.procedural.validate();
+    } else {
+      throw std::invalid_argument("source.kind must be builtin or procedural, got '" + kind + "'");
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("source: ") + e.what());
+  }
+  return s;
+}
+
+std::uint64_t mapSeed(std::uint64_t seed, MapStream stream, std::uint64_t index) {
+  auto mix = [](std::uint64_t z) {
+    z += 0x9E3779B97F4A7C15ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  };
+  return mix(mix(mix(seed) ^ static_cast<std::uint64_t>(stream)) ^ index);
+}
+
+EpisodeMaps::EpisodeMaps(EpisodeSource source, const EnvSettings& env) : source_(std::move(source)) {
+  bool planar = false;
+  if (source_.kind == EpisodeSource::Kind::Builtin) {
+    fixed_scenario_ = std::make_shared<const core::Scenario>(core::builtinScenario(source_.builtin));
+    planar = fixed_scenario_->world.grid().is2D();
+    connectivity_ = env.connectivityFor(fixed_scenario_->world.grid());
+  } else {
+    source_.procedural.validate();
+    planar = source_.procedural.nz == 1;
+    connectivity_ = env.connectivity.value_or(planar ? core::Connectivity::Eight : core::Connectivity::TwentySix);
+  }
+  if (core::isPlanar(connectivity_) != planar) {
+    throw std::invalid_argument("connectivity " + core::toString(connectivity_) + " does not fit the " +
+                                (planar ? "2D" : "3D") + " maps of " + source_.describe());
+  }
+  if (fixed_scenario_) {
+    auto world = std::shared_ptr<const core::World>(fixed_scenario_, &fixed_scenario_->world);
+    fixed_map_ = makeEpisodeMap(world, fixed_scenario_->start, fixed_scenario_->goal, connectivity_);
+  }
+}
+
+core::Scenario EpisodeMaps::scenario(std::uint64_t seed, MapStream stream, std::uint64_t index) const {
+  if (fixed_scenario_) return *fixed_scenario_;
+  core::ProceduralSettings p = source_.procedural;
+  p.seed = mapSeed(seed, stream, index);
+  return core::generateProcedural(p);
+}
+
+std::shared_ptr<const EpisodeMap> EpisodeMaps::map(std::uint64_t seed, MapStream stream, std::uint64_t index) const {
+  if (fixed_map_) return fixed_map_;
+  auto sc = std::make_shared<const core::Scenario>(scenario(seed, stream, index));
+  auto world = std::shared_ptr<const core::World>(sc, &sc->world);
+  return makeEpisodeMap(world, sc->start, sc->goal, connectivity_);
+}
+
+}  // namespace gmaponet::rl
