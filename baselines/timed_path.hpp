@@ -2,9 +2,9 @@
 /// @file Exact checks of a path flown at constant speed (static cells and moving boxes), and
 /// shortening that keeps a valid path valid. Shared by the continuous baselines (OMPL, APF).
 ///
-/// Time model (the one `gmaponet bench` and `gmaponet plan` validate untimed paths with): the
-/// vehicle leaves the first waypoint at t0 and flies every segment at the constant speed
-/// v = cellSize / timeStep (the speed of one grid move per time step), so the time at a point is
+/// Time model (core::planTimes, the one `gmaponet bench` and `gmaponet plan` validate untimed paths
+/// with): the vehicle leaves the first waypoint at t0 and flies every segment at the constant speed
+/// v = cellSize / timeStep (the world's grid speed), so the time at a point is
 /// t0 + (arc length travelled) / v. A segment is free when every cell it passes through is free
 /// (core::forEachCellOnSegment, the validator's own walk) and no moving obstacle's box, closed and
 /// grown by a margin of 1e-6 cell sizes, contains the vehicle at any instant of the segment. The

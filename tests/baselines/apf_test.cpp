@@ -21,18 +21,10 @@ using baselines::ApfSettings;
 using core::Cell;
 using core::PlanStatus;
 
-std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& path, double speed_mps) {
-  std::vector<double> t;
-  for (std::size_t i = 0; i < path.size(); ++i) t.push_back(i == 0 ? 0.0 : t.back() + (path[i] - path[i - 1]).norm() / speed_mps);
-  return t;
-}
-
-// As `gmaponet bench` validates: the planner's times, or constant-speed times at cellSize / timeStep.
+// As `gmaponet bench` validates: the planner's times, or constant-speed times at the world's grid
+// speed (core::planTimes).
 core::ValidationReport benchValidate(const core::World& world, const core::PlanResult& r) {
-  const std::vector<double> times = !r.times_s.empty() || !world.hasMovers()
-                                        ? r.times_s
-                                        : constantSpeedTimes(r.waypoints_m, world.cellSize() / world.timeStep());
-  return core::validatePath(world, r.waypoints_m, times);
+  return core::validatePath(world, r.waypoints_m, world.hasMovers() ? core::planTimes(r, world) : r.times_s);
 }
 
 ApfSettings seeded(std::uint64_t seed) {
@@ -110,7 +102,7 @@ TEST(ApfPlanner, MoversRepelAndAreAvoidedAtConstantSpeedTimes) {
     const auto r = ApfPlanner(seeded(seed)).plan(world, q);
     ASSERT_TRUE(r) << r.message;
     EXPECT_TRUE(benchValidate(world, r).ok()) << benchValidate(world, r).brief();
-    const auto expected = constantSpeedTimes(r.waypoints_m, 10.0);
+    const auto expected = core::constantSpeedTimes(r.waypoints_m, 10.0, 0.0);
     ASSERT_EQ(r.times_s.size(), expected.size());
     for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(r.times_s[i], expected[i], 1e-9);
   }

@@ -36,21 +36,10 @@ OmplSettings testSettings(OmplAlgorithm algorithm, std::uint64_t seed, std::uint
   return s;
 }
 
-// Arrival times at constant speed from t = 0, computed here independently of the planners (the
-// same rule as experiments::constantSpeedTimes).
-std::vector<double> constantSpeedTimes(const std::vector<core::Vec3>& path, double speed_mps) {
-  std::vector<double> t;
-  for (std::size_t i = 0; i < path.size(); ++i) t.push_back(i == 0 ? 0.0 : t.back() + (path[i] - path[i - 1]).norm() / speed_mps);
-  return t;
-}
-
-// Validation the way `gmaponet bench` does it: the planner's times, or constant-speed times.
+// Validation the way `gmaponet bench` does it: the planner's times, or constant-speed times at the
+// world's grid speed (core::planTimes).
 core::ValidationReport benchValidate(const core::World& world, const core::PlanResult& r) {
-  const std::vector<double> times =
-      !r.times_s.empty() || !world.hasMovers()
-          ? r.times_s
-          : constantSpeedTimes(r.waypoints_m, world.cellSize() / world.timeStep());
-  return core::validatePath(world, r.waypoints_m, times);
+  return core::validatePath(world, r.waypoints_m, world.hasMovers() ? core::planTimes(r, world) : r.times_s);
 }
 
 // 20 × 10 × 5 cells of 10 m with a one-cell-thick wall at x = 10. With `hole`, cell (10, 8, 3) of
@@ -130,7 +119,7 @@ TEST(OmplPlanner, AvoidsMoversAtConstantSpeedTimes) {
   const core::World world(g, {}, {m}, core::GeoOrigin{}, 1.0);
   const core::Vec3 a = g.center({2, 4, 1});
   const core::Vec3 b = g.center({17, 4, 1});
-  ASSERT_FALSE(core::validatePath(world, {a, b}, constantSpeedTimes({a, b}, 10.0)).ok());
+  ASSERT_FALSE(core::validatePath(world, {a, b}, core::constantSpeedTimes({a, b}, 10.0, 0.0)).ok());
   for (const OmplAlgorithm alg : kAll) {
     for (std::uint64_t seed = 1; seed <= 10; ++seed) {
       OmplSettings s = testSettings(alg, seed);
@@ -139,7 +128,7 @@ TEST(OmplPlanner, AvoidsMoversAtConstantSpeedTimes) {
       const auto report = benchValidate(world, r);
       EXPECT_TRUE(report.ok()) << toString(alg) << " seed " << seed << ": " << report.brief();
       // The times returned are the constant-speed times the benchmark would compute.
-      const auto expected = constantSpeedTimes(r.waypoints_m, 10.0);
+      const auto expected = core::constantSpeedTimes(r.waypoints_m, 10.0, 0.0);
       ASSERT_EQ(r.times_s.size(), expected.size());
       for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(r.times_s[i], expected[i], 1e-9);
       // Ignoring the mover gives the straight line, which the benchmark rejects.
