@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "baselines/astar.hpp"
@@ -161,6 +162,9 @@ std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
   std::map<std::string, std::size_t> index;
   std::vector<std::vector<double>> times;
   std::vector<std::size_t> ratio_count;
+  std::vector<std::set<std::string>> sources;
+  std::vector<std::vector<double>> iterations;
+  std::vector<std::vector<double>> tree_sizes;
   for (const auto& r : rows) {
     auto it = index.find(r.planner);
     if (it == index.end()) {
@@ -169,10 +173,15 @@ std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
       out.back().planner = r.planner;
       times.emplace_back();
       ratio_count.push_back(0);
+      sources.emplace_back();
+      iterations.emplace_back();
+      tree_sizes.emplace_back();
     }
     BenchSummary& s = out[it->second];
     ++s.problems;
     times[it->second].push_back(r.time_ms);
+    if (r.iterations) iterations[it->second].push_back(*r.iterations);
+    if (r.tree_size) tree_sizes[it->second].push_back(*r.tree_size);
     if (r.status == "success" && !r.valid) ++s.invalid;
     if (!r.solved) continue;
     ++s.solved;
@@ -182,8 +191,15 @@ std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
       s.max_rel_length_error =
           std::max(s.max_rel_length_error, std::abs(r.length_m - r.optimal_length_m) / r.optimal_length_m);
       ++ratio_count[it->second];
+      sources[it->second].insert(r.optimum_source);
     }
   }
+  const auto mean = [](const std::vector<double>& v) -> std::optional<double> {
+    if (v.empty()) return std::nullopt;
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
   for (std::size_t i = 0; i < out.size(); ++i) {
     BenchSummary& s = out[i];
     s.success_rate = s.problems ? static_cast<double>(s.solved) / s.problems : 0.0;
@@ -193,6 +209,9 @@ std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
     double sum = 0.0;
     for (double t : times[i]) sum += t;
     s.mean_time_ms = times[i].empty() ? 0.0 : sum / times[i].size();
+    for (const auto& src : sources[i]) s.optimum_source += (s.optimum_source.empty() ? "" : "+") + src;
+    s.mean_iterations = mean(iterations[i]);
+    s.mean_tree_size = mean(tree_sizes[i]);
   }
   return out;
 }
@@ -225,7 +244,10 @@ nlohmann::json benchJson(const std::vector<BenchSummary>& summaries) {
                     {"max_rel_length_error", s.max_rel_length_error},
                     {"median_time_ms", s.median_time_ms},
                     {"mean_time_ms", s.mean_time_ms},
-                    {"mean_min_clearance_m", s.mean_min_clearance_m}};
+                    {"mean_min_clearance_m", s.mean_min_clearance_m},
+                    {"optimum_source", s.optimum_source}};
+    if (s.mean_iterations) j[s.planner]["mean_iterations"] = *s.mean_iterations;
+    if (s.mean_tree_size) j[s.planner]["mean_tree_size"] = *s.mean_tree_size;
   }
   return j;
 }

@@ -75,6 +75,9 @@ struct BenchSummary {
   double median_time_ms = 0.0;
   double mean_time_ms = 0.0;
   double mean_min_clearance_m = 0.0;  ///< over solved runs
+  std::string optimum_source;         ///< optimum of the ratios: "scenario", "astar" or both ("astar+scenario")
+  std::optional<double> mean_iterations;  ///< over all runs, for planners that count iterations (OMPL, APF)
+  std::optional<double> mean_tree_size;   ///< over all runs, for tree planners (OMPL)
 };
 
 /// Progress: (runs done, runs in total).
