@@ -4,7 +4,12 @@ add_library(gmaponet_rl
   environment.cpp
   episode_source.cpp
   geodesic.cpp
+  metrics.cpp
+  networks.cpp
   observation.cpp
+  policy.cpp
+  policy_config.cpp
+  trainer.cpp
 )
 add_library(gmaponet::rl ALIAS gmaponet_rl)
 target_link_libraries(gmaponet_rl PUBLIC gmaponet::core PRIVATE torch)

@@ -39,13 +39,19 @@ gmaponet_test_suite(baselines_tests
 gmaponet_test_suite(rl_tests
   SOURCES
     rl/environment_test.cpp
-  LIBS gmaponet::rl)
+    rl/networks_test.cpp
+  LIBS gmaponet::rl torch)
 
 gmaponet_test_suite(logistics_tests
   SOURCES
     logistics/delivery_test.cpp
     logistics/router_test.cpp
   LIBS gmaponet::logistics gmaponet::experiments)
+
+gmaponet_test_suite(opt_tests
+  SOURCES
+    opt/ipopt_smoother_test.cpp
+  LIBS gmaponet::opt gmaponet::baselines)
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests

@@ -1,0 +1,111 @@
+#include "rl/policy.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <torch/utils.h>
+
+#include "core/error.hpp"
+#include "rl/policy_model.hpp"
+
+namespace gmaponet::rl {
+
+PolicyModel::PolicyModel(PolicyConfig c) : config(std::move(c)) {
+  config.network.validate();
+  window = std::make_unique<WindowSpec>(config.connectivity, config.env.observation, config.env.hover);
+  net = PolicyNet(config.network, *window);
+}
+
+std::string readString(torch::serialize::InputArchive& archive, const std::string& key) {
+  c10::IValue v;
+  if (!archive.try_read(key, v) || !v.isString()) throw std::runtime_error("missing entry '" + key + "'");
+  return v.toStringRef();
+}
+
+std::vector<int> greedyActions(const torch::Tensor& logits) {
+  const torch::Tensor best = logits.argmax(1).contiguous();
+  const auto* p = best.data_ptr<std::int64_t>();
+  return std::vector<int>(p, p + best.size(0));
+}
+
+ObservationBatch::ObservationBatch(const WindowSpec& window, int rows)
+    : n(window.nodeCount()), a(window.actionCount()),
+      nodes_(static_cast<std::size_t>(rows) * n * kNodeFeatures), valid_(static_cast<std::size_t>(rows) * n),
+      global_(static_cast<std::size_t>(rows) * kGlobalFeatures), mask_(static_cast<std::size_t>(rows) * a) {}
+
+ObservationView ObservationBatch::row(int r) {
+  const auto rr = static_cast<std::size_t>(r);
+  return {nodes_.data() + rr * n * kNodeFeatures, valid_.data() + rr * n, global_.data() + rr * kGlobalFeatures,
+          mask_.data() + rr * a};
+}
+
+torch::Tensor ObservationBatch::nodes(int rows) {
+  return torch::from_blob(nodes_.data(), {rows, n, kNodeFeatures}, torch::kFloat32);
+}
+torch::Tensor ObservationBatch::valid(int rows) { return torch::from_blob(valid_.data(), {rows, n}, torch::kFloat32); }
+torch::Tensor ObservationBatch::global(int rows) {
+  return torch::from_blob(global_.data(), {rows, kGlobalFeatures}, torch::kFloat32);
+}
+torch::Tensor ObservationBatch::mask(int rows) {
+  return torch::from_blob(mask_.data(), {rows, a}, torch::kUInt8).to(torch::kBool);
+}
+
+Policy::Policy(std::shared_ptr<PolicyModel> model) : model_(std::move(model)) {}
+
+Policy Policy::load(const std::filesystem::path& path) {
+  const std::filesystem::path file = std::filesystem::is_directory(path) ? path / kPolicyFile : path;
+  if (!std::filesystem::is_regular_file(file)) {
+    throw core::InputError(file.string(), "", "no policy checkpoint here (train one with `gmaponet train --out DIR`)");
+  }
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(file.string());
+    if (readString(archive, kFormatKey) != kFormatTag) throw std::runtime_error("not a gmaponet policy checkpoint");
+    auto model = std::make_shared<PolicyModel>(PolicyConfig::fromJson(nlohmann::json::parse(readString(archive, kConfigKey))));
+    torch::serialize::InputArchive weights;
+    archive.read(kPolicyKey, weights);
+    model->net->load(weights);
+    model->net->eval();
+    torch::set_num_threads(1);  // tiny networks run faster on one thread than split across cores
+    return Policy(std::move(model));
+  } catch (const core::InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw core::InputError(file.string(), "", std::string("cannot read the policy: ") + e.what());
+  }
+}
+
+const PolicyConfig& Policy::config() const { return model_->config; }
+
+std::int64_t Policy::parameterCount() const {
+  std::int64_t n = 0;
+  for (const auto& p : model_->net->parameters()) n += p.numel();
+  return n;
+}
+
+PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map) const {
+  torch::NoGradGuard no_grad;
+  GridEnv env(model_->config.env, *model_->window);
+  env.reset(std::move(map));
+  ObservationBatch batch(*model_->window, 1);
+  PolicyRollout out;
+  double ms = 0.0;
+  while (!env.done()) {
+    env.observe(batch.row(0));
+    const auto t0 = std::chrono::steady_clock::now();
+    const torch::Tensor logits = model_->net->forward(batch.nodes(1), batch.valid(1), batch.global(1), batch.mask(1));
+    const int action = greedyActions(logits)[0];
+    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    env.step(action);
+  }
+  out.end = env.lastEvent();
+  out.cells = env.path();
+  out.length_cells = env.lengthCells();
+  out.steps = env.steps();
+  out.episode_return = env.episodeReturn();
+  out.decision_ms = ms;
+  return out;
+}
+
+}  // namespace gmaponet::rl

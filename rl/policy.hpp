@@ -1,0 +1,50 @@
+#pragma once
+/// @file A trained policy: loads a checkpoint and rolls out greedily. No torch types here.
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "rl/environment.hpp"
+#include "rl/policy_config.hpp"
+
+namespace gmaponet::rl {
+
+struct PolicyModel;  // the network (rl/policy_model.hpp, torch inside)
+
+/// One greedy episode of a policy.
+struct PolicyRollout {
+  StepEvent end = StepEvent::None;   ///< Goal, a collision or StepLimit
+  std::vector<core::Cell> cells;     ///< start first, one cell per step (hovering repeats the cell)
+  double length_cells = 0.0;         ///< sum of move lengths, cells
+  int steps = 0;
+  double episode_return = 0.0;       ///< undiscounted sum of rewards
+  double decision_ms = 0.0;          ///< wall time spent in the network, milliseconds (all decisions)
+};
+
+/// A policy for inference. Copies share one network. Greedy: each step takes the most probable
+/// unmasked action.
+class Policy {
+ public:
+  /// Loads `dir/policy.pt` (or the file itself when `path` is a file). Throws core::InputError naming
+  /// the file when it is missing, unreadable or not a gmaponet policy.
+  static Policy load(const std::filesystem::path& path);
+
+  const PolicyConfig& config() const;
+  /// Runs one greedy episode on the map with the environment rules the policy was trained under.
+  /// Throws std::invalid_argument when the map does not fit the policy (2D vs 3D, connectivity).
+  PolicyRollout rollout(std::shared_ptr<const EpisodeMap> map) const;
+  /// Number of trainable parameters of the policy network.
+  std::int64_t parameterCount() const;
+
+  explicit Policy(std::shared_ptr<PolicyModel> model);
+
+ private:
+  std::shared_ptr<PolicyModel> model_;
+};
+
+/// Name of the checkpoint file inside a policy folder.
+inline constexpr const char* kPolicyFile = "policy.pt";
+
+}  // namespace gmaponet::rl
