@@ -1,0 +1,272 @@
+#include "opt/ipopt_smoother.hpp"
+
+#include <chrono>
+#include <cstdarg>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+
+#include "opt/trajectory_nlp.hpp"
+
+namespace gmaponet::opt {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// MUMPS keeps global state: one Ipopt solve at a time in this process.
+std::mutex& ipoptMutex() {
+  static std::mutex m;
+  return m;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Ipopt journal that appends to a string instead of a file or the console.
+class StringJournal : public Ipopt::Journal {
+ public:
+  StringJournal(std::string* out, Ipopt::EJournalLevel level) : Ipopt::Journal("gmaponet", level), out_(out) {}
+
+ protected:
+  void PrintImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* str) override { out_->append(str); }
+  void PrintfImpl(Ipopt::EJournalCategory, Ipopt::EJournalLevel, const char* pformat, va_list ap) override {
+    va_list copy;
+    va_copy(copy, ap);
+    const int n = std::vsnprintf(nullptr, 0, pformat, copy);
+    va_end(copy);
+    if (n <= 0) return;
+    std::string buf(static_cast<std::size_t>(n) + 1, '\0');
+    std::vsnprintf(buf.data(), buf.size(), pformat, ap);
+    buf.resize(static_cast<std::size_t>(n));
+    out_->append(buf);
+  }
+  void FlushBufferImpl() override {}
+
+ private:
+  std::string* out_;
+};
+
+// The TNLP view of a TrajectoryNlp.
+class TrajectoryTnlp : public Ipopt::TNLP {
+ public:
+  explicit TrajectoryTnlp(const TrajectoryNlp& nlp) : nlp_(nlp), x_(nlp.startPoint()) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& style) override {
+    n = nlp_.variableCount();
+    m = nlp_.constraintCount();
+    nnz_jac_g = static_cast<Index>(nlp_.jacobianNonzeros());
+    nnz_h_lag = static_cast<Index>(nlp_.hessianNonzeros());
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    // Ipopt reads ±1e19 as "no bound"; infinities are clamped to it.
+    constexpr double kBig = 1e19;
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = std::max(-kBig, nlp_.lowerBounds()[static_cast<std::size_t>(i)]);
+      x_u[i] = std::min(kBig, nlp_.upperBounds()[static_cast<std::size_t>(i)]);
+    }
+    for (Index r = 0; r < m; ++r) {
+      g_l[r] = std::max(-kBig, nlp_.constraintLower()[static_cast<std::size_t>(r)]);
+      g_u[r] = std::min(kBig, nlp_.constraintUpper()[static_cast<std::size_t>(r)]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
+    if (init_x) std::copy(nlp_.startPoint().begin(), nlp_.startPoint().begin() + n, x);
+    return true;
+  }
+
+  bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    obj = nlp_.objective(x);
+    return true;
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
+    nlp_.objectiveGradient(x, grad);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    nlp_.constraintValues(x, g);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index, Index* rows, Index* cols, Number* values) override {
+    if (!values) {
+      std::copy(nlp_.jacobianRows().begin(), nlp_.jacobianRows().end(), rows);
+      std::copy(nlp_.jacobianCols().begin(), nlp_.jacobianCols().end(), cols);
+    } else {
+      nlp_.jacobianValues(x, values);
+    }
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
+    if (!values) {
+      std::copy(nlp_.hessianRows().begin(), nlp_.hessianRows().end(), rows);
+      std::copy(nlp_.hessianCols().begin(), nlp_.hessianCols().end(), cols);
+    } else {
+      nlp_.hessianValues(x, obj_factor, lambda, values);
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    x_.assign(x, x + n);
+  }
+
+  const std::vector<double>& solution() const { return x_; }
+
+ private:
+  const TrajectoryNlp& nlp_;
+  std::vector<double> x_;
+};
+
+std::string statusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
+    case Ipopt::Internal_Error: return "Internal_Error";
+  }
+  return "Unknown_Return_Status_" + std::to_string(static_cast<int>(s));
+}
+
+SmoothStatus statusOf(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return SmoothStatus::Solved;
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Feasible_Point_Found: return SmoothStatus::SolvedAcceptable;
+    case Ipopt::Infeasible_Problem_Detected: return SmoothStatus::Infeasible;
+    case Ipopt::Maximum_Iterations_Exceeded: return SmoothStatus::MaxIterations;
+    case Ipopt::Maximum_CpuTime_Exceeded: return SmoothStatus::Timeout;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    case Ipopt::Invalid_Problem_Definition: return SmoothStatus::InvalidInput;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Restoration_Failed:
+    case Ipopt::Error_In_Step_Computation:
+    case Ipopt::Invalid_Number_Detected: return SmoothStatus::NumericalFailure;
+    default: return SmoothStatus::Failed;
+  }
+}
+
+}  // namespace
+
+struct IpoptSmoother::Application {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  std::string log;
+  bool ready = false;
+  std::string init_error;
+};
+
+IpoptSmoother::IpoptSmoother(SmootherSettings settings)
+    : settings_(std::move(settings)), app_(std::make_unique<Application>()) {
+  settings_.validate();
+  const std::lock_guard<std::mutex> lock(ipoptMutex());
+  // No console journal: the library never prints.
+  app_->app = new Ipopt::IpoptApplication(false);
+  if (settings_.capture_solver_log) {
+    app_->app->Jnlst()->AddJournal(
+        new StringJournal(&app_->log, static_cast<Ipopt::EJournalLevel>(settings_.solver_log_level)));
+  }
+  Ipopt::OptionsList& o = *app_->app->Options();
+  o.SetStringValue("sb", "yes");
+  o.SetIntegerValue("print_level", 0);
+  o.SetIntegerValue("max_iter", settings_.max_iterations);
+  o.SetNumericValue("max_cpu_time", settings_.max_cpu_time_s);
+  o.SetNumericValue("tol", settings_.tolerance);
+  o.SetNumericValue("constr_viol_tol", settings_.constraint_tolerance);
+  o.SetStringValue("linear_solver", "mumps");
+  o.SetStringValue("mu_strategy", settings_.adaptive_mu ? "adaptive" : "monotone");
+  o.SetStringValue("hessian_approximation",
+                   settings_.hessian == HessianMode::Exact ? "exact" : "limited-memory");
+  switch (settings_.derivative_test) {
+    case DerivativeTest::None: o.SetStringValue("derivative_test", "none"); break;
+    case DerivativeTest::FirstOrder: o.SetStringValue("derivative_test", "first-order"); break;
+    case DerivativeTest::SecondOrder: o.SetStringValue("derivative_test", "second-order"); break;
+  }
+  // Initialize from an empty stream: Initialize() would read an ipopt.opt from the working folder.
+  std::istringstream no_options;
+  const Ipopt::ApplicationReturnStatus init = app_->app->Initialize(no_options);
+  app_->ready = init == Ipopt::Solve_Succeeded;
+  if (!app_->ready) app_->init_error = statusName(init);
+}
+
+IpoptSmoother::~IpoptSmoother() {
+  if (!app_) return;
+  const std::lock_guard<std::mutex> lock(ipoptMutex());
+  app_.reset();
+}
+IpoptSmoother::IpoptSmoother(IpoptSmoother&&) noexcept = default;
+IpoptSmoother& IpoptSmoother::operator=(IpoptSmoother&&) noexcept = default;
+
+SmoothResult IpoptSmoother::smooth(const core::World& world, const core::UavParams& uav, const SmoothQuery& query) {
+  SmoothResult result;
+  result.solver = "ipopt";
+  const auto t_setup = std::chrono::steady_clock::now();
+  NlpBuild build = buildTrajectoryNlp(world, uav, query, settings_);
+  result.setup_ms = msSince(t_setup);
+  result.initial = build.initial;
+  if (!build.initial.positions_m.empty()) result.before = core::evaluateObjective(build.initial, uav);
+  result.smoothness_before = build.smoothness_before;
+  if (!build.nlp) {
+    result.status = build.status;
+    result.message = build.message;
+    result.solver_status = "not_run";
+    return result;
+  }
+  const TrajectoryNlp& nlp = *build.nlp;
+  result.size = nlp.size();
+  if (!app_->ready) {
+    result.status = SmoothStatus::Failed;
+    result.solver_status = app_->init_error;
+    result.message = "Ipopt could not be initialised (" + app_->init_error + ")";
+    return result;
+  }
+
+  Ipopt::SmartPtr<TrajectoryTnlp> tnlp = new TrajectoryTnlp(nlp);
+  Ipopt::ApplicationReturnStatus status;
+  {
+    const std::lock_guard<std::mutex> lock(ipoptMutex());
+    app_->log.clear();
+    const auto t_solve = std::chrono::steady_clock::now();
+    status = app_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    result.solve_ms = msSince(t_solve);
+    const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->app->Statistics();
+    if (IsValid(stats)) result.iterations = stats->IterationCount();
+    result.solver_log = app_->log;
+  }
+  result.status = statusOf(status);
+  result.solver_status = statusName(status);
+  if (!result.converged()) result.message = "Ipopt returned " + result.solver_status;
+  finishResult(world, uav, nlp, tnlp->solution(), 1e-5, result);
+  return result;
+}
+
+}  // namespace gmaponet::opt

@@ -1,0 +1,184 @@
+#include "opt/nlopt_smoother.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <nlopt.hpp>
+
+#include "opt/trajectory_nlp.hpp"
+
+namespace gmaponet::opt {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The NLP's rows in NLopt's form: equalities h(x) = 0 and inequalities c(x) ≤ 0, with dense
+// gradients (row-major, one row of n per constraint).
+struct NloptView {
+  const TrajectoryNlp* nlp = nullptr;
+  struct Piece {
+    int row;
+    double sign;   // c = sign · (g_row − bound)
+    double bound;
+  };
+  std::vector<Piece> equalities;
+  std::vector<Piece> inequalities;
+  std::vector<std::vector<std::pair<int, double>>> pieces_of_row;  // (piece index, sign) per row, per set
+  std::vector<std::vector<std::pair<int, double>>> eq_pieces_of_row;
+  mutable std::vector<double> g;
+  mutable std::vector<double> jac;
+
+  explicit NloptView(const TrajectoryNlp& p) : nlp(&p) {
+    const int m = p.constraintCount();
+    pieces_of_row.resize(static_cast<std::size_t>(m));
+    eq_pieces_of_row.resize(static_cast<std::size_t>(m));
+    for (int r = 0; r < m; ++r) {
+      const double lo = p.constraintLower()[static_cast<std::size_t>(r)];
+      const double hi = p.constraintUpper()[static_cast<std::size_t>(r)];
+      if (lo == hi) {
+        eq_pieces_of_row[static_cast<std::size_t>(r)].push_back({static_cast<int>(equalities.size()), 1.0});
+        equalities.push_back({r, 1.0, hi});
+        continue;
+      }
+      if (std::isfinite(hi)) {
+        pieces_of_row[static_cast<std::size_t>(r)].push_back({static_cast<int>(inequalities.size()), 1.0});
+        inequalities.push_back({r, 1.0, hi});
+      }
+      if (std::isfinite(lo)) {
+        pieces_of_row[static_cast<std::size_t>(r)].push_back({static_cast<int>(inequalities.size()), -1.0});
+        inequalities.push_back({r, -1.0, lo});
+      }
+    }
+    g.resize(static_cast<std::size_t>(m));
+    jac.resize(p.jacobianNonzeros());
+  }
+
+  void fill(bool equality, unsigned count, double* result, unsigned n, const double* x, double* grad) const {
+    nlp->constraintValues(x, g.data());
+    const auto& pieces = equality ? equalities : inequalities;
+    for (unsigned i = 0; i < count; ++i) {
+      const Piece& pc = pieces[i];
+      result[i] = pc.sign * (g[static_cast<std::size_t>(pc.row)] - pc.bound);
+    }
+    if (!grad) return;
+    std::fill(grad, grad + static_cast<std::size_t>(count) * n, 0.0);
+    nlp->jacobianValues(x, jac.data());
+    const auto& rows = nlp->jacobianRows();
+    const auto& cols = nlp->jacobianCols();
+    const auto& map = equality ? eq_pieces_of_row : pieces_of_row;
+    for (std::size_t k = 0; k < jac.size(); ++k) {
+      for (const auto& [piece, sign] : map[static_cast<std::size_t>(rows[k])]) {
+        grad[static_cast<std::size_t>(piece) * n + static_cast<std::size_t>(cols[k])] = sign * jac[k];
+      }
+    }
+  }
+};
+
+double objectiveFn(unsigned, const double* x, double* grad, void* data) {
+  const auto* view = static_cast<const NloptView*>(data);
+  if (grad) view->nlp->objectiveGradient(x, grad);
+  return view->nlp->objective(x);
+}
+
+void inequalityFn(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  static_cast<const NloptView*>(data)->fill(false, m, result, n, x, grad);
+}
+
+void equalityFn(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  static_cast<const NloptView*>(data)->fill(true, m, result, n, x, grad);
+}
+
+SmoothStatus statusOf(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS:
+    case nlopt::STOPVAL_REACHED:
+    case nlopt::FTOL_REACHED:
+    case nlopt::XTOL_REACHED: return SmoothStatus::Solved;
+    case nlopt::MAXEVAL_REACHED: return SmoothStatus::MaxIterations;
+    case nlopt::MAXTIME_REACHED: return SmoothStatus::Timeout;
+    case nlopt::ROUNDOFF_LIMITED: return SmoothStatus::NumericalFailure;
+    case nlopt::INVALID_ARGS: return SmoothStatus::InvalidInput;
+    default: return SmoothStatus::Failed;
+  }
+}
+
+}  // namespace
+
+NloptSmoother::NloptSmoother(SmootherSettings settings) : settings_(std::move(settings)) {
+  settings_.validate();
+  if (nlopt_algorithm_from_string(settings_.nlopt_algorithm.c_str()) < 0) {
+    throw std::invalid_argument("smoother.nlopt_algorithm: unknown NLopt algorithm '" + settings_.nlopt_algorithm + "'");
+  }
+}
+
+SmoothResult NloptSmoother::smooth(const core::World& world, const core::UavParams& uav, const SmoothQuery& query) {
+  SmoothResult result;
+  result.solver = "nlopt:" + settings_.nlopt_algorithm;
+  const auto t_setup = std::chrono::steady_clock::now();
+  NlpBuild build = buildTrajectoryNlp(world, uav, query, settings_);
+  result.initial = build.initial;
+  if (!build.initial.positions_m.empty()) result.before = core::evaluateObjective(build.initial, uav);
+  result.smoothness_before = build.smoothness_before;
+  if (!build.nlp) {
+    result.setup_ms = msSince(t_setup);
+    result.status = build.status;
+    result.message = build.message;
+    result.solver_status = "not_run";
+    return result;
+  }
+  const TrajectoryNlp& nlp = *build.nlp;
+  result.size = nlp.size();
+  const auto n = static_cast<unsigned>(nlp.variableCount());
+  const NloptView view(nlp);
+  nlopt::opt opt(settings_.nlopt_algorithm.c_str(), n);
+  opt.set_lower_bounds(nlp.lowerBounds());
+  opt.set_upper_bounds(nlp.upperBounds());
+  opt.set_min_objective(objectiveFn, const_cast<NloptView*>(&view));
+  if (!view.inequalities.empty()) {
+    opt.add_inequality_mconstraint(inequalityFn, const_cast<NloptView*>(&view),
+                                   std::vector<double>(view.inequalities.size(), settings_.constraint_tolerance));
+  }
+  if (!view.equalities.empty()) {
+    opt.add_equality_mconstraint(equalityFn, const_cast<NloptView*>(&view),
+                                 std::vector<double>(view.equalities.size(), settings_.constraint_tolerance));
+  }
+  opt.set_xtol_rel(settings_.tolerance);
+  opt.set_ftol_rel(settings_.tolerance);
+  opt.set_maxeval(settings_.max_iterations);
+  opt.set_maxtime(settings_.max_cpu_time_s);
+  result.setup_ms = msSince(t_setup);
+
+  std::vector<double> x = nlp.startPoint();
+  double f = 0.0;
+  const auto t_solve = std::chrono::steady_clock::now();
+  nlopt::result code = nlopt::FAILURE;
+  std::string thrown;
+  try {
+    code = opt.optimize(x, f);
+  } catch (const std::bad_alloc&) {
+    code = nlopt::OUT_OF_MEMORY;
+  } catch (const std::exception& e) {
+    // The C++ wrapper throws for negative results; x holds the last point either way.
+    code = opt.last_optimize_result();
+    thrown = e.what();
+  }
+  result.solve_ms = msSince(t_solve);
+  result.iterations = opt.get_numevals();
+  result.status = statusOf(code);
+  result.solver_status = nlopt_result_to_string(static_cast<nlopt_result>(code));
+  if (!thrown.empty()) result.solver_status += " (" + thrown + ")";
+  if (!result.converged()) result.message = "NLopt returned " + result.solver_status;
+  finishResult(world, uav, nlp, x, 1e-5, result);
+  if (!result.converged() && result.status != SmoothStatus::MaxIterations && result.status != SmoothStatus::Timeout &&
+      result.max_constraint_violation > 1e-5) {
+    result.status = SmoothStatus::Infeasible;  // SLSQP gives up with "incompatible constraints" this way
+  }
+  return result;
+}
+
+}  // namespace gmaponet::opt

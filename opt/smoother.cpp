@@ -1,0 +1,73 @@
+#include "opt/smoother.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "opt/ipopt_smoother.hpp"
+#include "opt/nlopt_smoother.hpp"
+
+namespace gmaponet::opt {
+
+std::string toString(SmoothStatus status) {
+  switch (status) {
+    case SmoothStatus::Solved: return "solved";
+    case SmoothStatus::SolvedAcceptable: return "solved_acceptable";
+    case SmoothStatus::Infeasible: return "infeasible";
+    case SmoothStatus::NoCorridor: return "no_corridor";
+    case SmoothStatus::MaxIterations: return "max_iterations";
+    case SmoothStatus::Timeout: return "timeout";
+    case SmoothStatus::InvalidInput: return "invalid_input";
+    case SmoothStatus::NumericalFailure: return "numerical_failure";
+    case SmoothStatus::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void require(bool ok, const char* field, const char* rule) {
+  if (!ok) throw std::invalid_argument(std::string("smoother.") + field + " " + rule);
+}
+
+}  // namespace
+
+void SmootherSettings::validate() const {
+  require(smoothness_weight_s >= 0.0 && std::isfinite(smoothness_weight_s), "smoothness_weight_s", "must be >= 0");
+  require(jerk_weight_s >= 0.0 && std::isfinite(jerk_weight_s), "jerk_weight_s", "must be >= 0");
+  require(max_segment_cells > 0.0 && std::isfinite(max_segment_cells), "max_segment_cells", "must be > 0");
+  require(corridor_growth_cells >= 0 && corridor_growth_cells <= 64, "corridor_growth_cells", "must lie in [0, 64]");
+  require(std::isfinite(mover_pad_m), "mover_pad_m", "must be finite");
+  require(limit_margin >= 0.0 && limit_margin < 0.1, "limit_margin", "must lie in [0, 0.1)");
+  require(max_iterations > 0, "max_iterations", "must be > 0");
+  require(max_cpu_time_s > 0.0 && std::isfinite(max_cpu_time_s), "max_cpu_time_s", "must be > 0");
+  require(tolerance > 0.0 && tolerance < 1.0, "tolerance", "must lie in (0, 1)");
+  require(constraint_tolerance > 0.0 && constraint_tolerance < 1.0, "constraint_tolerance", "must lie in (0, 1)");
+  require(solver_log_level >= 0 && solver_log_level <= 12, "solver_log_level", "must lie in [0, 12]");
+  require(!nlopt_algorithm.empty(), "nlopt_algorithm", "must name an NLopt algorithm");
+}
+
+std::string SmoothResult::brief() const {
+  std::ostringstream os;
+  os.precision(4);
+  os << solver << " " << toString(status);
+  if (trajectory.segmentCount() > 0) {
+    os << ", F " << before.total() << " -> " << after.total() << " s (time " << after.time_s << " s, energy "
+       << after.energy << "), " << size.waypoints << " waypoints, " << iterations << " iterations, " << solve_ms
+       << " ms, validation " << validation.brief();
+  } else if (!message.empty()) {
+    os << " (" << message << ")";
+  }
+  return os.str();
+}
+
+std::vector<std::string> smootherNames() { return {"ipopt", "nlopt"}; }
+
+std::unique_ptr<Smoother> makeSmoother(const std::string& name, const SmootherSettings& settings) {
+  settings.validate();
+  if (name == "ipopt") return std::make_unique<IpoptSmoother>(settings);
+  if (name == "nlopt") return std::make_unique<NloptSmoother>(settings);
+  throw std::invalid_argument("unknown smoother '" + name + "' (choose ipopt or nlopt)");
+}
+
+}  // namespace gmaponet::opt

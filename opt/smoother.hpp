@@ -1,0 +1,161 @@
+#pragma once
+/// @file The trajectory stage: a coarse path from any planner becomes a flyable, time-parameterised
+/// trajectory that minimises the paper's delivery objective (eq 32) under the flight constraints
+/// (eqs 33–36), obstacle clearance, a turn-angle and an acceleration limit.
+///
+/// The nonlinear program (opt/trajectory_nlp.hpp has the details):
+///   variables   interior waypoints p_1 … p_{N−1} (the coarse path resampled so that no segment is
+///               longer than one cell; p_0 and p_N fixed), one speed v_i per segment, and the arrival
+///               times t_1 … t_N (linked to the others by v_i (t_{i+1} − t_i) = |p_{i+1} − p_i|; they
+///               make moving obstacles and T_max sparse, local constraints);
+///   objective   eq 32: (t_N − t_0) + ρ · load · Σ |p_{i+1} − p_i|, plus a smoothness term
+///               w₂ Σ |Δ²p_i|² / cell² + w₃ Σ |Δ³p_i|² / cell²;
+///   constraints v_min ≤ v_i ≤ min(v_max, eq 34's thrust limit for the load) (eqs 34, 35);
+///               t_N − t_0 ≤ T_max (eq 36); p_i inside a free box of the corridor (opt/corridor.hpp),
+///               which carries the safety radius and the eq 33 altitude band; the heading change at
+///               every interior waypoint ≤ max_turn_angle_deg; |v_{i+1}² − v_i²| / (l_i + l_{i+1}) ≤
+///               max_accel_mps2 (core::transitionAcceleration, as the validator checks it); and for every
+///               moving obstacle whose path comes near a segment, samples of the segment at their
+///               times stay outside the obstacle's box grown by the safety radius (smooth
+///               superellipsoid bound, padded for the motion between samples).
+/// After every solve core::validateTrajectory re-checks the result; its report is part of the result.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/objective.hpp"
+#include "core/trajectory.hpp"
+#include "core/uav.hpp"
+#include "core/validator.hpp"
+#include "core/world.hpp"
+
+namespace gmaponet::opt {
+
+/// How a smoothing run ended.
+enum class SmoothStatus {
+  Solved,            ///< converged to the requested tolerance
+  SolvedAcceptable,  ///< converged to the solver's looser "acceptable" tolerance
+  Infeasible,        ///< the constraints cannot all hold (the solver's reason is in solver_status)
+  NoCorridor,        ///< the coarse path comes closer to an obstacle than the safety radius, or leaves the band
+  MaxIterations,     ///< iteration or evaluation budget exhausted
+  Timeout,           ///< CPU-time (Ipopt) or wall-time (NLopt) budget exhausted
+  InvalidInput,      ///< fewer than two distinct points, ends outside the map, bad query values
+  NumericalFailure,  ///< the solver stopped on round-off or a failed restoration
+  Failed,            ///< anything else (solver_status says what)
+};
+
+std::string toString(SmoothStatus status);
+
+/// Second derivatives handed to Ipopt.
+enum class HessianMode {
+  Exact,          ///< analytic Hessian of the Lagrangian (sparse)
+  LimitedMemory,  ///< Ipopt's L-BFGS approximation
+};
+
+/// Ipopt's derivative checker (finite differences at the starting point).
+enum class DerivativeTest { None, FirstOrder, SecondOrder };
+
+/// Smoother options. Objective weights are in seconds so that they add to eq 32's seconds.
+struct SmootherSettings {
+  /// w₂: weight of Σ |p_{i+1} − 2 p_i + p_{i−1}|² / cell², seconds. It rounds corners and keeps the
+  /// waypoints evenly spaced; 1 s trades one second of flight for a 90° corner spread over two cells.
+  double smoothness_weight_s = 1.0;
+  /// w₃: weight of Σ |Δ³p_i|² / cell² (the "jerk" of the waypoint sequence), seconds.
+  double jerk_weight_s = 0.1;
+  /// Resampling: no segment of the decision path is longer than this many cells.
+  double max_segment_cells = 1.0;
+  /// Corridor boxes grow at most this many cell layers beyond their seed on every side.
+  int corridor_growth_cells = 2;
+  /// Moving obstacles: largest distance the vehicle and an obstacle may move relative to each other
+  /// between two constraint samples, halved, metres; it is added to the obstacle's box, and segments
+  /// near obstacles get as many samples as needed. ≤ 0: max(safety radius, a tenth of a cell).
+  double mover_pad_m = 0.0;
+  /// Every limit is tightened by this fraction inside the NLP, so that a solution within the solver's
+  /// tolerance still passes the validator's exact check.
+  double limit_margin = 1e-4;
+
+  int max_iterations = 3000;        ///< Ipopt iterations / NLopt evaluations budget
+  double max_cpu_time_s = 10.0;     ///< Ipopt: max_cpu_time; NLopt: wall time (it has no CPU clock)
+  double tolerance = 1e-7;          ///< Ipopt tol; NLopt relative tolerance on x and f
+  double constraint_tolerance = 1e-7;  ///< Ipopt constr_viol_tol; NLopt constraint tolerance
+  HessianMode hessian = HessianMode::Exact;
+  bool adaptive_mu = true;          ///< Ipopt mu_strategy adaptive (else monotone)
+  DerivativeTest derivative_test = DerivativeTest::None;
+  /// Keep the solver's own log in SmoothResult::solver_log (the library itself never prints).
+  bool capture_solver_log = false;
+  int solver_log_level = 5;         ///< Ipopt journal level of the captured log (5: one line per iteration)
+  std::string nlopt_algorithm = "LD_SLSQP";  ///< NLopt gradient-based algorithm with constraints
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// One smoothing problem.
+struct SmoothQuery {
+  std::vector<core::Vec3> coarse_path_m;  ///< from any planner, start first, goal last (local frame, metres)
+  /// Optional arrival time per coarse point (space–time planners): the warm start keeps this timing,
+  /// which matters near moving obstacles. Empty: the warm start flies at cruise speed.
+  std::vector<double> coarse_times_s;
+  double load_kg = 0.0;                   ///< payload carried (eqs 32, 34)
+  double start_time_s = 0.0;              ///< world time at the first point (moving obstacles)
+};
+
+/// Size of the NLP that was solved.
+struct ProblemSize {
+  std::size_t waypoints = 0;            ///< points of the resampled path, fixed ends included
+  std::size_t variables = 0;
+  std::size_t constraints = 0;
+  std::size_t jacobian_nonzeros = 0;
+  std::size_t hessian_nonzeros = 0;     ///< lower triangle
+  std::size_t mover_constraints = 0;    ///< rows that keep samples away from moving obstacles
+};
+
+/// What a smoother returns (shaped like Ceres' Solver::Summary).
+struct SmoothResult {
+  SmoothStatus status = SmoothStatus::Failed;
+  std::string message;        ///< one line: what happened and where
+  std::string solver;         ///< "ipopt" or "nlopt:LD_SLSQP"
+  std::string solver_status;  ///< the solver's own return code, e.g. "Infeasible_Problem_Detected"
+  core::Trajectory trajectory;  ///< the solver's final point (also when not usable: see validation)
+  core::Trajectory initial;     ///< the warm start: resampled coarse path at its warm-start speeds
+  core::ObjectiveTerms before;  ///< eq 32 of `initial`
+  core::ObjectiveTerms after;   ///< eq 32 of `trajectory`
+  double smoothness_before = 0.0;  ///< the smoothness term of the NLP objective at the warm start, s
+  double smoothness_after = 0.0;
+  double max_constraint_violation = 0.0;  ///< of the NLP at the final point (bounds included)
+  int iterations = 0;          ///< Ipopt iterations / NLopt objective evaluations
+  double setup_ms = 0.0;       ///< resampling, corridor and NLP construction, milliseconds
+  double solve_ms = 0.0;       ///< the solver call, milliseconds
+  ProblemSize size;
+  core::ValidationReport validation;  ///< core::validateTrajectory of `trajectory`
+  std::string solver_log;      ///< with capture_solver_log
+
+  /// The solver converged (Solved or SolvedAcceptable).
+  bool converged() const { return status == SmoothStatus::Solved || status == SmoothStatus::SolvedAcceptable; }
+  /// Converged and the validator found nothing: safe to fly and export.
+  bool usable() const { return converged() && validation.ok(); }
+  /// One line: status, objective before → after, time, validation.
+  std::string brief() const;
+};
+
+/// The interface both solvers implement. Not thread-safe per object; Ipopt solves are serialised
+/// process-wide because its linear solver (MUMPS) is not thread-safe.
+class Smoother {
+ public:
+  virtual ~Smoother() = default;
+  /// "ipopt" or "nlopt".
+  virtual std::string name() const = 0;
+  /// Smooths one coarse path. Expected outcomes (infeasible, no corridor, budget) are statuses,
+  /// never exceptions.
+  virtual SmoothResult smooth(const core::World& world, const core::UavParams& uav, const SmoothQuery& query) = 0;
+};
+
+/// Names accepted by makeSmoother().
+std::vector<std::string> smootherNames();
+
+/// "ipopt" or "nlopt". Throws std::invalid_argument for another name or invalid settings.
+std::unique_ptr<Smoother> makeSmoother(const std::string& name, const SmootherSettings& settings = {});
+
+}  // namespace gmaponet::opt

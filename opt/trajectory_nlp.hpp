@@ -1,0 +1,144 @@
+#pragma once
+/// @file The trajectory NLP shared by the Ipopt and NLopt smoothers: variables, bounds, objective,
+/// constraints and their exact first and second derivatives in sparse triplet form.
+///
+/// Layout of x (D = 3 on 3D worlds, 2 on 2D worlds where the height stays the path's):
+///   [p_1 … p_{N−1}] (D each) | v_0 … v_{N−1} | t_1 … t_N (only when moving obstacles come near).
+/// Without arrival times, eq 32's time term is Σ l_i / v_i and eq 36 is one row Σ l_i / v_i ≤ T_max.
+/// With them (moving obstacles need the time at which each sample is flown), the time term is
+/// t_N − t_0, eq 36 is the bound t_N ≤ t_0 + T_max and time-link rows tie times to speeds.
+/// Rows of g, each a function of a handful of neighbouring variables (so the Jacobian has O(N)
+/// nonzeros and the Hessian is banded; only the eq 36 row of the untimed form is dense):
+///   time link   (v_i (t_{i+1} − t_i) − l_i) / h = 0                       i = 0 … N−1 (timed)
+///   flight time Σ l_i / v_i ≤ T_max                                       (untimed)
+///   turn        (d_{i−1} · d_i − cos θ_max · l_{i−1} l_i) / h² ≥ 0         i = 1 … N−1
+///   accel       −a_max ≤ (v_{i+1}² − v_i²) / (l_i + l_{i+1}) ≤ a_max       i = 0 … N−2
+///   mover       (Σ_k ((q_k − c_k(τ)) / a_k)⁴)^¼ − 3^¼ ≥ 0 at samples q = (1−s) p_i + s p_{i+1},
+///               τ = (1−s) t_i + s t_{i+1}
+///   length cap  (|d_i|² − l_cap²) / h² ≤ 0 on segments with mover rows (bounds the motion between samples)
+/// with d_i = p_{i+1} − p_i, l_i = sqrt(|d_i|² + ε²) (ε = 1e-6 cell keeps l smooth), h the mean
+/// segment length of the warm start. The superellipsoid ‖u‖₄ ≥ 3^¼ lies outside the box |u_k| < 1,
+/// i.e. outside the obstacle's box grown by the safety radius and the pad along every axis, so a
+/// feasible sample is at least radius + pad away (Euclidean) from the obstacle, and every point
+/// between two samples — within pad of one of them in the obstacle's moving frame — keeps the radius.
+/// Bounds: p_i ∈ box_{i−1} ∩ box_i of the corridor, v_i ∈ [v_min, min(v_max, thrust limit)],
+/// t_i ∈ [t_0, t_0 + T_max], all tightened by the limit margin.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/moving_obstacle.hpp"
+#include "opt/corridor.hpp"
+#include "opt/smoother.hpp"
+
+namespace gmaponet::opt {
+
+/// One term of the objective or one row of the constraints (opaque outside the .cpp).
+struct NlpTerm;
+struct NlpBuild;
+
+/// The NLP, ready to hand to a solver. Built by buildTrajectoryNlp().
+class TrajectoryNlp {
+ public:
+  ~TrajectoryNlp();
+  TrajectoryNlp(TrajectoryNlp&&) noexcept;
+  TrajectoryNlp& operator=(TrajectoryNlp&&) noexcept;
+
+  int variableCount() const { return static_cast<int>(x_lo_.size()); }
+  int constraintCount() const { return static_cast<int>(g_lo_.size()); }
+  const std::vector<double>& lowerBounds() const { return x_lo_; }
+  const std::vector<double>& upperBounds() const { return x_hi_; }
+  const std::vector<double>& constraintLower() const { return g_lo_; }
+  const std::vector<double>& constraintUpper() const { return g_hi_; }
+  /// Warm start, inside the bounds.
+  const std::vector<double>& startPoint() const { return x0_; }
+
+  double objective(const double* x) const;
+  void objectiveGradient(const double* x, double* grad) const;
+  void constraintValues(const double* x, double* g) const;
+
+  std::size_t jacobianNonzeros() const { return jac_rows_.size(); }
+  const std::vector<int>& jacobianRows() const { return jac_rows_; }
+  const std::vector<int>& jacobianCols() const { return jac_cols_; }
+  void jacobianValues(const double* x, double* values) const;
+
+  /// Lower triangle (row ≥ col) of the Hessian of the Lagrangian.
+  std::size_t hessianNonzeros() const { return hess_rows_.size(); }
+  const std::vector<int>& hessianRows() const { return hess_rows_; }
+  const std::vector<int>& hessianCols() const { return hess_cols_; }
+  /// obj_factor · ∇²f + Σ_r lambda[r] ∇²g_r.
+  void hessianValues(const double* x, double obj_factor, const double* lambda, double* values) const;
+
+  /// The smoothness part of the objective, seconds.
+  double smoothness(const double* x) const;
+  /// Largest violation of a bound or a constraint at x, in the units of the rows.
+  double maxViolation(const double* x, std::string* where = nullptr) const;
+  /// The trajectory at x: positions, speeds and times recomputed exactly from them (retime).
+  core::Trajectory trajectory(const double* x) const;
+  /// True when the arrival times are variables (moving obstacles near the path).
+  bool timed() const { return timed_; }
+  /// "turn at waypoint 12", "mover 1 at segment 40 (s = 0.25)", … for messages.
+  std::string describeRow(int row) const;
+
+  ProblemSize size() const;
+
+ private:
+  friend struct NlpBuilder;
+  friend NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
+                                     const SmootherSettings& settings);
+  TrajectoryNlp();
+
+  // Local evaluation of one term: value, and optionally gradient / Hessian over its local variables.
+  double evalTerm(const NlpTerm& term, const double* x, double* grad, double* hess) const;
+
+  int dims_ = 3;
+  int segments_ = 0;
+  bool timed_ = false;
+  core::Vec3 first_ = core::Vec3::Zero();
+  core::Vec3 last_ = core::Vec3::Zero();
+  double fixed_z_ = 0.0;
+  double t0_ = 0.0;
+  double load_kg_ = 0.0;
+  // constants of the rows
+  double energy_per_m_ = 0.0;   // ρ · load, s/m
+  double w2_ = 0.0;             // smoothness weight / cell²
+  double w3_ = 0.0;
+  double cos_turn_ = 0.5;
+  double accel_ = 3.0;
+  double accel_scale_ = 196.0;
+  double h_ = 1.0;
+  double eps2_ = 1e-12;
+  std::vector<core::MovingObstacle> movers_;
+
+  std::vector<double> x_lo_, x_hi_, g_lo_, g_hi_, x0_;
+  std::vector<NlpTerm> objective_terms_;
+  std::vector<NlpTerm> row_terms_;     // every term knows its row; a row may have several terms
+  std::vector<int> row_first_term_;    // for messages
+  std::vector<int> jac_rows_, jac_cols_;
+  std::vector<int> hess_rows_, hess_cols_;
+  std::size_t mover_rows_ = 0;
+};
+
+/// Outcome of building the NLP: the problem, or the status and message that stop the run early.
+struct NlpBuild {
+  std::unique_ptr<TrajectoryNlp> nlp;   ///< null when the run stops before any solve
+  SmoothStatus status = SmoothStatus::Failed;
+  std::string message;
+  core::Trajectory initial;             ///< warm start (empty when the input was unusable)
+  double smoothness_before = 0.0;
+};
+
+/// Resamples the coarse path, builds the corridor and the NLP. Never throws for expected problems:
+/// a coarse path with fewer than two distinct points is InvalidInput, no speed satisfying eqs 34 and
+/// 35 is Infeasible, a path too close to an obstacle (or outside the band) is NoCorridor.
+NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
+                            const SmootherSettings& settings);
+
+/// Fills the parts of a result that do not depend on the solver: the trajectory at x, eq 32 after,
+/// smoothness, the NLP's own violation and the validator's report. Downgrades a converged status to
+/// Infeasible when x violates the NLP by more than `violation_tol` (naming the row).
+void finishResult(const core::World& world, const core::UavParams& uav, const TrajectoryNlp& nlp,
+                  const std::vector<double>& x, double violation_tol, SmoothResult& result);
+
+}  // namespace gmaponet::opt

@@ -1,0 +1,68 @@
+// The NLopt (SLSQP) smoother behind the same interface: same answers as Ipopt.
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "core/uav.hpp"
+#include "opt/ipopt_smoother.hpp"
+#include "opt/nlopt_smoother.hpp"
+#include "tests/opt/opt_test_worlds.hpp"
+
+namespace gmaponet {
+namespace {
+
+TEST(NloptSmoother, StraightCorridorGivesTheLargestFeasibleSpeed) {
+  const core::Scenario s = test::straightCorridor(16);
+  opt::NloptSmoother smoother;
+  const auto& g = s.world.grid();
+  const opt::SmoothResult r = smoother.smooth(s.world, s.uav, {{g.center(s.start), g.center(s.goal)}, {}, 3.0, 0.0});
+  ASSERT_TRUE(r.usable()) << r.brief() << " " << r.message;
+  EXPECT_EQ(r.solver, "nlopt:LD_SLSQP");
+  const double v = core::maxFeasibleSpeed(s.uav, 3.0);
+  for (double speed : r.trajectory.speeds_mps) EXPECT_NEAR(speed, v, v * 2e-4);
+}
+
+TEST(NloptSmoother, AgreesWithIpoptOnTheSameProblem) {
+  for (bool with_mover : {false, true}) {
+    const core::Scenario s = test::mixedWorld(with_mover);
+    const opt::SmoothQuery q{test::mixedCoarsePath(), {}, s.load_kg, 0.0};
+    opt::IpoptSmoother ipopt;
+    opt::NloptSmoother nlopt;
+    const opt::SmoothResult a = ipopt.smooth(s.world, s.uav, q);
+    const opt::SmoothResult b = nlopt.smooth(s.world, s.uav, q);
+    ASSERT_TRUE(a.usable()) << a.brief() << " " << a.message;
+    ASSERT_TRUE(b.usable()) << b.brief() << " " << b.message;
+    EXPECT_EQ(a.size.variables, b.size.variables);
+    // The same NLP: both reach the same objective (eq 32 + smoothness) to solver tolerance.
+    EXPECT_NEAR(a.after.total() + a.smoothness_after, b.after.total() + b.smoothness_after,
+                1e-4 * (a.after.total() + a.smoothness_after))
+        << "with_mover " << with_mover;
+    EXPECT_NEAR(a.after.time_s, b.after.time_s, 1e-3 * a.after.time_s);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < a.trajectory.positions_m.size(); ++i) {
+      worst = std::max(worst, (a.trajectory.positions_m[i] - b.trajectory.positions_m[i]).norm());
+    }
+    EXPECT_LT(worst, 0.5) << "waypoints differ by up to " << worst << " m";
+  }
+}
+
+TEST(NloptSmoother, TooSmallFlightTimeLimitIsInfeasible) {
+  core::Scenario s = test::straightCorridor(16);
+  s.uav.max_flight_time_s = 5.0;
+  opt::NloptSmoother smoother;
+  const auto& g = s.world.grid();
+  const opt::SmoothResult r = smoother.smooth(s.world, s.uav, {{g.center(s.start), g.center(s.goal)}, {}, 0.0, 0.0});
+  EXPECT_EQ(r.status, opt::SmoothStatus::Infeasible) << r.brief() << " " << r.message;
+  EXPECT_FALSE(r.usable());
+  EXPECT_FALSE(r.solver_status.empty());
+}
+
+TEST(NloptSmoother, UnknownAlgorithmIsAConfigurationError) {
+  opt::SmootherSettings s;
+  s.nlopt_algorithm = "LD_NOPE";
+  EXPECT_THROW(opt::NloptSmoother{s}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gmaponet
