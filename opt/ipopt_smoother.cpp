@@ -203,6 +203,9 @@ IpoptSmoother::IpoptSmoother(SmootherSettings settings)
   o.SetNumericValue("tol", settings_.tolerance);
   o.SetNumericValue("constr_viol_tol", settings_.constraint_tolerance);
   o.SetStringValue("linear_solver", "mumps");
+  // MUMPS allocates its workspace on every factorization; Ipopt's default of 1000 % of the estimate
+  // costs page faults worth ~20 % of a small solve. Ipopt enlarges it by itself when MUMPS needs more.
+  o.SetIntegerValue("mumps_mem_percent", 10);
   o.SetStringValue("mu_strategy", settings_.adaptive_mu ? "adaptive" : "monotone");
   o.SetStringValue("hessian_approximation",
                    settings_.hessian == HessianMode::Exact ? "exact" : "limited-memory");
@@ -227,46 +230,26 @@ IpoptSmoother::IpoptSmoother(IpoptSmoother&&) noexcept = default;
 IpoptSmoother& IpoptSmoother::operator=(IpoptSmoother&&) noexcept = default;
 
 SmoothResult IpoptSmoother::smooth(const core::World& world, const core::UavParams& uav, const SmoothQuery& query) {
-  SmoothResult result;
-  result.solver = "ipopt";
-  const auto t_setup = std::chrono::steady_clock::now();
-  NlpBuild build = buildTrajectoryNlp(world, uav, query, settings_);
-  result.setup_ms = msSince(t_setup);
-  result.initial = build.initial;
-  if (!build.initial.positions_m.empty()) result.before = core::evaluateObjective(build.initial, uav);
-  result.smoothness_before = build.smoothness_before;
-  if (!build.nlp) {
-    result.status = build.status;
-    result.message = build.message;
-    result.solver_status = "not_run";
-    return result;
-  }
-  const TrajectoryNlp& nlp = *build.nlp;
-  result.size = nlp.size();
-  if (!app_->ready) {
-    result.status = SmoothStatus::Failed;
-    result.solver_status = app_->init_error;
-    result.message = "Ipopt could not be initialised (" + app_->init_error + ")";
-    return result;
-  }
-
-  Ipopt::SmartPtr<TrajectoryTnlp> tnlp = new TrajectoryTnlp(nlp);
-  Ipopt::ApplicationReturnStatus status;
-  {
+  return runSmoothing(world, uav, query, settings_, "ipopt", [&](const TrajectoryNlp& nlp, SmoothResult& result) {
+    if (!app_->ready) {
+      result.status = SmoothStatus::Failed;
+      result.solver_status = app_->init_error;
+      result.message = "Ipopt could not be initialised (" + app_->init_error + ")";
+      return nlp.startPoint();
+    }
+    Ipopt::SmartPtr<TrajectoryTnlp> tnlp = new TrajectoryTnlp(nlp);
     const std::lock_guard<std::mutex> lock(ipoptMutex());
     app_->log.clear();
     const auto t_solve = std::chrono::steady_clock::now();
-    status = app_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
-    result.solve_ms = msSince(t_solve);
+    const Ipopt::ApplicationReturnStatus status = app_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    result.solve_ms += msSince(t_solve);
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->app->Statistics();
-    if (IsValid(stats)) result.iterations = stats->IterationCount();
-    result.solver_log = app_->log;
-  }
-  result.status = statusOf(status);
-  result.solver_status = statusName(status);
-  if (!result.converged()) result.message = "Ipopt returned " + result.solver_status;
-  finishResult(world, uav, nlp, tnlp->solution(), 1e-5, result);
-  return result;
+    if (IsValid(stats)) result.iterations += stats->IterationCount();
+    result.solver_log += app_->log;
+    result.status = statusOf(status);
+    result.solver_status = statusName(status);
+    return tnlp->solution();
+  });
 }
 
 }  // namespace gmaponet::opt

@@ -117,68 +117,47 @@ NloptSmoother::NloptSmoother(SmootherSettings settings) : settings_(std::move(se
 }
 
 SmoothResult NloptSmoother::smooth(const core::World& world, const core::UavParams& uav, const SmoothQuery& query) {
-  SmoothResult result;
-  result.solver = "nlopt:" + settings_.nlopt_algorithm;
-  const auto t_setup = std::chrono::steady_clock::now();
-  NlpBuild build = buildTrajectoryNlp(world, uav, query, settings_);
-  result.initial = build.initial;
-  if (!build.initial.positions_m.empty()) result.before = core::evaluateObjective(build.initial, uav);
-  result.smoothness_before = build.smoothness_before;
-  if (!build.nlp) {
-    result.setup_ms = msSince(t_setup);
-    result.status = build.status;
-    result.message = build.message;
-    result.solver_status = "not_run";
-    return result;
-  }
-  const TrajectoryNlp& nlp = *build.nlp;
-  result.size = nlp.size();
-  const auto n = static_cast<unsigned>(nlp.variableCount());
-  const NloptView view(nlp);
-  nlopt::opt opt(settings_.nlopt_algorithm.c_str(), n);
-  opt.set_lower_bounds(nlp.lowerBounds());
-  opt.set_upper_bounds(nlp.upperBounds());
-  opt.set_min_objective(objectiveFn, const_cast<NloptView*>(&view));
-  if (!view.inequalities.empty()) {
-    opt.add_inequality_mconstraint(inequalityFn, const_cast<NloptView*>(&view),
-                                   std::vector<double>(view.inequalities.size(), settings_.constraint_tolerance));
-  }
-  if (!view.equalities.empty()) {
-    opt.add_equality_mconstraint(equalityFn, const_cast<NloptView*>(&view),
-                                 std::vector<double>(view.equalities.size(), settings_.constraint_tolerance));
-  }
-  opt.set_xtol_rel(settings_.tolerance);
-  opt.set_ftol_rel(settings_.tolerance);
-  opt.set_maxeval(settings_.max_iterations);
-  opt.set_maxtime(settings_.max_cpu_time_s);
-  result.setup_ms = msSince(t_setup);
-
-  std::vector<double> x = nlp.startPoint();
-  double f = 0.0;
-  const auto t_solve = std::chrono::steady_clock::now();
-  nlopt::result code = nlopt::FAILURE;
-  std::string thrown;
-  try {
-    code = opt.optimize(x, f);
-  } catch (const std::bad_alloc&) {
-    code = nlopt::OUT_OF_MEMORY;
-  } catch (const std::exception& e) {
-    // The C++ wrapper throws for negative results; x holds the last point either way.
-    code = opt.last_optimize_result();
-    thrown = e.what();
-  }
-  result.solve_ms = msSince(t_solve);
-  result.iterations = opt.get_numevals();
-  result.status = statusOf(code);
-  result.solver_status = nlopt_result_to_string(static_cast<nlopt_result>(code));
-  if (!thrown.empty()) result.solver_status += " (" + thrown + ")";
-  if (!result.converged()) result.message = "NLopt returned " + result.solver_status;
-  finishResult(world, uav, nlp, x, 1e-5, result);
-  if (!result.converged() && result.status != SmoothStatus::MaxIterations && result.status != SmoothStatus::Timeout &&
-      result.max_constraint_violation > 1e-5) {
-    result.status = SmoothStatus::Infeasible;  // SLSQP gives up with "incompatible constraints" this way
-  }
-  return result;
+  const std::string name = "nlopt:" + settings_.nlopt_algorithm;
+  return runSmoothing(world, uav, query, settings_, name, [&](const TrajectoryNlp& nlp, SmoothResult& result) {
+    const auto n = static_cast<unsigned>(nlp.variableCount());
+    const NloptView view(nlp);
+    nlopt::opt opt(settings_.nlopt_algorithm.c_str(), n);
+    opt.set_lower_bounds(nlp.lowerBounds());
+    opt.set_upper_bounds(nlp.upperBounds());
+    opt.set_min_objective(objectiveFn, const_cast<NloptView*>(&view));
+    if (!view.inequalities.empty()) {
+      opt.add_inequality_mconstraint(inequalityFn, const_cast<NloptView*>(&view),
+                                     std::vector<double>(view.inequalities.size(), settings_.constraint_tolerance));
+    }
+    if (!view.equalities.empty()) {
+      opt.add_equality_mconstraint(equalityFn, const_cast<NloptView*>(&view),
+                                   std::vector<double>(view.equalities.size(), settings_.constraint_tolerance));
+    }
+    opt.set_xtol_rel(settings_.tolerance);
+    opt.set_ftol_rel(settings_.tolerance);
+    opt.set_maxeval(settings_.max_iterations);
+    opt.set_maxtime(settings_.max_cpu_time_s);
+    std::vector<double> x = nlp.startPoint();
+    double f = 0.0;
+    const auto t_solve = std::chrono::steady_clock::now();
+    nlopt::result code = nlopt::FAILURE;
+    std::string thrown;
+    try {
+      code = opt.optimize(x, f);
+    } catch (const std::bad_alloc&) {
+      code = nlopt::OUT_OF_MEMORY;
+    } catch (const std::exception& e) {
+      // The C++ wrapper throws for negative results; x holds the last point either way.
+      code = opt.last_optimize_result();
+      thrown = e.what();
+    }
+    result.solve_ms += msSince(t_solve);
+    result.iterations += opt.get_numevals();
+    result.status = statusOf(code);
+    result.solver_status = nlopt_result_to_string(static_cast<nlopt_result>(code));
+    if (!thrown.empty()) result.solver_status += " (" + thrown + ")";
+    return x;
+  });
 }
 
 }  // namespace gmaponet::opt

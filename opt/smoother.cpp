@@ -38,6 +38,10 @@ void SmootherSettings::validate() const {
   require(max_segment_cells > 0.0 && std::isfinite(max_segment_cells), "max_segment_cells", "must be > 0");
   require(corridor_growth_cells >= 0 && corridor_growth_cells <= 64, "corridor_growth_cells", "must lie in [0, 64]");
   require(std::isfinite(mover_pad_m), "mover_pad_m", "must be finite");
+  require(mover_window_fraction >= 0.0 && mover_window_fraction <= 10.0, "mover_window_fraction", "must lie in [0, 10]");
+  require(mover_window_slack_s >= 0.0 && std::isfinite(mover_window_slack_s), "mover_window_slack_s", "must be >= 0");
+  require(max_mover_rounds >= 1 && max_mover_rounds <= 20, "max_mover_rounds", "must lie in [1, 20]");
+  require(mover_row_neighbours >= 0 && mover_row_neighbours <= 1000, "mover_row_neighbours", "must lie in [0, 1000]");
   require(limit_margin >= 0.0 && limit_margin < 0.1, "limit_margin", "must lie in [0, 0.1)");
   require(max_iterations > 0, "max_iterations", "must be > 0");
   require(max_cpu_time_s > 0.0 && std::isfinite(max_cpu_time_s), "max_cpu_time_s", "must be > 0");

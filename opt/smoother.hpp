@@ -72,6 +72,20 @@ struct SmootherSettings {
   /// between two constraint samples, halved, metres; it is added to the obstacle's box, and segments
   /// near obstacles get as many samples as needed. ≤ 0: max(safety radius, a tenth of a cell).
   double mover_pad_m = 0.0;
+  /// Moving obstacles get rows lazily: the first solve has none (unless `mover_rows_upfront`); when
+  /// the validator finds the result inside a moving obstacle, that obstacle gets rows on the segment
+  /// and its neighbours (`mover_row_neighbours` on each side) and the NLP is solved again — the first
+  /// repeat from the planner's timing (collision-free by construction), later ones from the last
+  /// result — at most `max_mover_rounds` solves in all. Paths that never meet an obstacle pay nothing
+  /// for it (measured: a timed NLP with mover rows needs 2–3× the iterations of the untimed one).
+  int max_mover_rounds = 4;
+  int mover_row_neighbours = 3;
+  /// Also give rows before the first solve to segments an obstacle can reach while the warm start
+  /// might fly them: during [t_0 + (1 − f)(t_i − t_0) − s, t_0 + (1 + f)(t_{i+1} − t_0) + s] with
+  /// f = mover_window_fraction and s = mover_window_slack_s.
+  bool mover_rows_upfront = false;
+  double mover_window_fraction = 0.5;
+  double mover_window_slack_s = 5.0;
   /// Every limit is tightened by this fraction inside the NLP, so that a solution within the solver's
   /// tolerance still passes the validator's exact check.
   double limit_margin = 1e-4;
@@ -81,7 +95,9 @@ struct SmootherSettings {
   double tolerance = 1e-7;          ///< Ipopt tol; NLopt relative tolerance on x and f
   double constraint_tolerance = 1e-7;  ///< Ipopt constr_viol_tol; NLopt constraint tolerance
   HessianMode hessian = HessianMode::Exact;
-  bool adaptive_mu = true;          ///< Ipopt mu_strategy adaptive (else monotone)
+  /// Ipopt mu_strategy adaptive (else monotone). Monotone is the default: on the benchmark it needs
+  /// as many iterations and each is cheaper (no quality-function solves).
+  bool adaptive_mu = false;
   DerivativeTest derivative_test = DerivativeTest::None;
   /// Keep the solver's own log in SmoothResult::solver_log (the library itself never prints).
   bool capture_solver_log = false;
@@ -125,9 +141,10 @@ struct SmoothResult {
   double smoothness_before = 0.0;  ///< the smoothness term of the NLP objective at the warm start, s
   double smoothness_after = 0.0;
   double max_constraint_violation = 0.0;  ///< of the NLP at the final point (bounds included)
-  int iterations = 0;          ///< Ipopt iterations / NLopt objective evaluations
-  double setup_ms = 0.0;       ///< resampling, corridor and NLP construction, milliseconds
-  double solve_ms = 0.0;       ///< the solver call, milliseconds
+  int iterations = 0;          ///< Ipopt iterations / NLopt objective evaluations (all rounds)
+  int rounds = 0;              ///< NLP solves (more than one when moving-obstacle rows were added)
+  double setup_ms = 0.0;       ///< resampling, corridor and NLP construction, milliseconds (all rounds)
+  double solve_ms = 0.0;       ///< the solver calls, milliseconds (all rounds)
   ProblemSize size;
   core::ValidationReport validation;  ///< core::validateTrajectory of `trajectory`
   std::string solver_log;      ///< with capture_solver_log

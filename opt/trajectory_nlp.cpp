@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -540,6 +541,29 @@ std::vector<std::pair<Vec3, Vec3>> moverLegs(const core::MovingObstacle& m) {
   return legs;
 }
 
+// Box around everywhere the obstacle's centre goes during [ta, tb].
+Box moverSweptBox(const core::MovingObstacle& m, const std::vector<std::pair<Vec3, Vec3>>& legs, double ta,
+                  double tb) {
+  Box all{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
+  for (const auto& [p0, p1] : legs) {
+    all.lo = all.lo.cwiseMin(p0.cwiseMin(p1));
+    all.hi = all.hi.cwiseMax(p0.cwiseMax(p1));
+  }
+  const double cycle_s = m.speed_mps > 0.0 ? m.cycleLength() / m.speed_mps : 0.0;
+  if (cycle_s <= 0.0 || tb - ta >= cycle_s) return all;
+  // Positions every dt, each standing for the stretch of dt · speed around it.
+  const int n = std::clamp(static_cast<int>(std::ceil((tb - ta) / 0.5)), 1, 400);
+  const double dt = (tb - ta) / n;
+  Box b{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
+  for (int k = 0; k <= n; ++k) {
+    const Vec3 c = m.positionAt(ta + k * dt);
+    b.lo = b.lo.cwiseMin(c);
+    b.hi = b.hi.cwiseMax(c);
+  }
+  const Vec3 grow = Vec3::Constant(0.5 * dt * m.speed_mps);
+  return {b.lo - grow, b.hi + grow};
+}
+
 // Mover samples of one segment: how many pieces and the half axes of the excluded box.
 struct MoverPlan {
   int pieces = 0;  // 0: the obstacle never comes near this segment
@@ -549,7 +573,7 @@ struct MoverPlan {
 }  // namespace
 
 NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
-                            const SmootherSettings& settings) {
+                            const SmootherSettings& settings, const NlpRound& round) {
   settings.validate();
   uav.validate();
   NlpBuild out;
@@ -608,30 +632,69 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
     return fail(SmoothStatus::NoCorridor, "the goal " + fmt(pts.back()) + " lies outside the eq 33 altitude band");
   }
 
+  // Warm start: the planner's timing (shifted to start at start_time_s) or cruise speed.
+  const double t_max = uav.max_flight_time_s * (1.0 - margin);
+  std::vector<double> times(pts.size());
+  std::vector<double> speeds(static_cast<std::size_t>(n_seg));
+  const double cruise = std::clamp(uav.cruise_speed_mps, v_lo, v_hi);
+  times[0] = query.start_time_s;
+  for (int i = 0; i < n_seg; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (!warm_times.empty()) {
+      const double dt = warm_times[u + 1] - warm_times[u];
+      speeds[u] = dt > 0.0 ? std::clamp(seg_len(i) / dt, v_lo, v_hi) : v_hi;
+      times[u + 1] = query.start_time_s + warm_times[u + 1] - warm_times.front();
+    } else {
+      speeds[u] = cruise;
+      times[u + 1] = times[u] + seg_len(i) / cruise;
+    }
+  }
+  out.initial.positions_m = pts;
+  out.initial.speeds_mps = speeds;
+  out.initial.load_kg = query.load_kg;
+  out.initial.times_s = {query.start_time_s};
+  out.initial.retime();
+  // A later round starts from the previous result (same waypoints, so the same corridor).
+  std::vector<Vec3> warm_points = pts;
+  if (round.warm && round.warm->positions_m.size() == pts.size()) {
+    warm_points = round.warm->positions_m;
+    speeds = round.warm->speeds_mps;
+    times = round.warm->times_s;
+  }
+
   // Which segments each moving obstacle can reach: only those get rows (and then times are variables).
   const double pad_target =
       settings.mover_pad_m > 0.0 ? settings.mover_pad_m : std::max(uav.safety_radius_m, 0.1 * cs);
   const double shape = std::pow(3.0, 0.25);  // ‖u‖₄ = 3^¼ reaches out to 3^¼ a_k along an axis
   const std::vector<core::MovingObstacle>& movers = world.movers();
   std::vector<std::vector<MoverPlan>> mover_plans(movers.size(), std::vector<MoverPlan>(static_cast<std::size_t>(n_seg)));
+  out.mover_rows.assign(movers.size(), std::vector<char>(static_cast<std::size_t>(n_seg), 0));
   bool timed = false;
+  const double f = settings.mover_window_fraction;
+  const double slack = settings.mover_window_slack_s;
   for (std::size_t m = 0; m < movers.size(); ++m) {
     const auto legs = moverLegs(movers[m]);
     const double rel = 1.0 + movers[m].speed_mps / v_lo;  // relative motion per metre flown, at worst
     for (int i = 0; i < n_seg; ++i) {
+      const auto u = static_cast<std::size_t>(i);
       const double cap = 1.5 * seg_len(i);
       const int pieces = std::clamp(static_cast<int>(std::ceil(cap * rel / (2.0 * pad_target))), 1, 64);
       const double pad = cap * rel / (2.0 * pieces);
       const Vec3 a = movers[m].half_extent_m + Vec3::Constant(uav.safety_radius_m + pad);
       const Vec3 reach = shape * a;
-      const Box& box = corridor.boxes[static_cast<std::size_t>(i)];
-      for (const auto& [p0, p1] : legs) {
-        if (boxGap(box.lo, box.hi, p0.cwiseMin(p1) - reach, p0.cwiseMax(p1) + reach) <= 0.0) {
-          mover_plans[m][static_cast<std::size_t>(i)] = {pieces, a};
-          timed = true;
-          break;
-        }
+      const Box& box = corridor.boxes[u];
+      const bool forced = m < round.forced.size() && u < round.forced[m].size() && round.forced[m][u];
+      bool near = forced;
+      if (!near && settings.mover_rows_upfront) {
+        const double ta = query.start_time_s + (1.0 - f) * (times[u] - query.start_time_s) - slack;
+        const double tb = query.start_time_s + (1.0 + f) * (times[u + 1] - query.start_time_s) + slack;
+        const Box swept = moverSweptBox(movers[m], legs, ta, tb);
+        near = boxGap(box.lo, box.hi, swept.lo - reach, swept.hi + reach) <= 0.0;
       }
+      if (!near) continue;
+      mover_plans[m][u] = {pieces, a};
+      out.mover_rows[m][u] = 1;
+      timed = true;
     }
   }
 
@@ -656,29 +719,6 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
   for (int i = 0; i < n_seg; ++i) total += seg_len(i);
   P.h_ = total / n_seg;
 
-  // Warm start: the planner's timing (shifted to start at start_time_s) or cruise speed.
-  const double t_max = uav.max_flight_time_s * (1.0 - margin);
-  std::vector<double> times(pts.size());
-  std::vector<double> speeds(static_cast<std::size_t>(n_seg));
-  const double cruise = std::clamp(uav.cruise_speed_mps, v_lo, v_hi);
-  times[0] = query.start_time_s;
-  for (int i = 0; i < n_seg; ++i) {
-    const auto u = static_cast<std::size_t>(i);
-    if (!warm_times.empty()) {
-      const double dt = warm_times[u + 1] - warm_times[u];
-      speeds[u] = dt > 0.0 ? std::clamp(seg_len(i) / dt, v_lo, v_hi) : v_hi;
-      times[u + 1] = query.start_time_s + warm_times[u + 1] - warm_times.front();
-    } else {
-      speeds[u] = cruise;
-      times[u + 1] = times[u] + seg_len(i) / cruise;
-    }
-  }
-  out.initial.positions_m = pts;
-  out.initial.speeds_mps = speeds;
-  out.initial.load_kg = query.load_kg;
-  out.initial.times_s = {query.start_time_s};
-  out.initial.retime();
-
   // Variables and their bounds.
   const int n_var = (n_seg - 1) * P.dims_ + n_seg + (timed ? n_seg : 0);
   P.x_lo_.assign(static_cast<std::size_t>(n_var), -kInf);
@@ -691,14 +731,17 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
       const auto idx = static_cast<std::size_t>(b.posIndex(i, k));
       P.x_lo_[idx] = box.lo[k];
       P.x_hi_[idx] = std::max(box.lo[k], box.hi[k]);
-      P.x0_[idx] = pts[static_cast<std::size_t>(i)][k];
+      P.x0_[idx] = warm_points[static_cast<std::size_t>(i)][k];
     }
   }
   for (int i = 0; i < n_seg; ++i) {
     const auto idx = static_cast<std::size_t>(b.speedIndex(i));
     P.x_lo_[idx] = v_lo;
     P.x_hi_[idx] = v_hi;
-    P.x0_[idx] = speeds[static_cast<std::size_t>(i)];
+    // Without moving obstacles nothing rewards flying slower than the bounds allow, so the solver
+    // starts from the fastest feasible speed (fewer iterations); with them the planner's timing
+    // matters and is kept.
+    P.x0_[idx] = timed || round.warm ? speeds[static_cast<std::size_t>(i)] : v_hi;
   }
   if (timed) {
     for (int i = 1; i <= n_seg; ++i) {
@@ -867,11 +910,17 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
   return out;
 }
 
+namespace {
+
+// Everything about a result that does not depend on the solver: the trajectory at x, eq 32 after,
+// smoothness, the NLP's own violation and the validator's report. A converged status becomes
+// Infeasible when x violates the NLP by more than `violation_tol` (naming the row).
 void finishResult(const core::World& world, const core::UavParams& uav, const TrajectoryNlp& nlp,
                   const std::vector<double>& x, double violation_tol, SmoothResult& result) {
   result.trajectory = nlp.trajectory(x.data());
   result.after = core::evaluateObjective(result.trajectory, uav);
   result.smoothness_after = nlp.smoothness(x.data());
+  result.size = nlp.size();
   std::string where;
   result.max_constraint_violation = nlp.maxViolation(x.data(), &where);
   if (result.converged() && result.max_constraint_violation > violation_tol) {
@@ -880,8 +929,74 @@ void finishResult(const core::World& world, const core::UavParams& uav, const Tr
        << " by " << result.max_constraint_violation;
     result.status = SmoothStatus::Infeasible;
     result.message = os.str();
+  } else if (!result.converged() && result.status != SmoothStatus::MaxIterations &&
+             result.status != SmoothStatus::Timeout && result.max_constraint_violation > violation_tol) {
+    result.status = SmoothStatus::Infeasible;  // e.g. SLSQP's "incompatible constraints"
   }
   result.validation = core::validateTrajectory(world, result.trajectory, uav);
+}
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+SmoothResult runSmoothing(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
+                          const SmootherSettings& settings, const std::string& solver, const NlpSolveFn& solve) {
+  SmoothResult result;
+  result.solver = solver;
+  NlpRound round;
+  core::Trajectory previous;
+  for (int r = 0; r < settings.max_mover_rounds; ++r) {
+    const auto t_setup = std::chrono::steady_clock::now();
+    NlpBuild build = buildTrajectoryNlp(world, uav, query, settings, round);
+    result.setup_ms += msSince(t_setup);
+    if (r == 0) {
+      result.initial = build.initial;
+      if (!build.initial.positions_m.empty()) result.before = core::evaluateObjective(build.initial, uav);
+      result.smoothness_before = build.smoothness_before;
+    }
+    if (!build.nlp) {
+      result.status = build.status;
+      result.message = build.message;
+      result.solver_status = "not_run";
+      return result;
+    }
+    result.message.clear();
+    const std::vector<double> x = solve(*build.nlp, result);
+    ++result.rounds;
+    if (!result.converged() && result.message.empty()) result.message = solver + " returned " + result.solver_status;
+    finishResult(world, uav, *build.nlp, x, 1e-5, result);
+    if (!result.converged() || world.movers().empty()) break;
+    // Rows for the obstacle nearest to every moving collision, where the window left them out.
+    bool added = false;
+    round.forced = build.mover_rows;
+    for (const core::Violation& v : result.validation.violations) {
+      if (v.kind != core::ViolationKind::MovingCollision) continue;
+      std::size_t nearest = 0;
+      double best = kInf;
+      for (std::size_t m = 0; m < world.movers().size(); ++m) {
+        const double d = world.movers()[m].distance(v.where_m, v.t_s);
+        if (d < best) {
+          best = d;
+          nearest = m;
+        }
+      }
+      auto& row = round.forced[nearest];
+      const auto k = static_cast<std::size_t>(settings.mover_row_neighbours);
+      const std::size_t lo = v.segment > k ? v.segment - k : 0;
+      for (std::size_t s = lo; s <= v.segment + k && s < row.size(); ++s) {
+        if (!row[s]) added = true;
+        row[s] = 1;
+      }
+    }
+    if (!added) break;
+    // The first repeat starts from the planner's timing, which dodged the obstacles; later ones
+    // from the last result, which already has rows for the earlier collisions.
+    previous = result.trajectory;
+    round.warm = r == 0 ? nullptr : &previous;
+  }
   if (!result.validation.ok()) {
     const core::Violation& v = result.validation.violations.front();
     std::ostringstream os;
@@ -889,6 +1004,7 @@ void finishResult(const core::World& world, const core::UavParams& uav, const Tr
     os << "validation: " << result.validation.brief() << " (first: " << v.what << ")";
     result.message = os.str();
   }
+  return result;
 }
 
 }  // namespace gmaponet::opt

@@ -24,6 +24,7 @@
 /// Bounds: p_i ∈ box_{i−1} ∩ box_i of the corridor, v_i ∈ [v_min, min(v_max, thrust limit)],
 /// t_i ∈ [t_0, t_0 + T_max], all tightened by the limit margin.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@ namespace gmaponet::opt {
 /// One term of the objective or one row of the constraints (opaque outside the .cpp).
 struct NlpTerm;
 struct NlpBuild;
+struct NlpRound;
 
 /// The NLP, ready to hand to a solver. Built by buildTrajectoryNlp().
 class TrajectoryNlp {
@@ -86,7 +88,7 @@ class TrajectoryNlp {
  private:
   friend struct NlpBuilder;
   friend NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
-                                     const SmootherSettings& settings);
+                                     const SmootherSettings& settings, const NlpRound& round);
   TrajectoryNlp();
 
   // Local evaluation of one term: value, and optionally gradient / Hessian over its local variables.
@@ -120,6 +122,12 @@ class TrajectoryNlp {
   std::size_t mover_rows_ = 0;
 };
 
+/// Moving-obstacle rows of a later round and the trajectory it starts from.
+struct NlpRound {
+  std::vector<std::vector<char>> forced;   ///< [mover][segment]: rows whatever the time window says
+  const core::Trajectory* warm = nullptr;  ///< previous round's result (same resampled waypoints)
+};
+
 /// Outcome of building the NLP: the problem, or the status and message that stop the run early.
 struct NlpBuild {
   std::unique_ptr<TrajectoryNlp> nlp;   ///< null when the run stops before any solve
@@ -127,18 +135,24 @@ struct NlpBuild {
   std::string message;
   core::Trajectory initial;             ///< warm start (empty when the input was unusable)
   double smoothness_before = 0.0;
+  std::vector<std::vector<char>> mover_rows;  ///< [mover][segment]: pairs that got rows
 };
 
 /// Resamples the coarse path, builds the corridor and the NLP. Never throws for expected problems:
 /// a coarse path with fewer than two distinct points is InvalidInput, no speed satisfying eqs 34 and
 /// 35 is Infeasible, a path too close to an obstacle (or outside the band) is NoCorridor.
 NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
-                            const SmootherSettings& settings);
+                            const SmootherSettings& settings, const NlpRound& round = {});
 
-/// Fills the parts of a result that do not depend on the solver: the trajectory at x, eq 32 after,
-/// smoothness, the NLP's own violation and the validator's report. Downgrades a converged status to
-/// Infeasible when x violates the NLP by more than `violation_tol` (naming the row).
-void finishResult(const core::World& world, const core::UavParams& uav, const TrajectoryNlp& nlp,
-                  const std::vector<double>& x, double violation_tol, SmoothResult& result);
+/// One solver run on an NLP: sets status, solver_status and iterations / solve_ms / solver_log
+/// (adding to what earlier rounds left there) and returns the final point.
+using NlpSolveFn = std::function<std::vector<double>(const TrajectoryNlp&, SmoothResult&)>;
+
+/// The run both smoothers share: build, solve, re-check with the validator; when the result is
+/// inside a moving obstacle on segments that had no rows for it, add rows there (for the nearest
+/// obstacle, on the segment and its neighbours) and solve again from the result, up to
+/// settings.max_mover_rounds solves. The final trajectory's validation report is in the result.
+SmoothResult runSmoothing(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
+                          const SmootherSettings& settings, const std::string& solver, const NlpSolveFn& solve);
 
 }  // namespace gmaponet::opt

@@ -34,8 +34,8 @@ TEST(IpoptSmoother, StraightFreeCorridorFliesAtTheLargestFeasibleConstantSpeed) 
   ASSERT_EQ(r.trajectory.segmentCount(), 27u);  // 270 m resampled into 10 m segments
   for (double speed : r.trajectory.speeds_mps) EXPECT_NEAR(speed, v, v * 2e-4);
   for (const Vec3& p : r.trajectory.positions_m) {
-    EXPECT_NEAR(p.y(), 25.0, 1e-6);
-    EXPECT_NEAR(p.z(), 25.0, 1e-6);
+    EXPECT_NEAR(p.y(), 25.0, 1e-4);  // 0.1 mm: the solver tolerance, not a drift
+    EXPECT_NEAR(p.z(), 25.0, 1e-4);
   }
   EXPECT_NEAR(r.after.time_s, 270.0 / v, 0.01);
   EXPECT_NEAR(r.after.energy, 0.0, 1e-12);
@@ -126,6 +126,7 @@ TEST_P(IpoptDerivativeTest, ExactFirstAndSecondDerivativesPassIpoptsChecker) {
   settings.solver_log_level = 4;  // J_WARNING: the checker's verdict and every flagged entry
   settings.max_iterations = 1;
   settings.jerk_weight_s = 0.5;
+  settings.mover_rows_upfront = true;  // rows for the drone now, not only after a collision
   opt::IpoptSmoother smoother(settings);
   // Off-grid interior points, so that no derivative is evaluated at a symmetric special point.
   const auto path = test::mixedCoarsePath();
@@ -182,12 +183,36 @@ TEST(IpoptSmoother, SmoothedBuiltInScenariosPassTheValidator) {
     const opt::SmoothResult r = smoother.smooth(s.world, s.uav, astarQuery(s));
     EXPECT_TRUE(r.usable()) << name << ": " << r.brief() << " " << r.message;
     EXPECT_TRUE(r.validation.ok()) << name << ": " << r.validation.brief();
-    EXPECT_GT(r.size.mover_constraints, 0u) << name;  // both have moving obstacles near the path
     EXPECT_LT(r.after.total(), r.before.total()) << name;
     EXPECT_LE(r.trajectory.duration(), s.uav.max_flight_time_s);
     const core::ObjectiveTerms f = core::evaluateObjective(r.trajectory, s.uav);
     EXPECT_DOUBLE_EQ(f.total(), r.after.total());
   }
+}
+
+TEST(IpoptSmoother, MovingObstacleHitAtFullSpeedGetsRowsAndIsAvoided) {
+  // A drone sweeps across the tube at x = 155 m and is on the axis at t = 10 s, when a vehicle at
+  // 14 m/s would get there; at cruise speed (10 m/s, the warm start) the vehicle passes it safely.
+  core::Scenario s = test::straightCorridor();
+  core::MovingObstacle m;
+  m.waypoints_m = {{155.0, 5.0, 25.0}, {155.0, 45.0, 25.0}};
+  m.speed_mps = 4.0;
+  m.half_extent_m = Vec3::Constant(3.0);
+  m.phase_s = -5.0;
+  ASSERT_NEAR(m.positionAt(10.0).y(), 25.0, 1e-9);
+  ASSERT_GT(m.distance({155.0, 25.0, 25.0}, 14.0), 10.0);
+  s.world = core::World(s.world.grid(), {}, {m});
+  opt::IpoptSmoother smoother;
+  const opt::SmoothResult r = smoother.smooth(s.world, s.uav, straightQuery(s, 0.0));
+  ASSERT_TRUE(r.usable()) << r.brief() << " " << r.message;
+  EXPECT_GE(r.rounds, 2);  // the first, obstacle-free solve flew into it
+  EXPECT_GT(r.size.mover_constraints, 0u);
+  EXPECT_GE(r.validation.min_moving_clearance_m, s.uav.safety_radius_m);
+  // Without the drone the same flight is the straight full-speed one; with it, it costs something.
+  const core::Scenario free = test::straightCorridor();
+  const opt::SmoothResult f = smoother.smooth(free.world, free.uav, straightQuery(free, 0.0));
+  EXPECT_EQ(f.rounds, 1);
+  EXPECT_GT(r.after.total(), f.after.total());
 }
 
 TEST(IpoptSmoother, TwoDimensionalWorldsKeepTheirHeight) {

@@ -27,13 +27,16 @@ TEST(NloptSmoother, AgreesWithIpoptOnTheSameProblem) {
   for (bool with_mover : {false, true}) {
     const core::Scenario s = test::mixedWorld(with_mover);
     const opt::SmoothQuery q{test::mixedCoarsePath(), {}, s.load_kg, 0.0};
-    opt::IpoptSmoother ipopt;
-    opt::NloptSmoother nlopt;
+    opt::SmootherSettings settings;
+    settings.mover_rows_upfront = with_mover;  // compare the timed NLP (with mover rows) too
+    opt::IpoptSmoother ipopt(settings);
+    opt::NloptSmoother nlopt(settings);
     const opt::SmoothResult a = ipopt.smooth(s.world, s.uav, q);
     const opt::SmoothResult b = nlopt.smooth(s.world, s.uav, q);
     ASSERT_TRUE(a.usable()) << a.brief() << " " << a.message;
     ASSERT_TRUE(b.usable()) << b.brief() << " " << b.message;
     EXPECT_EQ(a.size.variables, b.size.variables);
+    EXPECT_EQ(a.size.mover_constraints > 0, with_mover);
     // The same NLP: both reach the same objective (eq 32 + smoothness) to solver tolerance.
     EXPECT_NEAR(a.after.total() + a.smoothness_after, b.after.total() + b.smoothness_after,
                 1e-4 * (a.after.total() + a.smoothness_after))
