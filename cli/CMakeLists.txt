@@ -1,8 +1,10 @@
 add_executable(gmaponet
   main.cpp
   cmd_bench.cpp
+  cmd_export.cpp
   cmd_plan.cpp
   cmd_solve.cpp
+  flight_output.cpp
   planner_options.cpp
   progress.cpp
   scenario_source.cpp

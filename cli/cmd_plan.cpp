@@ -2,13 +2,16 @@
 
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/flight_output.hpp"
 #include "cli/planner_options.hpp"
 #include "cli/scenario_source.hpp"
 #include "core/error.hpp"
+#include "core/export/flight_track.hpp"
 #include "core/io/path_io.hpp"
 #include "core/output_files.hpp"
 #include "core/validator.hpp"
@@ -23,11 +26,16 @@ struct PlanOptions {
   PlannerCliOptions planner_options;
   std::string planner = "astar";
   std::string out_dir;
+  std::string smooth = "none";  ///< trajectory stage: ipopt, nlopt or none
+  std::string exports;          ///< flight formats, e.g. "csv,json,qgc,plan,geojson"
 };
 
 nlohmann::json cellJson(const core::Cell& c) { return {c.x, c.y, c.z}; }
 
 int runPlan(const PlanOptions& o) {
+  const std::string smooth = parseSmoother(o.smooth);
+  const std::vector<core::io::FlightFormat> formats =
+      o.exports.empty() ? std::vector<core::io::FlightFormat>{} : core::io::parseFlightFormats(o.exports, "--export");
   const core::Scenario scenario = o.source.resolve();
   const experiments::PlannerOptions popts = o.planner_options.resolve();
   o.planner_options.checkFits(scenario.world.grid(), scenario.name);
@@ -60,6 +68,39 @@ int runPlan(const PlanOptions& o) {
     out.add("path.csv", core::io::pathCsv(result));
     out.add("path.json", core::io::pathJson(result).dump(1) + "\n");
   }
+  // The trajectory stage: the smoothed flight, or the coarse path flown as planned (--smooth none).
+  bool flight_ok = true;
+  std::string flight_line;
+  if (result && (smooth != "none" || !formats.empty())) {
+    core::Trajectory flight;
+    if (smooth != "none") {
+      const auto smoother = opt::makeSmoother(smooth);
+      const opt::SmoothQuery query{result.waypoints_m, core::planTimes(result, scenario.world), scenario.load_kg, 0.0};
+      const opt::SmoothResult sr = smoother->smooth(scenario.world, scenario.uav, query);
+      summary["smoother"] = smootherJson(smooth, sr);
+      flight_ok = sr.usable();
+      std::ostringstream os;
+      os.precision(4);
+      os << "\n  " << sr.brief();
+      if (!flight_ok && !sr.message.empty()) os << "\n  " << sr.message;
+      flight_line = os.str();
+      if (flight_ok) flight = sr.trajectory;
+    } else {
+      flight = core::flyAsPlanned(result, scenario.world, scenario.load_kg);
+    }
+    if (flight_ok) {
+      const core::ValidationReport report = core::validateTrajectory(scenario.world, flight, scenario.uav);
+      summary["trajectory"] = {{"source", smooth == "none" ? "as-planned" : smooth},
+                               {"flight_time_s", flight.duration()},
+                               {"length_m", flight.length()},
+                               {"waypoints", flight.positions_m.size()},
+                               {"objective", objectiveJson(core::evaluateObjective(flight, scenario.uav))},
+                               {"validation", validationJson(report)}};
+      if (!formats.empty()) {
+        addFlightFiles(out, core::io::makeFlightTrack(flight, scenario.world, scenario.uav, scenario.name), formats);
+      }
+    }
+  }
   std::vector<std::string> files = out.names();
   files.push_back("summary.json");
   summary["files"] = files;
@@ -73,10 +114,10 @@ int runPlan(const PlanOptions& o) {
   } else if (!result.message.empty()) {
     std::cout << " (" << result.message << ")";
   }
-  std::cout << "\n  wrote " << o.out_dir << "/{";
+  std::cout << flight_line << "\n  wrote " << o.out_dir << "/{";
   for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? "," : "") << files[i];
   std::cout << "}\n";
-  return result ? 0 : 1;
+  return result && flight_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -92,6 +133,9 @@ CommandFn addPlanCommand(CLI::App& app) {
   }())->capture_default_str();
   opts->planner_options.addOptions(*cmd);
   cmd->add_option("--out", opts->out_dir, "Output folder")->required();
+  cmd->add_option("--smooth", opts->smooth, "Trajectory stage: ipopt, nlopt or none")->capture_default_str();
+  cmd->add_option("--export", opts->exports,
+                  "Flight files of the trajectory: comma-separated csv, json, qgc, plan, geojson, all");
   return [opts] { return runPlan(*opts); };
 }
 

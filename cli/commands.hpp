@@ -13,5 +13,6 @@ using CommandFn = std::function<int()>;
 CommandFn addPlanCommand(CLI::App& app);
 CommandFn addBenchCommand(CLI::App& app);
 CommandFn addSolveCommand(CLI::App& app);
+CommandFn addExportCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add("plan", &cli::addPlanCommand);
   add("bench", &cli::addBenchCommand);
   add("solve", &cli::addSolveCommand);
+  add("export", &cli::addExportCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

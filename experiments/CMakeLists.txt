@@ -4,5 +4,5 @@ add_library(gmaponet_experiments
   planner_factory.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)
-target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics)
+target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::opt)
 gmaponet_warnings(gmaponet_experiments)

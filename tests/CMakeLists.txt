@@ -61,4 +61,10 @@ if(TARGET gmaponet)
     LIBS gmaponet::core)
   target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
   add_dependencies(cli_tests gmaponet)
+
+  gmaponet_test_suite(opt_cli_tests
+    SOURCES opt/cli_flight_test.cpp
+    LIBS gmaponet::core)
+  target_compile_definitions(opt_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  add_dependencies(opt_cli_tests gmaponet)
 endif()

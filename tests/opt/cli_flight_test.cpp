@@ -1,0 +1,108 @@
+// `gmaponet plan --smooth … --export …` and `gmaponet export` end to end.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/builtin_scenarios.hpp"
+#include "core/export/flight_track.hpp"
+#include "core/io/scenario_json.hpp"
+#include "tests/cli/cli_runner.hpp"
+
+namespace gmaponet {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runGmaponet;
+
+TEST(CliFlight, PlanSmoothsAndWritesEveryExport) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("pf");
+  const auto r = runGmaponet("plan --builtin paper-flight --smooth ipopt --export all --out " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  const std::vector<std::string> expected = {"path.csv",          "path.json",    "trajectory.csv",
+                                             "trajectory.json",   "mission.waypoints", "mission.plan",
+                                             "trajectory.geojson", "summary.json"};
+  EXPECT_EQ(summary["files"].get<std::vector<std::string>>(), expected);
+  for (const auto& f : expected) EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  const auto& sm = summary["smoother"];
+  EXPECT_EQ(sm["status"], "solved");
+  EXPECT_EQ(sm["solver_status"], "Solve_Succeeded");
+  EXPECT_GT(sm["solve_ms"].get<double>(), 0.0);
+  const double F = sm["objective"]["F"].get<double>();
+  EXPECT_NEAR(F, sm["objective"]["time_s"].get<double>() + sm["objective"]["energy"].get<double>(), 1e-9);
+  EXPECT_LT(F, sm["objective_before"]["F"].get<double>());
+  EXPECT_TRUE(sm["validation"]["ok"].get<bool>());
+  EXPECT_NEAR(summary["trajectory"]["flight_time_s"].get<double>(), sm["flight_time_s"].get<double>(), 1e-9);
+  EXPECT_EQ(summary["trajectory"]["source"], "ipopt");
+  const core::io::FlightTrack track = core::io::loadTrajectoryJson(out + "/trajectory.json");
+  EXPECT_EQ(track.points.size(), sm["waypoints"].get<std::size_t>());
+  EXPECT_NEAR(track.points.back().t_s - track.points.front().t_s, sm["flight_time_s"].get<double>(), 1e-6);
+  EXPECT_EQ(test::readAll(out + "/mission.waypoints").rfind("QGC WPL 110\n", 0), 0u);
+  EXPECT_NE(r.out.find("ipopt solved"), std::string::npos) << r.out;
+}
+
+TEST(CliFlight, ExportConvertsATrajectoryToTheSameFilesPlanWrote) {
+  test::TempDir tmp;
+  const std::string a = tmp.file("a");
+  ASSERT_EQ(runGmaponet("plan --builtin paper-3d --smooth ipopt --export json,qgc,plan,geojson --out " + a, tmp).code, 0);
+  const std::string b = tmp.file("b");
+  const auto r = runGmaponet("export --trajectory " + a + "/trajectory.json --formats qgc,plan,geojson,csv --out " + b, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"mission.waypoints", "mission.plan", "trajectory.geojson"}) {
+    EXPECT_EQ(test::readAll(a + "/" + f), test::readAll(b + "/" + f)) << f;
+  }
+  EXPECT_TRUE(fs::exists(b + "/trajectory.csv"));
+}
+
+TEST(CliFlight, BadTrajectoryIsExitTwoNamingFileAndFieldWithNoOutput) {
+  test::TempDir tmp;
+  const std::string a = tmp.file("a");
+  ASSERT_EQ(runGmaponet("plan --builtin paper-3d --smooth none --export json --out " + a, tmp).code, 0);
+  auto j = nlohmann::json::parse(test::readAll(a + "/trajectory.json"));
+  j["points"][2].erase("speed_mps");
+  const std::string bad = tmp.write("bad.json", j.dump());
+  const std::string out = tmp.file("never");
+  const auto r = runGmaponet("export --trajectory " + bad + " --formats all --out " + out, tmp);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("points[2].speed_mps"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(runGmaponet("export --trajectory " + a + "/trajectory.json --formats kml --out " + out, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("plan --builtin paper-3d --smooth cplex --out " + out, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("plan --builtin paper-3d --export kml --out " + out, tmp).code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(CliFlight, InfeasibleSmoothingExitsOneAndWritesNoFlightFiles) {
+  test::TempDir tmp;
+  nlohmann::json j = core::io::toJson(core::builtinScenario("paper-3d"));
+  j["uav"]["max_flight_time_s"] = 30.0;  // the path needs about a minute even at 14 m/s
+  const std::string f = tmp.write("short.json", j.dump());
+  const std::string out = tmp.file("o");
+  const auto r = runGmaponet("plan --scenario " + f + " --smooth ipopt --export all --out " + out, tmp);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  EXPECT_EQ(summary["smoother"]["status"], "infeasible");
+  EXPECT_FALSE(summary["smoother"]["usable"].get<bool>());
+  EXPECT_FALSE(summary.contains("trajectory"));
+  EXPECT_FALSE(fs::exists(out + "/trajectory.json"));
+  EXPECT_FALSE(fs::exists(out + "/mission.waypoints"));
+}
+
+TEST(CliFlight, AsPlannedExportReportsWhatTheUnsmoothedPathBreaks) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("p2");
+  ASSERT_EQ(runGmaponet("plan --builtin paper-2d --export csv --out " + out, tmp).code, 0);
+  const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  EXPECT_EQ(summary["trajectory"]["source"], "as-planned");
+  EXPECT_FALSE(summary["trajectory"]["validation"]["ok"].get<bool>());  // 90° corners break the 60° limit
+  EXPECT_EQ(summary["trajectory"]["validation"]["violations"][0]["kind"], "turn_angle");
+  EXPECT_FALSE(summary.contains("smoother"));
+}
+
+}  // namespace
+}  // namespace gmaponet
