@@ -14,5 +14,7 @@ CommandFn addPlanCommand(CLI::App& app);
 CommandFn addBenchCommand(CLI::App& app);
 CommandFn addSolveCommand(CLI::App& app);
 CommandFn addExportCommand(CLI::App& app);
+CommandFn addTrainCommand(CLI::App& app);
+CommandFn addEvalCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

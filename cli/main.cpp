@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   add("bench", &cli::addBenchCommand);
   add("solve", &cli::addSolveCommand);
   add("export", &cli::addExportCommand);
+  add("train", &cli::addTrainCommand);
+  add("eval", &cli::addEvalCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

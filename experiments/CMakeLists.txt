@@ -1,8 +1,9 @@
 add_library(gmaponet_experiments
   bench.cpp
   delivery.cpp
+  evaluate.cpp
   planner_factory.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)
-target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::opt)
+target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::rl gmaponet::opt)
 gmaponet_warnings(gmaponet_experiments)

@@ -165,7 +165,7 @@ PolicyNetImpl::PolicyNetImpl(const NetworkSettings& s, const WindowSpec& window)
   target_ = register_module("target", torch::nn::Linear(d, s.head_hidden));
   target_raw_ = register_module("target_raw", torch::nn::Linear(torch::nn::LinearOptions(kNodeFeatures, s.head_hidden).bias(false)));
   center_ = register_module("center", torch::nn::Linear(torch::nn::LinearOptions(d, s.head_hidden).bias(false)));
-  global_ = register_module("global", torch::nn::Linear(torch::nn::LinearOptions(kGlobalFeatures, s.head_hidden).bias(false)));
+  global_ = register_module("global_features", torch::nn::Linear(torch::nn::LinearOptions(kGlobalFeatures, s.head_hidden).bias(false)));
   out_ = register_module("out", torch::nn::Linear(s.head_hidden, 1));
   {
     // A near-uniform initial policy: small output weights.

@@ -70,6 +70,7 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
   const core::VoxelGrid& grid = world.grid();
   const double t_now = start_time_s + step * world.timeStep();
   const double t_next = t_now + world.timeStep();
+  const double t_next2 = t_next + world.timeStep();
   const double d_agent = field.at(agent);
   const int n = window.nodeCount();
   const float inv_rxy = 1.0f / static_cast<float>(window.radiusXy());
@@ -86,6 +87,7 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
     if (inside && world.hasMovers()) {
       f[kMoverNow] = movers.occupied(c, t_now) ? 1.0f : 0.0f;
       f[kMoverNext] = movers.occupied(c, t_next) ? 1.0f : 0.0f;
+      f[kMoverNext2] = movers.occupied(c, t_next2) ? 1.0f : 0.0f;
     }
     f[kAgent] = i == window.centerNode() ? 1.0f : 0.0f;
     f[kGoal] = c == goal ? 1.0f : 0.0f;
@@ -105,6 +107,10 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
     const double d = field.at(c);
     if (std::isfinite(d) && std::isfinite(d_agent)) {
       f[kGeodesicDelta] = static_cast<float>(std::clamp((d - d_agent) / 2.0, -2.0, 2.0));
+      const bool self = i == window.centerNode();
+      const double excess = self ? 1.0 : d + core::gridHeuristic(window.connectivity(), agent, c) - d_agent;
+      f[kGeodesicExcess] = static_cast<float>(std::clamp(excess / 2.0, -1.0, 1.0));
+      f[kOnShortestPath] = !self && std::abs(excess) < 1e-9 ? 1.0f : 0.0f;
     } else {
       f[kNoGeodesic] = 1.0f;
     }
@@ -127,7 +133,13 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
   g[kGlobalDistance] = static_cast<float>(std::log1p(dist) / kLog65);
   const auto blocked = [&](const core::Cell& c) { return grid.occupied(c); };
   for (int a = 0; a < window.actionCount(); ++a) {
-    out.action_mask[a] = !mask_static || core::moveLegal(agent, window.actionMove(a), blocked) ? 1 : 0;
+    const core::Move& m = window.actionMove(a);
+    const bool legal = core::moveLegal(agent, m, blocked);
+    out.action_mask[a] = !mask_static || legal ? 1 : 0;
+    if (legal && world.hasMovers() && core::moveCollidesWithMovers(movers, agent, m, t_now)) {
+      out.nodes[static_cast<std::ptrdiff_t>(window.actionNodes()[static_cast<std::size_t>(a)]) * kNodeFeatures +
+                kMoveCollides] = 1.0f;
+    }
   }
 }
 

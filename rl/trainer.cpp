@@ -145,6 +145,8 @@ struct Trainer::Impl {
   std::vector<EpisodeRecord> records;
   std::uint64_t env_steps = 0;
   double wall_s = 0.0;
+  double collect_s = 0.0;  // this process only (not checkpointed)
+  double update_s = 0.0;
 
   Impl(TrainerSettings s, EpisodeSource src) : settings(std::move(s)), source(std::move(src)) {
     settings.network.encoder = algorithm(settings.algo).encoder;
@@ -330,9 +332,22 @@ struct Trainer::Impl {
     }
     double loss_sum = 0.0;
     int loss_count = 0;
+    // KL(π_old ‖ π_new) > δ triggers the rollback θ ← θ − η (θ − θ_old) and ends the update (eq 12).
+    // The KL after a step is measured on the next minibatch's forward pass (fresh states, no extra
+    // pass), and after the last step on that step's own minibatch.
+    auto klOf = [](const torch::Tensor& old_all, const torch::Tensor& new_all) {
+      return (torch::exp(old_all) * (old_all - new_all)).sum(-1).mean().item<double>();
+    };
+    auto rollBack = [&] {
+      torch::NoGradGuard no_grad;
+      auto params = model->net->parameters();
+      for (std::size_t k = 0; k < params.size(); ++k) params[k].sub_(g.rollback * (params[k] - old_params[k]));
+      st.rollback = true;
+    };
+    torch::Tensor last_nodes, last_valid, last_global, last_mask, last_old_all;
     for (int epoch = 0; epoch < g.policy_epochs && !st.rollback; ++epoch) {
       const std::vector<std::int64_t> order = shuffled(b.transitions);
-      for (std::int64_t start = 0; start < b.transitions && !st.rollback; start += g.minibatch) {
+      for (std::int64_t start = 0; start < b.transitions; start += g.minibatch) {
         const std::int64_t len = std::min<std::int64_t>(g.minibatch, b.transitions - start);
         std::vector<std::int64_t> mb(order.begin() + start, order.begin() + start + len);
         const torch::Tensor t_idx = torch::from_blob(mb.data(), {len}, torch::kInt64).clone();
@@ -347,6 +362,13 @@ struct Trainer::Impl {
         const torch::Tensor adv = advantages.index_select(0, t_idx);
 
         const torch::Tensor logp_all = torch::log_softmax(model->net->forward(nodes, valid, global, mask), -1);
+        if (loss_count > 0) {
+          st.kl = klOf(old_all, logp_all.detach());
+          if (g.kl_threshold > 0.0 && st.kl > g.kl_threshold) {
+            rollBack();
+            break;
+          }
+        }
         const torch::Tensor logp = logp_all.gather(1, act).squeeze(1);
         const torch::Tensor log_ratio = logp - old_logp;
         const torch::Tensor ratio = torch::exp(log_ratio);  // eq 8
@@ -366,16 +388,18 @@ struct Trainer::Impl {
         policyStep(loss);
         loss_sum += loss.item<double>();
         ++loss_count;
-        // KL(π_old ‖ π_new) on this minibatch after the step; roll back when it exceeds δ (eq 12).
-        torch::NoGradGuard no_grad;
-        const torch::Tensor new_all = torch::log_softmax(model->net->forward(nodes, valid, global, mask), -1);
-        st.kl = (torch::exp(old_all) * (old_all - new_all)).sum(-1).mean().item<double>();
-        if (g.kl_threshold > 0.0 && st.kl > g.kl_threshold) {
-          auto params = model->net->parameters();
-          for (std::size_t k = 0; k < params.size(); ++k) params[k].sub_(g.rollback * (params[k] - old_params[k]));
-          st.rollback = true;  // past the trust region: no further steps on this batch
-        }
+        last_nodes = nodes;
+        last_valid = valid;
+        last_global = global;
+        last_mask = mask;
+        last_old_all = old_all;
       }
+    }
+    if (!st.rollback && loss_count > 0) {
+      torch::NoGradGuard no_grad;
+      st.kl = klOf(last_old_all,
+                   torch::log_softmax(model->net->forward(last_nodes, last_valid, last_global, last_mask), -1));
+      if (g.kl_threshold > 0.0 && st.kl > g.kl_threshold) rollBack();
     }
     st.policy_loss = loss_count ? loss_sum / loss_count : 0.0;
     return st;
@@ -483,7 +507,10 @@ void Trainer::train(int total_episodes, const UpdateCallback& after_update) {
       map_index[static_cast<std::size_t>(i)] = static_cast<std::uint64_t>(done + first);
     }
     std::vector<EpisodeData> data = m.collect(map_index);
+    const auto t1 = std::chrono::steady_clock::now();
     const UpdateStats st = group ? m.updateGroup(data, s.grpo.group_size) : m.updatePaper(data);
+    m.collect_s += std::chrono::duration<double>(t1 - t0).count();
+    m.update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     std::vector<EpisodeRecord> fresh;
     for (int i = 0; i < count; ++i) {
       const EpisodeData& d = data[static_cast<std::size_t>(i)];
@@ -589,6 +616,8 @@ const std::vector<EpisodeRecord>& Trainer::records() const { return impl_->recor
 int Trainer::episodes() const { return static_cast<int>(impl_->records.size()); }
 std::uint64_t Trainer::envSteps() const { return impl_->env_steps; }
 double Trainer::wallSeconds() const { return impl_->wall_s; }
+double Trainer::rolloutSeconds() const { return impl_->collect_s; }
+double Trainer::updateSeconds() const { return impl_->update_s; }
 const TrainerSettings& Trainer::settings() const { return impl_->settings; }
 const EpisodeSource& Trainer::source() const { return impl_->source; }
 const EpisodeMaps& Trainer::maps() const { return *impl_->maps; }

@@ -112,6 +112,9 @@ class Trainer {
   std::uint64_t envSteps() const;
   /// Wall time spent in train(), seconds, summed over resumed runs.
   double wallSeconds() const;
+  /// Of the wall time in this process: seconds spent collecting rollouts and in updates.
+  double rolloutSeconds() const;
+  double updateSeconds() const;
   const TrainerSettings& settings() const;
   const EpisodeSource& source() const;
   /// The maps the trainer draws from (for greedy evaluation on the same source).

@@ -1,0 +1,61 @@
+// `gmaponet eval`: a trained policy on seeded evaluation episodes; one JSON object on stdout.
+
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "cli/rl_env_options.hpp"
+#include "core/error.hpp"
+#include "core/output_files.hpp"
+#include "experiments/evaluate.hpp"
+#include "rl/policy.hpp"
+
+namespace gmaponet::cli {
+
+namespace {
+
+struct EvalOptions {
+  std::string policy_dir;
+  RlEnvOptions env;
+  int episodes = 200;
+  std::uint64_t seed = 1;
+  std::string out_csv;
+};
+
+int runEval(const EvalOptions& o) {
+  if (o.episodes < 1) throw core::InputError("command line", "--episodes", "must be >= 1");
+  const rl::Policy policy = rl::Policy::load(o.policy_dir);
+  const rl::EpisodeSource source = o.env.resolve();
+  Progress progress("eval");
+  experiments::EvalSummary summary;
+  try {
+    summary = experiments::evaluatePolicy(policy, source, o.episodes, o.seed,
+                                          [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--env", e.what());
+  }
+  nlohmann::json out = experiments::evalJson(summary);
+  out["env"] = source.describe();
+  out["seed"] = o.seed;
+  out["policy"] = o.policy_dir;
+  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::evalCsv(summary));
+  std::cout << out.dump() << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+CommandFn addEvalCommand(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Evaluate a trained policy (greedy) against exact A*; JSON on stdout");
+  cmd->add_option("--policy", o->policy_dir, "Policy folder (from gmaponet train --out)")->required();
+  o->env.addOptions(*cmd, true);
+  cmd->add_option("--episodes", o->episodes, "Evaluation episodes")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the evaluation maps (a stream disjoint from training maps)")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_csv, "CSV file with one row per episode");
+  return [o] { return runEval(*o); };
+}
+
+}  // namespace gmaponet::cli

@@ -1,0 +1,57 @@
+#pragma once
+/// @file Evaluation of a trained policy on seeded episodes: success, collisions and SPL against
+/// exact A*. Lives here, not in rl/, because the reference optimum comes from baselines/.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rl/episode_source.hpp"
+#include "rl/policy.hpp"
+
+namespace gmaponet::experiments {
+
+/// One evaluation episode.
+struct EvalEpisode {
+  std::uint64_t index = 0;        ///< episode index in the evaluation map stream
+  std::string end;                ///< rl::StepEvent name: goal, mover_collision, step_limit, …
+  bool success = false;
+  bool collision = false;
+  int steps = 0;
+  double length_m = 0.0;          ///< the policy's path length (hovering adds none)
+  double optimal_length_m = 0.0;  ///< exact A*'s path length (0 when A* found none)
+  bool reference_found = false;
+  double spl_term = 0.0;          ///< S · L_opt / max(L, L_opt)
+  double decision_ms = 0.0;       ///< network time of the whole episode
+};
+
+/// Aggregate over the episodes.
+struct EvalSummary {
+  int episodes = 0;
+  double success_rate = 0.0;
+  double collision_rate = 0.0;
+  double spl = 0.0;                 ///< Anderson et al. 2018, mean over all episodes
+  double mean_steps = 0.0;
+  int reference_missing = 0;        ///< episodes where A* found no path (they count as SPL 0)
+  double mean_decision_ms = 0.0;    ///< per decision, milliseconds
+  std::vector<EvalEpisode> rows;
+};
+
+using EvalProgress = std::function<void(std::size_t done, std::size_t total)>;
+
+/// Runs the greedy policy on episodes 0 … count − 1 of the evaluation stream of `source` (procedural
+/// maps from rl::mapSeed(seed, Evaluation, k), never training maps; a fixed map is the same each time)
+/// and compares each path with exact A* (baselines::AStar, default settings: time-aware with moving
+/// obstacles, hovering priced as one cell, the policy's connectivity). SPL uses geometric lengths.
+EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& source, int count, std::uint64_t seed,
+                           const EvalProgress& progress = {});
+
+/// {"success_rate", "collision_rate", "spl", "mean_steps", "episodes", …}
+nlohmann::json evalJson(const EvalSummary& summary);
+/// One CSV line per episode.
+std::string evalCsv(const EvalSummary& summary);
+
+}  // namespace gmaponet::experiments
