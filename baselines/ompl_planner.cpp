@@ -205,12 +205,20 @@ class CellMotionValidator final : public ob::MotionValidator {
 
 struct Attempt {
   bool solved = false;                    // a path that meets no mover (or the static world's path)
-  std::vector<Vec3> path;
+  std::vector<Vec3> path;                 // the best such path, simplified when settings ask for it
   std::optional<MoverConflict> conflict;  // no such path: where the planner's last one met a mover
   std::uint64_t iterations = 0;
   double tree_size = 0.0;
-  double cost_m = 0.0;
+  double raw_cost_m = 0.0;                // length of `path` before simplification
 };
+
+// Line-of-sight pruning, seeded random shortcuts, pruning again; keeps a valid path valid.
+std::vector<Vec3> simplifyPath(const TimedPathChecker& checker, std::vector<Vec3> path, double t0,
+                               const OmplSettings& s) {
+  path = pruneWaypoints(checker, path, t0);
+  path = shortcutPath(checker, path, t0, s.shortcut_attempts, s.seed);
+  return pruneWaypoints(checker, path, t0);
+}
 
 template <typename RrtLike>
 void configureRrt(RrtLike& p, const OmplSettings& s) {
@@ -260,16 +268,17 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   pdef->setOptimizationObjective(objective);
 
-  // With movers every improved solution the planner reports is checked exactly at its
-  // constant-speed times: the best one that meets no mover is the attempt's result, and a search
-  // whose best path meets a mover, with no mover-free one yet, stops so that the caller can replan.
+  // Every improved solution the planner reports (OMPL's intermediate-solution callback) is checked
+  // exactly against the movers at its constant-speed times and simplified: the shortest simplified
+  // mover-free path is the attempt's result, and the stop threshold applies to it — the path that is
+  // returned — rather than to the planner's raw tree path. A search whose best path meets a mover,
+  // with no mover-free one yet, stops so that the caller can replan.
   Attempt out;
-  double best_free = std::numeric_limits<double>::infinity();
+  double best_final = std::numeric_limits<double>::infinity();
   bool stuck_on_conflict = false;
   const auto consider = [&](std::vector<Vec3> path) {
     if (path.empty() || path.front() != start) path.insert(path.begin(), start);
     if (path.back() != goal) path.push_back(goal);
-    const double cost = core::polylineLength(path);
     if (const auto c = checker.firstMoverConflict(path, t0)) {
       if (!out.solved) {
         out.conflict = c;
@@ -277,26 +286,26 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       }
       return;
     }
-    if (cost < best_free) {
-      best_free = cost;
+    const double raw = core::polylineLength(path);
+    if (s.simplify) path = simplifyPath(checker, std::move(path), t0, s);
+    const double cost = core::polylineLength(path);
+    if (cost < best_final) {
+      best_final = cost;
       out.solved = true;
       out.conflict.reset();
       out.path = std::move(path);
-      out.cost_m = cost;
+      out.raw_cost_m = raw;
     }
   };
-  if (checker.checksMovers()) {
-    pdef->setIntermediateSolutionCallback(
-        [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost&) {
-          std::vector<Vec3> path;
-          for (auto it = states.rbegin(); it != states.rend(); ++it) path.push_back(view.point(*it));
-          consider(std::move(path));
-        });
-  }
+  pdef->setIntermediateSolutionCallback(
+      [&](const ob::Planner*, const std::vector<const ob::State*>& states, const ob::Cost&) {
+        std::vector<Vec3> path;
+        for (auto it = states.rbegin(); it != states.rend(); ++it) path.push_back(view.point(*it));
+        consider(std::move(path));
+      });
 
   ob::PlannerPtr planner;
   std::function<std::uint64_t()> iterations;
-  std::function<double()> best_cost;
   switch (s.algorithm) {
     case OmplAlgorithm::RRTstar:
     case OmplAlgorithm::InformedRRTstar: {
@@ -306,7 +315,6 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       configureRrt(*p, s);
       og::RRTstar* raw = p.get();
       iterations = [raw] { return static_cast<std::uint64_t>(raw->numIterations()); };
-      best_cost = [raw] { return raw->bestCost().value(); };
       planner = p;
       break;
     }
@@ -316,7 +324,6 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       p->setSamplesPerBatch(s.samples_per_batch);
       og::BITstar* raw = p.get();
       iterations = [raw] { return static_cast<std::uint64_t>(raw->numIterations()); };
-      best_cost = [raw] { return raw->bestCost().value(); };
       planner = p;
       break;
     }
@@ -324,10 +331,9 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
   planner->setProblemDefinition(pdef);
   planner->setup();
 
-  const bool movers = checker.checksMovers();
   const ob::PlannerTerminationCondition ptc([&] {
     if (limits.iteration_cap > 0 && iterations() >= limits.iteration_cap) return true;
-    if (std::isfinite(limits.threshold_m) && (movers ? best_free : best_cost()) <= limits.threshold_m) return true;
+    if (std::isfinite(limits.threshold_m) && out.solved && best_final <= limits.threshold_m) return true;
     if (stuck_on_conflict) return true;
     return Clock::now() >= limits.deadline;
   });
@@ -497,13 +503,8 @@ PlanResult OmplPlanner::plan(const core::World& world, const core::PlanQuery& qu
   result.counters["replans"] = static_cast<double>(replans);
   if (result.status != PlanStatus::Success) return finish();
 
-  result.counters["raw_length_m"] = attempt.cost_m;
+  result.counters["raw_length_m"] = attempt.raw_cost_m;
   std::vector<Vec3> path = std::move(attempt.path);
-  if (settings_.simplify) {
-    path = pruneWaypoints(checker, path, t0);
-    path = shortcutPath(checker, path, t0, settings_.shortcut_attempts, settings_.seed);
-    path = pruneWaypoints(checker, path, t0);
-  }
   if (!checker.pathFree(path, t0)) {
     // Cannot happen unless a check here disagrees with another; refuse rather than return it.
     result.status = PlanStatus::Failed;

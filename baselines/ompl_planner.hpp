@@ -18,8 +18,8 @@
 /// cache motion checks and rewire subtrees (which changes arrival times downstream), so a
 /// time-dependent motion validator inside them would not be sound. Instead the planners search the
 /// static world, and every improved solution they report (OMPL's intermediate-solution callback)
-/// is checked exactly against every mover at its constant-speed times; the shortest one that meets
-/// no mover is the result. When the planner's best path meets a mover and no mover-free path has
+/// is checked exactly against every mover at its constant-speed times; only those that meet no
+/// mover become results. When the planner's best path meets a mover and no mover-free path has
 /// been found, the search stops, the cells that mover covers during [t − w, t + w] around the first
 /// contact time t are blocked (w = replan_window_s; start and goal cells are never blocked, and a
 /// block that would cut the goal off is narrowed to the instant t, or dropped), and the search runs
@@ -27,11 +27,14 @@
 /// returned, with its times_s; when every attempt conflicts the result is Timeout. The blocked
 /// cells only steer the search: simplification and the final check use the true world.
 ///
-/// Budgets and termination: a query stops at the first of (1) a (mover-free) path at most
-/// cost_threshold_m long, or at most stop_ratio × the straight-line distance (a lower bound of
-/// every path, so the result is then within that factor of the optimum); (2) max_iterations
-/// planner iterations; (3) time_budget_ms of wall time. (1) and (2) are deterministic; (3) depends
-/// on the machine. With movers the budgets are shared by all attempts.
+/// Result and termination: every improved solution the planner reports is (checked against the
+/// movers and) simplified — line-of-sight pruning, seeded random shortcuts, pruning again, all
+/// time-aware (baselines/timed_path.hpp) — and the shortest simplified path is the result. A query
+/// stops at the first of (1) a result at most cost_threshold_m long, or at most stop_ratio × the
+/// straight-line distance (a lower bound of every path, so the result is then within that factor
+/// of the optimum; the threshold applies to the path returned, not to the raw tree path); (2)
+/// max_iterations planner iterations; (3) time_budget_ms of wall time. (1) and (2) are
+/// deterministic; (3) depends on the machine. With movers the budgets are shared by all attempts.
 ///
 /// Determinism: OMPL seeds every ompl::RNG it creates from one process-wide seed sequence, which
 /// ompl::RNG::setSeed resets. plan() resets it from `seed` (and the attempt number) and then builds
@@ -82,8 +85,8 @@ struct OmplSettings {
   /// Stop at the first path at most this long, metres (unset: no absolute threshold).
   std::optional<double> cost_threshold_m;
   /// Stop at the first path at most stop_ratio × the straight start–goal distance (0: off, else ≥ 1).
-  double stop_ratio = 1.05;
-  /// Shorten the path (line-of-sight pruning, then seeded random shortcuts, then pruning again).
+  double stop_ratio = 1.02;
+  /// Shorten every solution (line-of-sight pruning, seeded random shortcuts, pruning again).
   bool simplify = true;
   /// Random shortcut attempts when simplifying.
   int shortcut_attempts = 100;
@@ -108,7 +111,7 @@ class OmplPlanner : public core::Planner {
 
   std::string name() const override { return toString(settings_.algorithm); }
   /// Counters: iterations (all attempts), tree_size (vertices of the last attempt's tree),
-  /// motion_checks, replans, raw_length_m (the planner's path before simplification).
+  /// motion_checks, replans, raw_length_m (the returned path before simplification).
   core::PlanResult plan(const core::World& world, const core::PlanQuery& query) override;
   const OmplSettings& settings() const { return settings_; }
 

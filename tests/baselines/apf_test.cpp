@@ -167,7 +167,8 @@ std::vector<core::Scenario> proceduralMaps(int count) {
 
 // The rates asserted are the ones measured (runs end by their step limit, so they are exact):
 // with random walks then the wavefront, 100 / 100 on paper-3d, on one procedural 3D map and over
-// 100 procedural 3D maps; without escapes the field stalls on paper-3d every time.
+// 100 procedural 3D maps; random walks alone 100 / 100 on paper-3d and 90 / 100 over the 100 maps;
+// without escapes the field stalls on paper-3d every time and solves 13 of the 100 maps.
 TEST(ApfPlanner, SuccessRatesOnPaper3dAndProceduralMaps) {
   const std::vector<core::Scenario> p3{core::builtinScenario("paper-3d")};
   const std::vector<core::Scenario> one = proceduralMaps(1);
@@ -178,11 +179,18 @@ TEST(ApfPlanner, SuccessRatesOnPaper3dAndProceduralMaps) {
     EXPECT_EQ(st.solved, 100) << set->front().name;
     EXPECT_EQ(st.invalid, 0) << set->front().name;
   }
+  ApfSettings walks = defaults;
+  walks.escape = ApfEscape::RandomWalk;
+  EXPECT_EQ(runMany(p3, 100, walks).solved, 100);
+  const Stats walks_many = runMany(many, 100, walks);
+  EXPECT_GE(walks_many.solved, 90);
+  EXPECT_LT(walks_many.solved, 100);  // the wavefront is what closes the gap
+  EXPECT_EQ(walks_many.invalid, 0);
   ApfSettings plain = defaults;
   plain.escape = ApfEscape::None;
   EXPECT_EQ(runMany(p3, 100, plain).solved, 0);
   const Stats plain_many = runMany(many, 100, plain);
-  EXPECT_LT(plain_many.solved, 50);
+  EXPECT_LE(plain_many.solved, 13);
   EXPECT_EQ(plain_many.invalid, 0);
 }
 

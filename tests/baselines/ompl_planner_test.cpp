@@ -241,7 +241,10 @@ TEST(OmplPlanner, SimplifyingShortensAndKeepsPathsValid) {
   ASSERT_TRUE(raw);
   ASSERT_TRUE(simple);
   EXPECT_LT(simple.length_m, raw.length_m);
-  EXPECT_NEAR(simple.counters.at("raw_length_m"), raw.length_m, 1e-9);
+  // The result is the shortest simplified path among the planner's solutions; its own raw length
+  // is reported.
+  EXPECT_GE(simple.counters.at("raw_length_m"), simple.length_m);
+  EXPECT_GE(simple.counters.at("raw_length_m"), raw.length_m - 1e-9);
   EXPECT_TRUE(benchValidate(sc.world, simple).ok());
   EXPECT_LE(simple.waypoints_m.size(), raw.waypoints_m.size());
 }
