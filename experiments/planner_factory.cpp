@@ -7,6 +7,7 @@
 #include "baselines/astar.hpp"
 #include "baselines/ompl_planner.hpp"
 #include "core/error.hpp"
+#include "rl/policy_planner.hpp"
 
 namespace gmaponet::experiments {
 
@@ -47,6 +48,19 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
          s.seed = o.seed;
          s.avoid_movers = o.time_aware;
          return std::make_unique<baselines::ApfPlanner>(s);
+       }},
+      {"gmaponet",
+       [](const PlannerOptions& o) -> std::unique_ptr<core::Planner> {
+         // The trained policy; connectivity and movers come from how it was trained.
+         if (o.policy_dir.empty()) {
+           throw core::InputError("command line", "--policy", "the gmaponet planner needs a policy folder (e.g. models/gmaponet-3d)");
+         }
+         rl::Policy policy = rl::Policy::load(o.policy_dir);
+         if (o.connectivity && *o.connectivity != policy.config().connectivity) {
+           throw core::InputError("command line", "--connectivity",
+                                  "the policy was trained with connectivity " + core::toString(policy.config().connectivity));
+         }
+         return std::make_unique<rl::PolicyPlanner>(std::move(policy));
        }},
   };
   return table;

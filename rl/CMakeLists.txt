@@ -9,6 +9,7 @@ add_library(gmaponet_rl
   observation.cpp
   policy.cpp
   policy_config.cpp
+  policy_planner.cpp
   trainer.cpp
 )
 add_library(gmaponet::rl ALIAS gmaponet_rl)

@@ -109,7 +109,7 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
       f[kGeodesicDelta] = static_cast<float>(std::clamp((d - d_agent) / 2.0, -2.0, 2.0));
       const bool self = i == window.centerNode();
       const double excess = self ? 1.0 : d + core::gridHeuristic(window.connectivity(), agent, c) - d_agent;
-      f[kGeodesicExcess] = static_cast<float>(std::clamp(excess / 2.0, -1.0, 1.0));
+      f[kGeodesicExcess] = static_cast<float>(std::clamp(excess, -1.0, 1.0));
       f[kOnShortestPath] = !self && std::abs(excess) < 1e-9 ? 1.0f : 0.0f;
     } else {
       f[kNoGeodesic] = 1.0f;

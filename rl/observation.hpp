@@ -39,7 +39,7 @@ enum NodeFeature : int {
   kGoalDistance,      ///< straight-line distance from the cell to the goal: log(1 + d) / log(65), d in cells
   kGeodesicDelta,     ///< (geodesic distance of the cell − that of the agent) / 2, clipped to [−2, 2]
   kNoGeodesic,        ///< 1 when the cell has no geodesic distance (blocked, outside, cut off from the goal)
-  kGeodesicExcess,    ///< detour through the cell: (d(cell) + h(agent, cell) − d(agent)) / 2, clipped to [−1, 1];
+  kGeodesicExcess,    ///< detour through the cell: d(cell) + h(agent, cell) − d(agent) in cells, clipped to [−1, 1];
                       ///< h the obstacle-free move distance; 0 on a shortest static path; the agent's own
                       ///< cell carries the cost of hovering (one cell)
   kOnShortestPath,    ///< 1 when the excess is 0 (a cell other than the agent's on a shortest static path)
