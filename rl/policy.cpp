@@ -54,7 +54,9 @@ torch::Tensor ObservationBatch::mask(int rows) {
 Policy::Policy(std::shared_ptr<PolicyModel> model) : model_(std::move(model)) {}
 
 Policy Policy::load(const std::filesystem::path& path) {
-  const std::filesystem::path file = std::filesystem::is_directory(path) ? path / kPolicyFile : path;
+  // A folder (existing or not) means its policy.pt; only a path naming a .pt file is taken as is.
+  const bool names_file = std::filesystem::is_regular_file(path) || path.extension() == ".pt";
+  const std::filesystem::path file = names_file ? path : path / kPolicyFile;
   if (!std::filesystem::is_regular_file(file)) {
     throw core::InputError(file.string(), "", "no policy checkpoint here (train one with `gmaponet train --out DIR`)");
   }

@@ -40,7 +40,16 @@ gmaponet_test_suite(rl_tests
   SOURCES
     rl/environment_test.cpp
     rl/networks_test.cpp
+    rl/trainer_test.cpp
   LIBS gmaponet::rl torch)
+
+if(TARGET gmaponet)
+  gmaponet_test_suite(rl_cli_tests
+    SOURCES rl/train_cli_test.cpp
+    LIBS gmaponet::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(rl_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  add_dependencies(rl_cli_tests gmaponet)
+endif()
 
 gmaponet_test_suite(logistics_tests
   SOURCES

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_runner.hpp"
+#include "tests/test_util.hpp"
+
+namespace gmaponet::test {
+namespace {
+
+int csvRows(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  int n = -1;  // header
+  while (std::getline(in, line)) ++n;
+  return n;
+}
+
+TEST(TrainCli, WritesCheckpointEpisodesAndSummaryAndResumeContinuesTheCount) {
+  TempDir tmp;
+  const std::string dir = tmp.file("p2d");
+  RunResult r = runGmaponet("train --env paper-2d --algo grpo --episodes 20 --seed 3 --out " + dir, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/policy.pt"));
+  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 20);
+  const auto summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
+  for (const char* key : {"nce", "ar", "pptc", "frv", "oasr", "episodes", "env_steps", "wall_s"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["episodes"], 20);
+
+  r = runGmaponet("train --resume --episodes 36 --out " + dir, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 36);
+  std::ifstream in(dir + "/episodes.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback");
+  for (int k = 1; k <= 36; ++k) {
+    ASSERT_TRUE(std::getline(in, line));
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(k));
+  }
+  const auto resumed = nlohmann::json::parse(readAll(dir + "/summary.json"));
+  EXPECT_EQ(resumed["episodes"], 36);
+  EXPECT_EQ(resumed["resumed_from_episode"], 20);
+
+  r = runGmaponet("eval --policy " + dir + " --env paper-2d --episodes 3 --seed 1", tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto ev = nlohmann::json::parse(r.out);
+  for (const char* key : {"success_rate", "collision_rate", "spl", "mean_steps", "episodes"}) {
+    EXPECT_TRUE(ev.contains(key)) << key;
+  }
+  EXPECT_EQ(ev["episodes"], 3);
+
+  r = runGmaponet("plan --builtin paper-2d --planner gmaponet --policy " + dir + " --out " + tmp.file("plan"), tmp);
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;  // a 36-episode policy may or may not reach the goal
+  EXPECT_TRUE(std::filesystem::exists(tmp.file("plan") + "/summary.json"));
+}
+
+TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
+  TempDir tmp;
+  const std::string dir = tmp.file("bad");
+  EXPECT_EQ(runGmaponet("train --env nowhere --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env procedural --size 8x8x0 --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --algo dqn --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-3d --connectivity 8 --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --resume --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir));
+  const RunResult r = runGmaponet("eval --policy " + dir + " --env paper-2d", tmp);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("policy.pt"), std::string::npos) << r.err;
+  EXPECT_EQ(runGmaponet("plan --builtin paper-2d --planner gmaponet --out " + tmp.file("p"), tmp).code, 2);
+}
+
+}  // namespace
+}  // namespace gmaponet::test

@@ -1,0 +1,157 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/builtin_scenarios.hpp"
+#include "core/error.hpp"
+#include "rl/episode_source.hpp"
+#include "rl/metrics.hpp"
+#include "rl/policy.hpp"
+#include "rl/policy_planner.hpp"
+#include "rl/trainer.hpp"
+#include "tests/test_util.hpp"
+
+namespace gmaponet::rl {
+namespace {
+
+EpisodeSource builtin(const std::string& name) {
+  EpisodeSource s;
+  s.kind = EpisodeSource::Kind::Builtin;
+  s.builtin = name;
+  return s;
+}
+
+EpisodeSource procedural3d() {
+  EpisodeSource s;
+  s.kind = EpisodeSource::Kind::Procedural;
+  s.procedural.nx = 8;
+  s.procedural.ny = 8;
+  s.procedural.nz = 3;
+  s.procedural.moving = 2;
+  return s;
+}
+
+double successRate(const std::vector<EpisodeRecord>& r, std::size_t first, std::size_t count) {
+  double ok = 0.0;
+  for (std::size_t i = first; i < first + count; ++i) ok += r[i].success ? 1.0 : 0.0;
+  return ok / static_cast<double>(count);
+}
+
+// Thresholds measured on paper-2d (7 × 7, 160 episodes): the first 32 episodes succeed 0–6 % of the
+// time for seeds 1–3 and both encoders, the last 32 succeed 100 %; NCE 57–74.
+void expectLearns(const std::string& algo, std::uint64_t seed) {
+  TrainerSettings s;
+  s.algo = algo;
+  s.seed = seed;
+  Trainer trainer(s, builtin("paper-2d"));
+  trainer.train(160);
+  const auto& r = trainer.records();
+  ASSERT_EQ(r.size(), 160u);
+  EXPECT_EQ(r.front().episode, 1);
+  EXPECT_EQ(r.back().episode, 160);
+  EXPECT_LE(successRate(r, 0, 32), 0.2);
+  EXPECT_GE(successRate(r, 128, 32), 0.9);
+  EXPECT_TRUE(convergenceEpisode(r).has_value());
+  const PolicyRollout greedy = trainer.policy().rollout(trainer.maps().map(seed, MapStream::Evaluation, 0));
+  EXPECT_EQ(greedy.end, StepEvent::Goal);
+}
+
+TEST(Trainer, PlainGrpoLearnsThePaper2dMap) { expectLearns("grpo", 1); }
+TEST(Trainer, GmaponetLearnsThePaper2dMap) { expectLearns("gmaponet", 2); }
+
+TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
+  TrainerSettings s;
+  s.algo = "gat_grpo";
+  s.grpo.variant = GrpoVariant::Group;
+  s.grpo.group_size = 4;
+  s.episodes_per_update = 8;
+  Trainer trainer(s, procedural3d());
+  std::vector<int> steps;
+  trainer.train(8, [&](const std::vector<EpisodeRecord>& fresh) {
+    for (const auto& r : fresh) steps.push_back(r.steps);
+  });
+  EXPECT_EQ(trainer.episodes(), 8);
+  EXPECT_EQ(steps.size(), 8u);
+  for (const auto& r : trainer.records()) {
+    EXPECT_EQ(r.value_loss, 0.0);  // no value network
+    EXPECT_TRUE(std::isfinite(r.policy_loss));
+  }
+}
+
+TEST(Trainer, SavedPolicyLoadsWithIdenticalGreedyActions) {
+  test::TempDir tmp;
+  TrainerSettings s;
+  s.algo = "gmaponet";
+  Trainer trainer(s, procedural3d());
+  trainer.train(16);
+  const auto file = tmp.path() / kPolicyFile;
+  trainer.save(file);
+  const Policy loaded = Policy::load(tmp.path());
+  EXPECT_EQ(loaded.config().toJson(), trainer.policy().config().toJson());
+  EXPECT_EQ(loaded.parameterCount(), trainer.policy().parameterCount());
+  for (std::uint64_t k = 0; k < 6; ++k) {
+    const auto map = trainer.maps().map(9, MapStream::Evaluation, k);
+    const PolicyRollout a = trainer.policy().rollout(map);
+    const PolicyRollout b = loaded.rollout(map);
+    EXPECT_EQ(a.cells, b.cells) << "map " << k;
+    EXPECT_EQ(a.end, b.end);
+    EXPECT_EQ(a.episode_return, b.episode_return);
+  }
+  EXPECT_THROW(Policy::load(tmp.path() / "missing"), core::InputError);
+  const std::string junk = tmp.write("junk.pt", "not a checkpoint");
+  EXPECT_THROW(Policy::load(junk), core::InputError);
+}
+
+TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
+  test::TempDir tmp;
+  TrainerSettings s;
+  s.algo = "mha_grpo";
+  s.episodes_per_update = 8;
+  Trainer straight(s, procedural3d());
+  straight.train(24);
+  {
+    Trainer first(s, procedural3d());
+    first.train(16);
+    first.save(tmp.path() / kPolicyFile);
+  }
+  Trainer resumed = Trainer::resume(tmp.path() / kPolicyFile);
+  EXPECT_EQ(resumed.episodes(), 16);
+  resumed.train(24);
+  ASSERT_EQ(resumed.records().size(), 24u);
+  for (std::size_t i = 0; i < 24; ++i) {
+    EXPECT_EQ(resumed.records()[i].episode, static_cast<int>(i) + 1);
+    EXPECT_EQ(resumed.records()[i].episode_return, straight.records()[i].episode_return) << "episode " << i + 1;
+    EXPECT_EQ(resumed.records()[i].steps, straight.records()[i].steps);
+  }
+  EXPECT_EQ(resumed.envSteps(), straight.envSteps());
+  EXPECT_THROW(Trainer::resume(tmp.path() / "nope.pt"), core::InputError);
+}
+
+TEST(PolicyPlanner, ReturnsATimedWaypointPathOrNoPath) {
+  TrainerSettings s;
+  s.algo = "grpo";
+  Trainer trainer(s, builtin("paper-2d"));
+  trainer.train(160);
+  PolicyPlanner planner(trainer.policy());
+  EXPECT_EQ(planner.name(), "gmaponet");
+  const core::Scenario sc = core::builtinScenario("paper-2d");
+  const core::PlanResult r = planner.plan(sc.world, {sc.start, sc.goal});
+  ASSERT_EQ(r.status, core::PlanStatus::Success) << r.message;
+  EXPECT_EQ(r.cells.front(), sc.start);
+  EXPECT_EQ(r.cells.back(), sc.goal);
+  EXPECT_EQ(r.waypoints_m.size(), r.times_s.size());
+  EXPECT_EQ(r.times_s.back(), (r.cells.size() - 1) * sc.world.timeStep());
+  EXPECT_NEAR(r.length_m, core::polylineLength(r.waypoints_m), 1e-9);
+  // A goal walled off from the start: NoPath, not a crash or an exception.
+  core::VoxelGrid g = sc.world.grid();
+  for (const core::Cell c : {core::Cell{5, 6, 0}, core::Cell{5, 5, 0}, core::Cell{6, 5, 0}}) g.setOccupied(c);
+  const core::World walled(g, {}, {}, {}, sc.world.timeStep());
+  EXPECT_EQ(planner.plan(walled, {sc.start, sc.goal}).status, core::PlanStatus::NoPath);
+  // A 3D world does not fit a 2D policy.
+  const core::World cube(core::VoxelGrid(4, 4, 4, 100.0), {}, {}, {}, 10.0);
+  EXPECT_EQ(planner.plan(cube, {{0, 0, 0}, {3, 3, 3}}).status, core::PlanStatus::Failed);
+}
+
+}  // namespace
+}  // namespace gmaponet::rl
