@@ -58,6 +58,20 @@ TEST(Cli, PlanFromScenarioFileAndFromMap) {
   EXPECT_NE(bt.code, 2) << bt.err;  // 0 or 1 depending on the map; never a usage error
 }
 
+TEST(Cli, PlanWithEveryBenchmarkPlanner) {
+  test::TempDir tmp;
+  for (const char* planner : {"astar", "rrtstar", "informed_rrtstar", "bitstar", "apf"}) {
+    const std::string out = tmp.file(planner);
+    const auto r = runGmaponet(std::string("plan --builtin paper-3d --time-budget-ms 200 --seed 4 --planner ") +
+                                   planner + " --out " + out,
+                               tmp);
+    ASSERT_EQ(r.code, 0) << planner << ": " << r.err;
+    const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+    EXPECT_EQ(summary["planner"], planner);
+    EXPECT_TRUE(summary["validation"]["ok"].get<bool>()) << planner;
+  }
+}
+
 TEST(Cli, NoPathExitsOne) {
   test::TempDir tmp;
   nlohmann::json j = core::io::toJson(core::builtinScenario("paper-2d"));
