@@ -133,8 +133,8 @@ SmoothResult NloptSmoother::smooth(const core::World& world, const core::UavPara
       opt.add_equality_mconstraint(equalityFn, const_cast<NloptView*>(&view),
                                    std::vector<double>(view.equalities.size(), settings_.constraint_tolerance));
     }
-    opt.set_xtol_rel(settings_.tolerance);
-    opt.set_ftol_rel(settings_.tolerance);
+    opt.set_xtol_rel(settings_.nlopt_relative_tolerance);
+    opt.set_ftol_rel(settings_.nlopt_relative_tolerance);
     opt.set_maxeval(settings_.max_iterations);
     opt.set_maxtime(settings_.max_cpu_time_s);
     std::vector<double> x = nlp.startPoint();

@@ -46,6 +46,8 @@ void SmootherSettings::validate() const {
   require(max_iterations > 0, "max_iterations", "must be > 0");
   require(max_cpu_time_s > 0.0 && std::isfinite(max_cpu_time_s), "max_cpu_time_s", "must be > 0");
   require(tolerance > 0.0 && tolerance < 1.0, "tolerance", "must lie in (0, 1)");
+  require(nlopt_relative_tolerance > 0.0 && nlopt_relative_tolerance < 1.0, "nlopt_relative_tolerance",
+          "must lie in (0, 1)");
   require(constraint_tolerance > 0.0 && constraint_tolerance < 1.0, "constraint_tolerance", "must lie in (0, 1)");
   require(solver_log_level >= 0 && solver_log_level <= 12, "solver_log_level", "must lie in [0, 12]");
   require(!nlopt_algorithm.empty(), "nlopt_algorithm", "must name an NLopt algorithm");

@@ -5,19 +5,20 @@
 ///
 /// The nonlinear program (opt/trajectory_nlp.hpp has the details):
 ///   variables   interior waypoints p_1 … p_{N−1} (the coarse path resampled so that no segment is
-///               longer than one cell; p_0 and p_N fixed), one speed v_i per segment, and the arrival
-///               times t_1 … t_N (linked to the others by v_i (t_{i+1} − t_i) = |p_{i+1} − p_i|; they
-///               make moving obstacles and T_max sparse, local constraints);
-///   objective   eq 32: (t_N − t_0) + ρ · load · Σ |p_{i+1} − p_i|, plus a smoothness term
+///               longer than one cell; p_0 and p_N fixed) and one speed v_i per segment; where moving
+///               obstacles get rows, also the arrival times at those segments' ends (tied to the
+///               speeds by t_q − t_p = Σ |p_{j+1} − p_j| / v_j);
+///   objective   eq 32: Σ |p_{i+1} − p_i| / v_i + ρ · load · Σ |p_{i+1} − p_i|, plus a smoothness term
 ///               w₂ Σ |Δ²p_i|² / cell² + w₃ Σ |Δ³p_i|² / cell²;
 ///   constraints v_min ≤ v_i ≤ min(v_max, eq 34's thrust limit for the load) (eqs 34, 35);
-///               t_N − t_0 ≤ T_max (eq 36); p_i inside a free box of the corridor (opt/corridor.hpp),
+///               Σ |p_{i+1} − p_i| / v_i ≤ T_max (eq 36); p_i inside a free box of the corridor (opt/corridor.hpp),
 ///               which carries the safety radius and the eq 33 altitude band; the heading change at
 ///               every interior waypoint ≤ max_turn_angle_deg; |v_{i+1}² − v_i²| / (l_i + l_{i+1}) ≤
-///               max_accel_mps2 (core::transitionAcceleration, as the validator checks it); and for every
-///               moving obstacle whose path comes near a segment, samples of the segment at their
-///               times stay outside the obstacle's box grown by the safety radius (smooth
-///               superellipsoid bound, padded for the motion between samples).
+///               max_accel_mps2 (core::transitionAcceleration, as the validator checks it); and, for
+///               moving obstacles, samples of a segment at their times stay outside the obstacle's box
+///               grown by the safety radius (smooth superellipsoid bound, padded for the motion
+///               between samples) — on the segments where a solve ran into the obstacle (rows are
+///               added lazily, see SmootherSettings::max_mover_rounds).
 /// After every solve core::validateTrajectory re-checks the result; its report is part of the result.
 
 #include <memory>
@@ -92,7 +93,10 @@ struct SmootherSettings {
 
   int max_iterations = 3000;        ///< Ipopt iterations / NLopt evaluations budget
   double max_cpu_time_s = 10.0;     ///< Ipopt: max_cpu_time; NLopt: wall time (it has no CPU clock)
-  double tolerance = 1e-7;          ///< Ipopt tol; NLopt relative tolerance on x and f
+  double tolerance = 1e-6;          ///< Ipopt tol (scaled NLP error)
+  /// NLopt relative tolerance on x and f. SLSQP stops on small steps, and the objective is flat along
+  /// the path (sliding waypoints barely changes it), so it needs a much tighter value than Ipopt.
+  double nlopt_relative_tolerance = 1e-9;
   double constraint_tolerance = 1e-7;  ///< Ipopt constr_viol_tol; NLopt constraint tolerance
   HessianMode hessian = HessianMode::Exact;
   /// Ipopt mu_strategy adaptive (else monotone). Monotone is the default: on the benchmark it needs

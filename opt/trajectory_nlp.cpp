@@ -22,11 +22,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxLocal = 16;
 
 enum class TermKind {
-  Time,         // t_N − t_0 (objective, timed form)
-  SegmentTime,  // l_i / v_i (objective and eq 36 row, untimed form)
+  TimeDiff,     // t_b − t_a (arrival-time rows)
+  SegmentTime,  // weight · l_i / v_i (objective, eq 36 row, arrival-time rows)
   Energy,       // ρ · load · l_i
   Smooth,       // w |Σ c_j p_j|²
-  TimeLink,     // (v_i (t_{i+1} − t_i) − l_i) / h
   Turn,         // (d_a · d_b − cos θ l_a l_b) / h²
   Accel,        // (v_1² − v_0²) / (l_a + l_b)
   Mover,        // ‖(q − c(τ)) / a‖₄ − 3^¼
@@ -58,14 +57,14 @@ std::string fmt(const Vec3& p) {
 }  // namespace
 
 struct NlpTerm {
-  TermKind kind = TermKind::Time;
+  TermKind kind = TermKind::SegmentTime;
   int row = -1;                  // constraint row, −1 for objective terms
   int np = 0;                    // points (indices 0 … N into the path)
   std::array<int, 4> point{};
   int ns = 0;                    // scalars (global variable index, −1 = fixed t_0)
   std::array<int, 3> scalar{};
   std::array<double, 4> coeff{};  // Smooth: the finite-difference stencil
-  double weight = 0.0;            // Smooth: weight
+  double weight = 1.0;            // Smooth, SegmentTime: factor
   int mover = -1;
   double s = 0.0;                 // Mover: sample fraction along the segment
   Vec3 axes = Vec3::Ones();       // Mover: half axes a_k of the excluded box, metres
@@ -94,10 +93,9 @@ struct NlpBuilder {
     return (point - 1) * nlp.dims_ + k;
   }
   int speedIndex(int seg) const { return (nlp.segments_ - 1) * nlp.dims_ + seg; }
-  int timeIndex(int point) const {
-    if (point <= 0 || !nlp.timed_) return -1;
-    return (nlp.segments_ - 1) * nlp.dims_ + nlp.segments_ + point - 1;
-  }
+  std::vector<int> time_var;  // per point: index of its arrival-time variable, −1 when it has none
+
+  int timeIndex(int point) const { return time_var[static_cast<std::size_t>(point)]; }
 
   // Which local second derivatives can be nonzero (locals: 3 per point, then the scalars).
   static bool structural(TermKind kind, int np, int a, int b) {
@@ -105,13 +103,9 @@ struct NlpBuilder {
     const bool a_point = a < ps;
     const bool b_point = b < ps;
     switch (kind) {
-      case TermKind::Time: return false;
+      case TermKind::TimeDiff: return false;
       case TermKind::Smooth:
       case TermKind::LengthCap: return a_point && b_point && a % 3 == b % 3;
-      case TermKind::TimeLink:
-        if (a_point && b_point) return true;
-        if (a_point || b_point) return false;
-        return (a == ps) != (b == ps);  // only v × t
       case TermKind::Accel:
         return !(a != b && !a_point && !b_point);  // v_0 × v_1 vanishes
       default: return true;
@@ -232,21 +226,25 @@ double TrajectoryNlp::evalTerm(const NlpTerm& t, const double* x, double* grad, 
   DiffDerivs dd;
 
   switch (t.kind) {
-    case TermKind::Time: {
-      if (grad) grad[0] = 1.0;
-      return sc[0] - t0_;
+    case TermKind::TimeDiff: {
+      if (grad) {
+        grad[0] = -1.0;
+        grad[1] = 1.0;
+      }
+      return sc[1] - sc[0];
     }
     case TermKind::SegmentTime: {
       const SmoothNorm n = smoothNorm(p[1] - p[0], eps2_, want_h);
       const double v = sc[0];
-      dd.gd[0] = n.g / v;
-      dd.hd[0][0] = n.h / v;
+      const double w = t.weight;
+      dd.gd[0] = w * n.g / v;
+      dd.hd[0][0] = w * n.h / v;
       dd.nscalar = 1;
-      dd.xd[0][0] = -n.g / (v * v);
+      dd.xd[0][0] = -w * n.g / (v * v);
       scatter(dd, ps, nloc, grad, want_h ? hess : nullptr);
-      if (grad) grad[ps] = -n.l / (v * v);
-      if (hess) hess[ps * nloc + ps] = 2.0 * n.l / (v * v * v);
-      return n.l / v;
+      if (grad) grad[ps] = -w * n.l / (v * v);
+      if (hess) hess[ps * nloc + ps] = 2.0 * w * n.l / (v * v * v);
+      return w * n.l / v;
     }
     case TermKind::Energy: {
       const SmoothNorm n = smoothNorm(p[1] - p[0], eps2_, want_h);
@@ -270,23 +268,6 @@ double TrajectoryNlp::evalTerm(const NlpTerm& t, const double* x, double* grad, 
         }
       }
       return t.weight * a.squaredNorm();
-    }
-    case TermKind::TimeLink: {
-      const SmoothNorm n = smoothNorm(p[1] - p[0], eps2_, want_h);
-      const double v = sc[0], ta = sc[1], tb = sc[2];
-      dd.gd[0] = -n.g / h_;
-      dd.hd[0][0] = -n.h / h_;
-      scatter(dd, ps, nloc, grad, hess);
-      if (grad) {
-        grad[ps] = (tb - ta) / h_;
-        grad[ps + 1] = -v / h_;
-        grad[ps + 2] = v / h_;
-      }
-      if (hess) {
-        hess[ps * nloc + ps + 1] = hess[(ps + 1) * nloc + ps] = -1.0 / h_;
-        hess[ps * nloc + ps + 2] = hess[(ps + 2) * nloc + ps] = 1.0 / h_;
-      }
-      return (v * (tb - ta) - n.l) / h_;
     }
     case TermKind::Turn: {
       const Vec3 da = p[1] - p[0];
@@ -497,7 +478,7 @@ std::string TrajectoryNlp::describeRow(int row) const {
   std::ostringstream os;
   switch (t.kind) {
     case TermKind::SegmentTime: os << "flight time limit (eq 36)"; break;
-    case TermKind::TimeLink: os << "time link of segment " << t.segment; break;
+    case TermKind::TimeDiff: os << "arrival time at waypoint " << t.segment; break;
     case TermKind::Turn: os << "turn limit at waypoint " << t.segment; break;
     case TermKind::Accel: os << "acceleration limit at waypoint " << t.segment; break;
     case TermKind::Mover:
@@ -700,10 +681,10 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
 
   auto nlp = std::unique_ptr<TrajectoryNlp>(new TrajectoryNlp());
   TrajectoryNlp& P = *nlp;
-  NlpBuilder b{P, {}, {}};
+  NlpBuilder b{P, {}, {}, {}};
   P.dims_ = planar ? 2 : 3;
   P.segments_ = n_seg;
-  P.timed_ = timed;
+  P.timed_ = timed;  // arrival times are variables (set below, where rows need them)
   P.first_ = pts.front();
   P.last_ = pts.back();
   P.fixed_z_ = pts.front().z();
@@ -719,8 +700,28 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
   for (int i = 0; i < n_seg; ++i) total += seg_len(i);
   P.h_ = total / n_seg;
 
+  // Arrival times are variables only at the ends of segments with moving-obstacle rows.
+  b.time_var.assign(pts.size(), -1);
+  std::vector<int> timed_points;
+  for (int i = 0; i < n_seg; ++i) {
+    bool rows = false;
+    for (std::size_t m = 0; m < movers.size(); ++m) rows = rows || mover_plans[m][static_cast<std::size_t>(i)].pieces > 0;
+    if (!rows) continue;
+    for (int q : {i, i + 1}) {
+      if (q > 0 && b.time_var[static_cast<std::size_t>(q)] < 0) {
+        b.time_var[static_cast<std::size_t>(q)] = 0;
+        timed_points.push_back(q);
+      }
+    }
+  }
+  std::sort(timed_points.begin(), timed_points.end());
+  const int first_time_var = (n_seg - 1) * P.dims_ + n_seg;
+  for (std::size_t k = 0; k < timed_points.size(); ++k) {
+    b.time_var[static_cast<std::size_t>(timed_points[k])] = first_time_var + static_cast<int>(k);
+  }
+
   // Variables and their bounds.
-  const int n_var = (n_seg - 1) * P.dims_ + n_seg + (timed ? n_seg : 0);
+  const int n_var = first_time_var + static_cast<int>(timed_points.size());
   P.x_lo_.assign(static_cast<std::size_t>(n_var), -kInf);
   P.x_hi_.assign(static_cast<std::size_t>(n_var), kInf);
   P.x0_.assign(static_cast<std::size_t>(n_var), 0.0);
@@ -743,35 +744,27 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
     // matters and is kept.
     P.x0_[idx] = timed || round.warm ? speeds[static_cast<std::size_t>(i)] : v_hi;
   }
-  if (timed) {
-    for (int i = 1; i <= n_seg; ++i) {
-      const auto idx = static_cast<std::size_t>(b.timeIndex(i));
-      P.x_lo_[idx] = query.start_time_s;
-      P.x_hi_[idx] = query.start_time_s + t_max;  // eq 36 on t_N; harmless on the others
-      P.x0_[idx] = times[static_cast<std::size_t>(i)];
-    }
+  for (int q : timed_points) {
+    const auto idx = static_cast<std::size_t>(b.timeIndex(q));
+    P.x_lo_[idx] = query.start_time_s;
+    P.x_hi_[idx] = query.start_time_s + t_max;
+    // Consistent with the warm speeds: the arrival-time rows hold at the start.
+    double t = query.start_time_s;
+    for (int j = 0; j < q; ++j) t += seg_len(j) / P.x0_[static_cast<std::size_t>(b.speedIndex(j))];
+    P.x0_[idx] = t;
   }
   for (std::size_t i = 0; i < P.x0_.size(); ++i) P.x0_[i] = std::clamp(P.x0_[i], P.x_lo_[i], P.x_hi_[i]);
 
-  // Objective: eq 32 plus smoothness.
-  if (timed) {
-    NlpTerm t;
-    t.kind = TermKind::Time;
-    t.ns = 1;
-    t.scalar[0] = b.timeIndex(n_seg);
-    P.objective_terms_.push_back(t);
-  }
+  // Objective: eq 32 (Σ l_i / v_i + ρ · load · Σ l_i) plus smoothness.
   for (int i = 0; i < n_seg; ++i) {
     NlpTerm t;
     t.np = 2;
     t.point = {i, i + 1, 0, 0};
     t.segment = i;
-    if (!timed) {
-      t.kind = TermKind::SegmentTime;
-      t.ns = 1;
-      t.scalar[0] = b.speedIndex(i);
-      P.objective_terms_.push_back(t);
-    }
+    t.kind = TermKind::SegmentTime;
+    t.ns = 1;
+    t.scalar[0] = b.speedIndex(i);
+    P.objective_terms_.push_back(t);
     if (P.energy_per_m_ > 0.0) {
       t.kind = TermKind::Energy;
       t.ns = 0;
@@ -808,31 +801,35 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
     P.row_first_term_.push_back(static_cast<int>(P.row_terms_.size()));
     return static_cast<int>(P.g_lo_.size()) - 1;
   };
-  if (timed) {
-    for (int i = 0; i < n_seg; ++i) {
-      NlpTerm t;
-      t.kind = TermKind::TimeLink;
-      t.row = newRow(0.0, 0.0);
-      t.np = 2;
-      t.point = {i, i + 1, 0, 0};
-      t.ns = 3;
-      t.scalar = {b.speedIndex(i), b.timeIndex(i), b.timeIndex(i + 1)};
-      t.segment = i;
-      P.row_terms_.push_back(t);
-    }
-  } else {
+  const auto segmentTime = [&](int row, int i, double weight) {
+    NlpTerm t;
+    t.kind = TermKind::SegmentTime;
+    t.row = row;
+    t.np = 2;
+    t.point = {i, i + 1, 0, 0};
+    t.ns = 1;
+    t.scalar[0] = b.speedIndex(i);
+    t.weight = weight;
+    t.segment = i;
+    P.row_terms_.push_back(t);
+  };
+  {
     const int row = newRow(-kInf, t_max);  // eq 36: Σ l_i / v_i ≤ T_max
-    for (int i = 0; i < n_seg; ++i) {
-      NlpTerm t;
-      t.kind = TermKind::SegmentTime;
-      t.row = row;
-      t.np = 2;
-      t.point = {i, i + 1, 0, 0};
-      t.ns = 1;
-      t.scalar[0] = b.speedIndex(i);
-      t.segment = i;
-      P.row_terms_.push_back(t);
-    }
+    for (int i = 0; i < n_seg; ++i) segmentTime(row, i, 1.0);
+  }
+  // Arrival times: t_q − t_p − Σ_{p ≤ j < q} l_j / v_j = 0 between consecutive timed points p < q
+  // (p = 0 is the fixed start). Linear in the times, so no bilinear v · t terms.
+  for (std::size_t k = 0; k < timed_points.size(); ++k) {
+    const int q = timed_points[k];
+    const int p = k == 0 ? 0 : timed_points[k - 1];
+    NlpTerm t;
+    t.kind = TermKind::TimeDiff;
+    t.row = newRow(0.0, 0.0);
+    t.ns = 2;
+    t.scalar = {b.timeIndex(p), b.timeIndex(q), 0};
+    t.segment = q;
+    P.row_terms_.push_back(t);
+    for (int j = p; j < q; ++j) segmentTime(t.row, j, -1.0);
   }
   if (uav.max_turn_angle_deg < 180.0) {
     for (int i = 1; i < n_seg; ++i) {

@@ -3,26 +3,28 @@
 /// constraints and their exact first and second derivatives in sparse triplet form.
 ///
 /// Layout of x (D = 3 on 3D worlds, 2 on 2D worlds where the height stays the path's):
-///   [p_1 … p_{N−1}] (D each) | v_0 … v_{N−1} | t_1 … t_N (only when moving obstacles come near).
-/// Without arrival times, eq 32's time term is Σ l_i / v_i and eq 36 is one row Σ l_i / v_i ≤ T_max.
-/// With them (moving obstacles need the time at which each sample is flown), the time term is
-/// t_N − t_0, eq 36 is the bound t_N ≤ t_0 + T_max and time-link rows tie times to speeds.
+///   [p_1 … p_{N−1}] (D each) | v_0 … v_{N−1} | arrival times t_q of the waypoints that bound a
+///   segment with moving-obstacle rows (none when no obstacle needs rows).
+/// Objective: eq 32's Σ l_i / v_i + ρ · load · Σ l_i plus the smoothness terms.
 /// Rows of g, each a function of a handful of neighbouring variables (so the Jacobian has O(N)
-/// nonzeros and the Hessian is banded; only the eq 36 row of the untimed form is dense):
-///   time link   (v_i (t_{i+1} − t_i) − l_i) / h = 0                       i = 0 … N−1 (timed)
-///   flight time Σ l_i / v_i ≤ T_max                                       (untimed)
+/// nonzeros and the Hessian is banded); the eq 36 row and the arrival-time rows are sums of
+/// per-segment terms, so they add O(N) Jacobian entries and nothing beyond the band to the Hessian:
+///   flight time Σ l_i / v_i ≤ T_max                                       (eq 36)
+///   arrival     t_q − t_p − Σ_{p ≤ j < q} l_j / v_j = 0                     consecutive timed points p < q
 ///   turn        (d_{i−1} · d_i − cos θ_max · l_{i−1} l_i) / h² ≥ 0         i = 1 … N−1
 ///   accel       −a_max ≤ (v_{i+1}² − v_i²) / (l_i + l_{i+1}) ≤ a_max       i = 0 … N−2
 ///   mover       (Σ_k ((q_k − c_k(τ)) / a_k)⁴)^¼ − 3^¼ ≥ 0 at samples q = (1−s) p_i + s p_{i+1},
 ///               τ = (1−s) t_i + s t_{i+1}
 ///   length cap  (|d_i|² − l_cap²) / h² ≤ 0 on segments with mover rows (bounds the motion between samples)
 /// with d_i = p_{i+1} − p_i, l_i = sqrt(|d_i|² + ε²) (ε = 1e-6 cell keeps l smooth), h the mean
-/// segment length of the warm start. The superellipsoid ‖u‖₄ ≥ 3^¼ lies outside the box |u_k| < 1,
-/// i.e. outside the obstacle's box grown by the safety radius and the pad along every axis, so a
-/// feasible sample is at least radius + pad away (Euclidean) from the obstacle, and every point
-/// between two samples — within pad of one of them in the obstacle's moving frame — keeps the radius.
+/// segment length of the warm start. The arrival rows are linear in the times (no bilinear v · t
+/// terms, which made an earlier formulation's Hessian indefinite and cost inertia corrections).
+/// The superellipsoid ‖u‖₄ ≥ 3^¼ lies outside the box |u_k| < 1, i.e. outside the obstacle's box
+/// grown by the safety radius and the pad along every axis, so a feasible sample is at least
+/// radius + pad away (Euclidean) from the obstacle, and every point between two samples — within
+/// pad of one of them in the obstacle's moving frame — keeps the radius.
 /// Bounds: p_i ∈ box_{i−1} ∩ box_i of the corridor, v_i ∈ [v_min, min(v_max, thrust limit)],
-/// t_i ∈ [t_0, t_0 + T_max], all tightened by the limit margin.
+/// t_q ∈ [t_0, t_0 + T_max], all tightened by the limit margin.
 
 #include <functional>
 #include <memory>
@@ -78,7 +80,7 @@ class TrajectoryNlp {
   double maxViolation(const double* x, std::string* where = nullptr) const;
   /// The trajectory at x: positions, speeds and times recomputed exactly from them (retime).
   core::Trajectory trajectory(const double* x) const;
-  /// True when the arrival times are variables (moving obstacles near the path).
+  /// True when some arrival times are variables (moving-obstacle rows exist).
   bool timed() const { return timed_; }
   /// "turn at waypoint 12", "mover 1 at segment 40 (s = 0.25)", … for messages.
   std::string describeRow(int row) const;
