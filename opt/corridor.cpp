@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/raycast.hpp"
+
 namespace gmaponet::opt {
 
 namespace {
@@ -130,6 +132,41 @@ class BoxGrower {
     }
   }
 
+  // Fallback seed when the segment itself comes within the radius of an obstacle (sampling planners
+  // cut corners): the cells of its two ends, inset by the radius, when those cells are all free.
+  // The ends may then lie outside the box; the solver starts from them moved inside. Consecutive
+  // segments still share a box region: both seeds contain the inset of their common end's cell.
+  bool cellSeed(const Vec3& a, const Vec3& c, Box* out, Cell* blocked) const {
+    if (2.0 * s_.safety_radius_m >= cs_) return false;
+    const Cell ca = grid_.cellAt(a);
+    const Cell cc = grid_.cellAt(c);
+    const int n[3] = {grid_.nx(), grid_.ny(), grid_.nz()};
+    const int ia[3] = {ca.x, ca.y, ca.z};
+    const int ic[3] = {cc.x, cc.y, cc.z};
+    CellRange r;
+    Box b{a.cwiseMin(c), a.cwiseMax(c)};
+    for (int k = 0; k < 3; ++k) {
+      r.lo[k] = std::clamp(std::min(ia[k], ic[k]), 0, n[k] - 1);
+      r.hi[k] = std::clamp(std::max(ia[k], ic[k]), 0, n[k] - 1);
+      if (k >= dims_) {
+        r.lo[k] = r.hi[k] = 0;
+        continue;
+      }
+      b.lo[k] = r.lo[k] * cs_ + s_.safety_radius_m;
+      b.hi[k] = (r.hi[k] + 1) * cs_ - s_.safety_radius_m;
+    }
+    if (firstOccupied(r, blocked)) return false;
+    *out = b;
+    return true;
+  }
+
+  // True when buildCorridor can seed a box for segment a → c.
+  bool hasSeed(const Vec3& a, const Vec3& c) const {
+    Box b{a.cwiseMin(c), a.cwiseMax(c)};
+    Cell blocked;
+    return !firstOccupied(cellsNear(b), &blocked) || cellSeed(a, c, &b, &blocked);
+  }
+
   // Box of segment a → b, or an explanation.
   bool build(const Vec3& a, const Vec3& c, Box* out, std::string* why) const {
     Box b{a.cwiseMin(c), a.cwiseMax(c)};
@@ -140,7 +177,7 @@ class BoxGrower {
       }
     }
     Cell blocked;
-    if (firstOccupied(cellsNear(b), &blocked)) {
+    if (firstOccupied(cellsNear(b), &blocked) && !cellSeed(a, c, &b, &blocked)) {
       std::ostringstream os;
       os << "comes closer than the safety radius (" << s_.safety_radius_m << " m) to occupied cell " << blocked
          << " between " << fmt(a) << " and " << fmt(c) << ", so no free box contains it";
@@ -210,6 +247,49 @@ Corridor buildCorridor(const core::World& world, const core::UavParams& uav, con
   }
   corridor.ok = true;
   return corridor;
+}
+
+std::vector<core::Vec3> refineForCorridor(const core::World& world, const core::UavParams& uav,
+                                          const std::vector<core::Vec3>& path_m, const CorridorSettings& settings,
+                                          std::vector<double>* times_s) {
+  const BoxGrower grower(world, uav, settings);
+  const core::VoxelGrid& grid = world.grid();
+  const double cs = grid.cellSize();
+  const bool timed = times_s && times_s->size() == path_m.size();
+  std::vector<core::Vec3> out;
+  std::vector<double> out_t;
+  for (std::size_t i = 0; i < path_m.size(); ++i) {
+    if (i > 0 && !grower.hasSeed(path_m[i - 1], path_m[i])) {
+      const Vec3 a = path_m[i - 1];
+      const Vec3 d = path_m[i] - a;
+      std::vector<double> mids;
+      core::forEachCellOnSegment(grid, a, path_m[i], [&](const Cell& c) {
+        // Parameter interval of the segment inside cell c (slab method).
+        double t0 = 0.0;
+        double t1 = 1.0;
+        const double lo[3] = {c.x * cs, c.y * cs, c.z * cs};
+        for (int k = 0; k < 3; ++k) {
+          if (std::abs(d[k]) < 1e-12) continue;
+          double ta = (lo[k] - a[k]) / d[k];
+          double tb = (lo[k] + cs - a[k]) / d[k];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        mids.push_back(0.5 * (t0 + t1));
+        return true;
+      });
+      // The first and last cells hold the segment's ends already.
+      for (std::size_t k = 1; k + 1 < mids.size(); ++k) {
+        out.push_back(a + mids[k] * d);
+        if (timed) out_t.push_back((*times_s)[i - 1] + mids[k] * ((*times_s)[i] - (*times_s)[i - 1]));
+      }
+    }
+    out.push_back(path_m[i]);
+    if (timed) out_t.push_back((*times_s)[i]);
+  }
+  if (timed) *times_s = out_t;
+  return out;
 }
 
 std::vector<core::Vec3> resamplePath(const std::vector<core::Vec3>& path_m, double max_length_m,

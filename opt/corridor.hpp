@@ -48,14 +48,25 @@ struct Corridor {
 };
 
 /// Builds one free box per segment of `path_m` (consecutive points must differ). Each box contains
-/// its segment, keeps `safety_radius_m` from every statically occupied cell (cells outside the grid
+/// its segment — or, when the segment itself comes closer than the radius to an obstacle (sampling
+/// planners cut corners), the inset cells of its two ends, if those cells are free — keeps
+/// `safety_radius_m` from every statically occupied cell (cells outside the grid
 /// do not count, but boxes stay inside the map) and, on 3D worlds with `altitude_band`, lies inside
 /// the eq 33 band [max terrain + min clearance, min(min terrain + relative max, absolute max)] over the
 /// terrain columns it covers. 2D worlds have no altitude: their boxes are flat at the path's height.
-/// Fails (ok = false, with the segment and a message) when a segment is closer than the safety
-/// radius to an obstacle, or when the band leaves no height inside a box.
+/// Fails (ok = false, with the segment and a message) when neither seed is free (the segment's end
+/// cells touch an obstacle, or cells are not wider than twice the radius), or when the band leaves
+/// no height inside a box.
 Corridor buildCorridor(const core::World& world, const core::UavParams& uav, const std::vector<core::Vec3>& path_m,
                        const CorridorSettings& settings);
+
+/// Adds waypoints to segments that have neither seed of buildCorridor (typically a sampling
+/// planner's diagonal that passes an obstacle's corner closer than the radius): one in the middle of
+/// the stretch of the segment inside every cell it crosses, so that consecutive waypoints lie in
+/// face-adjacent free cells. `times_s` (empty or one per point) is interpolated alongside.
+std::vector<core::Vec3> refineForCorridor(const core::World& world, const core::UavParams& uav,
+                                          const std::vector<core::Vec3>& path_m, const CorridorSettings& settings,
+                                          std::vector<double>* times_s);
 
 /// Splits every segment of `path_m` into equal pieces no longer than `max_length_m`, dropping
 /// repeated points. With `times_s` (one per point), the times are interpolated along each piece;

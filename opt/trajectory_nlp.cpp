@@ -591,8 +591,13 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
 
   const double cs = world.cellSize();
   std::vector<double> warm_times;
-  const std::vector<Vec3> pts =
-      resamplePath(query.coarse_path_m, settings.max_segment_cells * cs, query.coarse_times_s, &warm_times);
+  CorridorSettings cset;
+  cset.safety_radius_m = uav.safety_radius_m;
+  cset.growth_cells = settings.corridor_growth_cells;
+  cset.altitude_band = true;
+  const std::vector<Vec3> pts = refineForCorridor(
+      world, uav, resamplePath(query.coarse_path_m, settings.max_segment_cells * cs, query.coarse_times_s, &warm_times),
+      cset, &warm_times);
   if (pts.size() < 2) return fail(SmoothStatus::InvalidInput, "the coarse path needs at least two distinct points");
   const int n_seg = static_cast<int>(pts.size()) - 1;
   const bool planar = world.grid().is2D();
@@ -600,17 +605,17 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
     return (pts[static_cast<std::size_t>(i + 1)] - pts[static_cast<std::size_t>(i)]).norm();
   };
 
-  CorridorSettings cset;
-  cset.safety_radius_m = uav.safety_radius_m;
-  cset.growth_cells = settings.corridor_growth_cells;
-  cset.altitude_band = true;
   const Corridor corridor = buildCorridor(world, uav, pts, cset);
   if (!corridor.ok) return fail(SmoothStatus::NoCorridor, corridor.message);
   if (!corridor.boxes.front().contains(pts.front(), 1e-9)) {
-    return fail(SmoothStatus::NoCorridor, "the start " + fmt(pts.front()) + " lies outside the eq 33 altitude band");
+    return fail(SmoothStatus::NoCorridor, "the start " + fmt(pts.front()) +
+                                              " lies outside its free box (closer than the safety radius to an "
+                                              "obstacle, or outside the eq 33 altitude band)");
   }
   if (!corridor.boxes.back().contains(pts.back(), 1e-9)) {
-    return fail(SmoothStatus::NoCorridor, "the goal " + fmt(pts.back()) + " lies outside the eq 33 altitude band");
+    return fail(SmoothStatus::NoCorridor, "the goal " + fmt(pts.back()) +
+                                              " lies outside its free box (closer than the safety radius to an "
+                                              "obstacle, or outside the eq 33 altitude band)");
   }
 
   // Warm start: the planner's timing (shifted to start at start_time_s) or cruise speed.

@@ -82,6 +82,45 @@ TEST(Corridor, ASegmentNearAnObstacleHasNoBox) {
   EXPECT_TRUE(opt::buildCorridor(world, uav, {{45.0, 25.0, 15.0}, {65.0, 25.0, 15.0}}, cs).ok);
 }
 
+// A sampling planner's shortcut past the corner of block (5,4,1): 1.1 m from its edge at (50, 40).
+struct CornerCut {
+  core::World world;
+  core::UavParams uav;
+  std::vector<Vec3> path = {{45.0, 41.0, 15.0}, {52.0, 38.0, 15.0}};
+  CornerCut() {
+    core::VoxelGrid grid(10, 10, 3, 10.0);
+    grid.setOccupied({5, 4, 1});
+    world = core::World(std::move(grid));
+  }
+};
+
+TEST(Corridor, CornerCuttingSegmentsAreSplitAtCellCrossings) {
+  const CornerCut cut;
+  opt::CorridorSettings cs;
+  cs.safety_radius_m = 2.0;
+  EXPECT_FALSE(opt::buildCorridor(cut.world, cut.uav, cut.path, cs).ok);
+  std::vector<double> times = {0.0, 1.0};
+  const auto refined = opt::refineForCorridor(cut.world, cut.uav, cut.path, cs, &times);
+  ASSERT_EQ(refined.size(), 3u);  // one point inside cell (4,3,1), between the two end cells
+  EXPECT_EQ(cut.world.grid().cellAt(refined[1]), (core::Cell{4, 3, 1}));
+  ASSERT_EQ(times.size(), 3u);
+  EXPECT_GT(times[1], 0.0);
+  EXPECT_LT(times[1], 1.0);
+  const opt::Corridor c = opt::buildCorridor(cut.world, cut.uav, refined, cs);
+  ASSERT_TRUE(c.ok) << c.message;
+  // A path that keeps its clearance is left alone.
+  const std::vector<Vec3> clear = {{25.0, 25.0, 15.0}, {35.0, 25.0, 15.0}};
+  EXPECT_EQ(opt::refineForCorridor(cut.world, cut.uav, clear, cs, nullptr), clear);
+}
+
+TEST(Corridor, TheSmootherRepairsACornerCutToTheSafetyRadius) {
+  const CornerCut cut;
+  ASSERT_LT(cut.world.staticClearance({50.0, 38.86, 15.0}, 10.0), 2.0);
+  const opt::SmoothResult r = opt::makeSmoother("ipopt")->smooth(cut.world, cut.uav, {cut.path, {}, 0.0, 0.0});
+  ASSERT_TRUE(r.usable()) << r.brief() << " " << r.message;
+  EXPECT_GE(r.validation.min_static_clearance_m, cut.uav.safety_radius_m - 1e-9);
+}
+
 TEST(Resample, NoSegmentLongerThanTheLimitEndsKeptTimesInterpolated) {
   const std::vector<Vec3> path = {{0, 0, 0}, {25, 0, 0}, {25, 0, 0}, {25, 10, 0}};
   std::vector<double> times;
