@@ -49,7 +49,9 @@ enum class SmoothStatus {
 
 std::string toString(SmoothStatus status);
 
-/// Second derivatives handed to Ipopt.
+/// Second derivatives handed to Ipopt. Measured with bench_smoother (README): the exact Hessian
+/// converges in 9–15 iterations, L-BFGS needs 336–755 and fails from 100 waypoints on, so Exact is
+/// the default and 100–140× faster.
 enum class HessianMode {
   Exact,          ///< analytic Hessian of the Lagrangian (sparse)
   LimitedMemory,  ///< Ipopt's L-BFGS approximation
