@@ -7,3 +7,9 @@ gmaponet_warnings(bench_astar)
 add_executable(bench_smoother smoother_bench.cpp)
 target_link_libraries(bench_smoother PRIVATE gmaponet::opt benchmark::benchmark)
 gmaponet_warnings(bench_smoother)
+
+# `cmake --build build --target bench_rl && build/bench/bench_rl`: G-MAPONet training throughput and
+# per-decision latency per encoder.
+add_executable(bench_rl rl_bench.cpp)
+target_link_libraries(bench_rl PRIVATE gmaponet::rl benchmark::benchmark)
+gmaponet_warnings(bench_rl)

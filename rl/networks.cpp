@@ -19,6 +19,7 @@ torch::Tensor eluOf(const torch::Tensor& x) { return torch::elu(x); }
 GatLayerImpl::GatLayerImpl(int in_dim, int heads, int head_dim, const WindowSpec& window)
     : heads_(heads), head_dim_(head_dim) {
   w_ = register_module("w", torch::nn::Linear(torch::nn::LinearOptions(in_dim, heads * head_dim).bias(false)));
+  residual_ = register_module("residual", torch::nn::Linear(torch::nn::LinearOptions(in_dim, heads * head_dim).bias(false)));
   const double bound = std::sqrt(6.0 / (head_dim + 1.0));
   a_src_ = register_parameter("a_src", torch::empty({heads, head_dim}).uniform_(-bound, bound));
   a_dst_ = register_parameter("a_dst", torch::empty({heads, head_dim}).uniform_(-bound, bound));
@@ -50,7 +51,8 @@ torch::Tensor GatLayerImpl::forward(const torch::Tensor& x, const torch::Tensor&
   const torch::Tensor wh = w_(x).view({b, n, heads_, head_dim_});
   const torch::Tensor alpha = torch::softmax(scores(wh, valid), -1);          // [B, M, N, N]
   const torch::Tensor h = torch::matmul(alpha, wh.transpose(1, 2));           // [B, M, N, dh]  (eq 21)
-  return eluOf(h).transpose(1, 2).reshape({b, n, heads_ * head_dim_}) * valid.unsqueeze(-1);  // eq 22
+  const torch::Tensor z = eluOf(h).transpose(1, 2).reshape({b, n, heads_ * head_dim_});  // eq 22
+  return (z + residual_(x)) * valid.unsqueeze(-1);
 }
 
 MhaLayerImpl::MhaLayerImpl(int d_model, int heads) : d_model_(d_model), heads_(heads) {

@@ -27,7 +27,9 @@ class EncoderImpl : public torch::nn::Module {
 /// One graph-attention layer over the window graph (eqs 16–23). Per head m: H_m = H_0 W_m (eq 17),
 /// e_ij = LeakyReLU(a_mᵀ [H_m[i]; H_m[j]]) (eqs 18–19), α_ij = softmax over j ∈ N(i) (eq 20), where
 /// N(i) is the grid adjacency with a self-loop and excludes invalid cells, h_i = Σ_j α_ij H_m[j]
-/// (eq 21), and the heads' ELU(h_i) are concatenated (eqs 22–23).
+/// (eq 21), and the heads' ELU(h_i) are concatenated (eqs 22–23). A linear residual of the input is
+/// added to the concatenation (our addition, as in common GAT implementations): attention over a
+/// cell's neighbours otherwise blurs the cell's own features, which the policy head reads.
 class GatLayerImpl : public torch::nn::Module {
  public:
   GatLayerImpl(int in_dim, int heads, int head_dim, const WindowSpec& window);
@@ -41,6 +43,7 @@ class GatLayerImpl : public torch::nn::Module {
   int heads_;
   int head_dim_;
   torch::nn::Linear w_{nullptr};
+  torch::nn::Linear residual_{nullptr};
   torch::Tensor a_src_;
   torch::Tensor a_dst_;
   torch::Tensor adjacency_;  ///< [N, N] float, 1 on grid edges and self-loops
