@@ -25,6 +25,7 @@ struct SolveOptions {
   int fleet = 3;
   double capacity_kg = 3.0;
   std::string planner = "astar";
+  std::string smoother = "ipopt";
   PlannerCliOptions planner_options;
   int restarts = 32;
   int ruin_iterations = 3000;
@@ -52,6 +53,7 @@ int runSolve(const SolveOptions& o) {
   const logistics::DeliveryInstance instance = resolveInstance(o);
   experiments::DeliverySettings s;
   s.planner = o.planner;
+  s.smoother = o.smoother;
   s.planner_options = o.planner_options.resolve();
   o.planner_options.checkFits(instance.scenario.world.grid(), instance.name);
   s.router.restarts = o.restarts;
@@ -61,7 +63,8 @@ int runSolve(const SolveOptions& o) {
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {
-    throw core::InputError("command line", "--restarts", e.what());
+    const std::string what = e.what();
+    throw core::InputError("command line", what.find("smoother") != std::string::npos ? "--smooth" : "--restarts", what);
   }
   (void)experiments::makePlanner(s.planner, s.planner_options);
   const experiments::DeliveryReport report = experiments::solveDelivery(instance, s);
@@ -95,6 +98,7 @@ CommandFn addSolveCommand(CLI::App& app) {
   cmd->add_option("--fleet", o->fleet, "With --cvrp: number of UAVs")->capture_default_str();
   cmd->add_option("--capacity-kg", o->capacity_kg, "With --cvrp: payload per sortie, kg")->capture_default_str();
   cmd->add_option("--planner", o->planner, "Planner of every leg")->capture_default_str();
+  cmd->add_option("--smooth", o->smoother, "Trajectory stage of every leg: ipopt, nlopt or none")->capture_default_str();
   o->planner_options.addOptions(*cmd);
   cmd->add_option("--restarts", o->restarts, "Router: savings restarts")->capture_default_str();
   cmd->add_option("--ruin-iterations", o->ruin_iterations, "Router: ruin-and-recreate iterations")->capture_default_str();

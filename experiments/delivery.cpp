@@ -9,6 +9,7 @@
 
 #include "baselines/astar.hpp"
 #include "core/error.hpp"
+#include "opt/smoother.hpp"
 
 namespace gmaponet::experiments {
 
@@ -16,6 +17,10 @@ void DeliverySettings::validate() const {
   router.validate();
   if (!(turnaround_s >= 0.0)) throw std::invalid_argument("delivery.turnaround_s must be >= 0");
   if (!(range_margin > 0.0 && range_margin <= 1.0)) throw std::invalid_argument("delivery.range_margin must lie in (0, 1]");
+  const auto names = opt::smootherNames();
+  if (smoother != "none" && std::find(names.begin(), names.end(), smoother) == names.end()) {
+    throw std::invalid_argument("delivery.smoother must be none, ipopt or nlopt, got '" + smoother + "'");
+  }
 }
 
 std::string toString(DeliveryStatus status) { return status == DeliveryStatus::Solved ? "solved" : "leg_failed"; }
@@ -90,6 +95,8 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   // 4. Every leg planned at the time it is flown.
   t0 = Clock::now();
   const auto planner = makePlanner(settings.planner, settings.planner_options);
+  const std::unique_ptr<opt::Smoother> smoother =
+      settings.smoother == "none" ? nullptr : opt::makeSmoother(settings.smoother);
   for (std::size_t k : order) {
     const logistics::Route& route = routes.routes[k];
     const auto u = static_cast<std::size_t>(std::min_element(clock.begin(), clock.end()) - clock.begin());
@@ -98,11 +105,14 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
     sortie.depart_s = clock[u];
     sortie.load_kg = logistics::routeLoad(vrp, route);
     double now = clock[u];
-    double on_board = sortie.load_kg;
     std::vector<int> visits(route.begin(), route.end());
     visits.push_back(0);
     int prev = 0;
-    for (int stop : visits) {
+    for (std::size_t v = 0; v < visits.size(); ++v) {
+      const int stop = visits[v];
+      // On board: the parcels of this and the later stops (summed, so the return leg is exactly 0).
+      double on_board = 0.0;
+      for (std::size_t w = v; w + 1 < visits.size(); ++w) on_board += vrp.demand[static_cast<std::size_t>(visits[w])];
       LegReport leg;
       leg.uav = sortie.uav;
       leg.sortie = sorties_of[u];
@@ -116,20 +126,37 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
         report.message = "leg " + leg.from + " -> " + leg.to + ": " + core::toString(leg.plan.status) + " " +
                          leg.plan.message;
         report.all_valid = false;
-      } else {
+      } else if (!smoother) {
+        leg.smoother_status = "none";
         leg.trajectory = core::flyAsPlanned(leg.plan, world, on_board, now);
-        leg.terms = core::evaluateObjective(leg.trajectory, uav);
         leg.validation = core::validatePath(world, leg.trajectory.positions_m, leg.trajectory.times_s);
-        report.all_valid = report.all_valid && leg.validation.ok();
+      } else {
+        opt::SmoothQuery sq;
+        sq.coarse_path_m = leg.plan.waypoints_m;
+        sq.coarse_times_s = core::planTimes(leg.plan, world, now);
+        sq.load_kg = on_board;
+        sq.start_time_s = now;
+        const opt::SmoothResult smooth = smoother->smooth(world, uav, sq);
+        leg.smoother_status = opt::toString(smooth.status);
+        leg.trajectory = smooth.trajectory;
+        leg.validation = smooth.validation;
+        leg.smoother_converged = smooth.converged();
+        if (!smooth.converged()) {
+          // No solver point to fly: the leg is flown as planned, checked in full, and counted invalid.
+          leg.smoother_message = smooth.message;
+          leg.trajectory = core::flyAsPlanned(leg.plan, world, on_board, now);
+          leg.validation = core::validateTrajectory(world, leg.trajectory, uav);
+        }
+      }
+      if (leg.plan) {
+        leg.terms = core::evaluateObjective(leg.trajectory, uav);
+        report.all_valid = report.all_valid && leg.valid();
         now = leg.trajectory.times_s.back();
         report.distance_m += leg.trajectory.length();
         sortie.terms.time_s += leg.terms.time_s;
         sortie.terms.energy += leg.terms.energy;
       }
-      if (stop != 0) {
-        sortie.customers.push_back(names[static_cast<std::size_t>(stop)]);
-        on_board -= vrp.demand[static_cast<std::size_t>(stop)];
-      }
+      if (stop != 0) sortie.customers.push_back(names[static_cast<std::size_t>(stop)]);
       report.legs.push_back(std::move(leg));
       prev = stop;
     }
@@ -166,11 +193,13 @@ nlohmann::json toJson(const DeliveryReport& r, const logistics::DeliveryInstance
                     {"to", l.to},
                     {"load_kg", l.load_kg},
                     {"status", core::toString(l.plan.status)},
+                    {"smoother", l.smoother_status},
                     {"length_m", l.plan.length_m},
                     {"depart_s", l.trajectory.times_s.empty() ? 0.0 : l.trajectory.times_s.front()},
                     {"arrive_s", l.trajectory.times_s.empty() ? 0.0 : l.trajectory.times_s.back()},
                     {"F", l.terms.total()},
-                    {"valid", l.plan && l.validation.ok()},
+                    {"valid", l.valid()},
+                    {"smoother_message", l.smoother_message},
                     {"violations", l.validation.brief()}});
   }
   return {{"instance", d.name},
@@ -201,7 +230,7 @@ std::string legsCsv(const DeliveryReport& r) {
     os << l.uav << ',' << l.sortie << ',' << l.from << ',' << l.to << ',' << l.load_kg << ',' << l.plan.length_m << ','
        << (flown ? l.trajectory.times_s.front() : 0.0) << ',' << (flown ? l.trajectory.times_s.back() : 0.0) << ','
        << l.terms.time_s << ',' << l.terms.energy << ',' << l.terms.total() << ',' << core::toString(l.plan.status)
-       << ',' << (l.plan && l.validation.ok() ? 1 : 0) << '\n';
+       << ',' << (l.valid() ? 1 : 0) << '\n';
   }
   return os.str();
 }

@@ -1,8 +1,8 @@
 #pragma once
 /// @file A delivery instance solved end to end: pairwise exact A* distances over the world, routes
 /// per sortie (logistics::solveVrp on eq 32), sorties assigned to the fleet, every leg planned by the
-/// chosen planner at the time the UAV flies it (moving obstacles included), priced by eq 32 with the
-/// load still on board, and re-checked by the validator.
+/// chosen planner at the time the UAV flies it (moving obstacles included), smoothed by the trajectory
+/// stage with the load still on board (opt::Smoother), priced by eq 32, and re-checked by the validator.
 
 #include <string>
 #include <vector>
@@ -22,6 +22,10 @@ namespace gmaponet::experiments {
 struct DeliverySettings {
   std::string planner = "astar";       ///< plans every leg (experiments::makePlanner)
   PlannerOptions planner_options;
+  /// "ipopt" or "nlopt" (opt::makeSmoother) turns each coarse leg into a trajectory checked with
+  /// core::validateTrajectory; "none" flies the coarse path as planned and checks only its geometry
+  /// and the moving obstacles (core::validatePath), since an unsmoothed grid path has sharp corners.
+  std::string smoother = "ipopt";
   logistics::RouterSettings router;
   double turnaround_s = 60.0;          ///< reload time at the depot between two sorties of one UAV
   double range_margin = 0.85;          ///< a sortie may use this fraction of T_max (eq 36) at grid speed
@@ -37,9 +41,15 @@ struct LegReport {
   std::string to;
   double load_kg = 0.0;                ///< on board during the leg
   core::PlanResult plan;
+  std::string smoother_status;         ///< opt::SmoothStatus name, or "none"
+  bool smoother_converged = true;      ///< false when the smoother gave no solution (then flown as planned)
+  std::string smoother_message;
   core::Trajectory trajectory;         ///< the leg as flown
   core::ObjectiveTerms terms;          ///< eq 32 of the leg
   core::ValidationReport validation;
+
+  /// Planned, smoothed (when asked) and passed the validator.
+  bool valid() const { return static_cast<bool>(plan) && smoother_converged && validation.ok(); }
 };
 
 /// One UAV's sequence of sorties.

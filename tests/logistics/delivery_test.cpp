@@ -66,7 +66,7 @@ void expectConsistent(const experiments::DeliveryReport& r, const logistics::Del
   double F = 0.0;
   for (const auto& l : r.legs) {
     EXPECT_TRUE(l.plan);
-    EXPECT_TRUE(l.validation.ok()) << l.from << "->" << l.to << ": " << l.validation.brief();
+    EXPECT_TRUE(l.valid()) << l.from << "->" << l.to << ": " << l.smoother_status << " " << l.validation.brief();
     F += l.terms.total();
   }
   EXPECT_NEAR(F, r.total.total(), 1e-6 * F);
@@ -82,10 +82,18 @@ void expectConsistent(const experiments::DeliveryReport& r, const logistics::Del
 
 TEST(Delivery, SolvesASmallInstanceWithMovingObstacles) {
   const auto d = logistics::deliveryFromJson(smallInstance(), "i.json");
-  const auto r = experiments::solveDelivery(d, {});
+  const experiments::DeliverySettings settings;  // A* legs smoothed by Ipopt
+  const auto r = experiments::solveDelivery(d, settings);
   expectConsistent(r, d);
   EXPECT_GE(r.sorties.size(), 2u);  // 5 kg of parcels, 3 kg per sortie
   EXPECT_GT(r.total.energy, 0.0);
+  for (const auto& l : r.legs) EXPECT_EQ(l.smoother_status, "solved");
+  // Smoothing lowers eq 32 against flying the coarse legs as planned.
+  experiments::DeliverySettings coarse;
+  coarse.smoother = "none";
+  const auto c = experiments::solveDelivery(d, coarse);
+  expectConsistent(c, d);
+  EXPECT_LT(r.total.total(), c.total.total());
 }
 
 TEST(Delivery, CvrplibInstanceOnThePaperFlightArea) {
