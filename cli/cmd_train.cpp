@@ -80,7 +80,6 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
   s.env.max_steps = o.max_steps;
   s.env.hover = !o.no_hover;
   s.network.encoder = rl::algorithm(o.algo).encoder;
-  s.env.reward.discount = s.grpo.discount;
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {

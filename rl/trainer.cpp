@@ -150,7 +150,10 @@ struct Trainer::Impl {
 
   Impl(TrainerSettings s, EpisodeSource src) : settings(std::move(s)), source(std::move(src)) {
     settings.network.encoder = algorithm(settings.algo).encoder;
-    settings.env.reward.discount = settings.grpo.discount;
+    // The shaping's γ must be the discount of the return it is summed into, or the potentials do not
+    // telescope: group GRPO ranks undiscounted episode returns, and with γ < 1 in the shaping a long
+    // loiter far from the goal would collect (1 − γ)·|Φ| per step and outscore arriving.
+    settings.env.reward.discount = settings.grpo.variant == GrpoVariant::Group ? 1.0 : settings.grpo.discount;
     settings.validate();
     maps = std::make_unique<EpisodeMaps>(source, settings.env);
     torch::set_num_threads(1);  // tiny networks run faster on one thread than split across cores

@@ -67,7 +67,7 @@ struct GrpoSettings {
 struct TrainerSettings {
   std::string algo = "gmaponet";    ///< gmaponet | grpo | gat_grpo | mha_grpo (fixes the encoder)
   NetworkSettings network;          ///< its encoder is set from algo
-  EnvSettings env;                  ///< env.reward.discount is set to grpo.discount
+  EnvSettings env;                  ///< env.reward.discount is set to grpo.discount (1 for group GRPO)
   GrpoSettings grpo;
   int episodes_per_update = 16;     ///< episodes collected (in lockstep) before each update
   std::uint64_t seed = 1;           ///< weights, action sampling, minibatch order and training maps
