@@ -180,8 +180,9 @@ int runTrain(const TrainOptions& o) {
 
 CommandFn addTrainCommand(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  CLI::App* cmd = app.add_subcommand("train", "Train a G-MAPONet policy with GRPO; writes DIR/{policy.pt,episodes.csv,"
-                                              "config.json,summary.json}");
+  CLI::App* cmd = app.add_subcommand("train",
+                                     "Train a G-MAPONet policy with GRPO; writes DIR/{policy.pt,episodes.csv,"
+                                     "config.json,summary.json}");
   o->env.addOptions(*cmd, false);
   cmd->add_option("--algo", o->algo, "gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo")->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")

@@ -8,8 +8,9 @@
 namespace gmaponet::cli {
 
 void RlEnvOptions::addOptions(CLI::App& app, bool env_required) {
-  auto* e = app.add_option("--env", env, "Episodes: paper-2d, paper-3d (the paper's fixed maps) or procedural "
-                                         "(a fresh seeded map per episode)");
+  auto* e = app.add_option("--env", env,
+                           "Episodes: paper-2d, paper-3d (the paper's fixed maps) or procedural "
+                           "(a fresh seeded map per episode)");
   if (env_required) e->required();
   app.add_option("--size", size, "Procedural: map size WxH or WxHxD cells")->capture_default_str();
   app.add_option("--density", density, "Procedural: fraction of blocked cells")->capture_default_str();
@@ -40,7 +41,8 @@ rl::EpisodeSource RlEnvOptions::resolve() const {
       throw InputError("command line", "--size", "expected WxH or WxHxD, got '" + size + "'");
     }
   }
-  if (dims.size() != 2 && dims.size() != 3) throw InputError("command line", "--size", "expected WxH or WxHxD, got '" + size + "'");
+  if (dims.size() != 2 && dims.size() != 3)
+    throw InputError("command line", "--size", "expected WxH or WxHxD, got '" + size + "'");
   s.procedural.nx = dims[0];
   s.procedural.ny = dims[1];
   s.procedural.nz = dims.size() == 3 ? dims[2] : 1;

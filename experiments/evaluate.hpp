@@ -16,16 +16,16 @@ namespace gmaponet::experiments {
 
 /// One evaluation episode.
 struct EvalEpisode {
-  std::uint64_t index = 0;        ///< episode index in the evaluation map stream
-  std::string end;                ///< rl::StepEvent name: goal, mover_collision, step_limit, …
+  std::uint64_t index = 0;  ///< episode index in the evaluation map stream
+  std::string end;          ///< rl::StepEvent name: goal, mover_collision, step_limit, …
   bool success = false;
   bool collision = false;
   int steps = 0;
   double length_m = 0.0;          ///< the policy's path length (hovering adds none)
   double optimal_length_m = 0.0;  ///< exact A*'s path length (0 when A* found none)
   bool reference_found = false;
-  double spl_term = 0.0;          ///< S · L_opt / max(L, L_opt)
-  double decision_ms = 0.0;       ///< network time of the whole episode
+  double spl_term = 0.0;     ///< S · L_opt / max(L, L_opt)
+  double decision_ms = 0.0;  ///< network time of the whole episode
 };
 
 /// Aggregate over the episodes.
@@ -33,10 +33,10 @@ struct EvalSummary {
   int episodes = 0;
   double success_rate = 0.0;
   double collision_rate = 0.0;
-  double spl = 0.0;                 ///< Anderson et al. 2018, mean over all episodes
+  double spl = 0.0;  ///< Anderson et al. 2018, mean over all episodes
   double mean_steps = 0.0;
-  int reference_missing = 0;        ///< episodes where A* found no path (they count as SPL 0)
-  double mean_decision_ms = 0.0;    ///< per decision, milliseconds
+  int reference_missing = 0;      ///< episodes where A* found no path (they count as SPL 0)
+  double mean_decision_ms = 0.0;  ///< per decision, milliseconds
   std::vector<EvalEpisode> rows;
 };
 

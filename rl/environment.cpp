@@ -46,12 +46,18 @@ std::shared_ptr<const EpisodeMap> makeEpisodeMap(std::shared_ptr<const core::Wor
 
 std::string toString(StepEvent event) {
   switch (event) {
-    case StepEvent::None: return "none";
-    case StepEvent::Goal: return "goal";
-    case StepEvent::StaticCollision: return "static_collision";
-    case StepEvent::LeftMap: return "left_map";
-    case StepEvent::MoverCollision: return "mover_collision";
-    case StepEvent::StepLimit: return "step_limit";
+    case StepEvent::None:
+      return "none";
+    case StepEvent::Goal:
+      return "goal";
+    case StepEvent::StaticCollision:
+      return "static_collision";
+    case StepEvent::LeftMap:
+      return "left_map";
+    case StepEvent::MoverCollision:
+      return "mover_collision";
+    case StepEvent::StepLimit:
+      return "step_limit";
   }
   return "?";
 }

@@ -30,9 +30,9 @@ struct RewardSettings {
   double goal_reward = 1.0;
   double collision_penalty = 1.0;
   double step_cost_per_cell = 0.01;
-  double hover_cost_cells = 1.0;   ///< cost of hovering one step, in cells (exact A*'s wait cost)
-  double shaping_per_cell = 0.1;   ///< slope of Φ per cell of geodesic distance (0 turns shaping off)
-  double discount = 0.95;          ///< γ of the shaping term; the trainer sets it to its own discount
+  double hover_cost_cells = 1.0;  ///< cost of hovering one step, in cells (exact A*'s wait cost)
+  double shaping_per_cell = 0.1;  ///< slope of Φ per cell of geodesic distance (0 turns shaping off)
+  double discount = 0.95;         ///< γ of the shaping term; the trainer sets it to its own discount
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -41,9 +41,9 @@ struct RewardSettings {
 /// How the environment behaves.
 struct EnvSettings {
   std::optional<core::Connectivity> connectivity;  ///< empty: 8 on 2D maps, 26 on 3D maps
-  bool hover = true;          ///< offer hovering in place as an action (exact A* may wait too)
-  int max_steps = 0;          ///< step limit of an episode; 0: 4 · (nx + ny + nz)
-  bool mask_static = true;    ///< mask moves into static obstacles / out of the map (not moving obstacles)
+  bool hover = true;                               ///< offer hovering in place as an action (exact A* may wait too)
+  int max_steps = 0;                               ///< step limit of an episode; 0: 4 · (nx + ny + nz)
+  bool mask_static = true;  ///< mask moves into static obstacles / out of the map (not moving obstacles)
   RewardSettings reward;
   ObservationSettings observation;
 
@@ -73,12 +73,12 @@ std::shared_ptr<const EpisodeMap> makeEpisodeMap(std::shared_ptr<const core::Wor
 
 /// What ended a step.
 enum class StepEvent {
-  None,            ///< the episode goes on
-  Goal,            ///< arrived at the goal
-  StaticCollision, ///< moved into a static obstacle or across a blocked bounding-box cell
-  LeftMap,         ///< moved out of the map
-  MoverCollision,  ///< hit a moving obstacle (core::moveCollidesWithMovers)
-  StepLimit,       ///< the step limit was reached (the episode is truncated, not failed by a collision)
+  None,             ///< the episode goes on
+  Goal,             ///< arrived at the goal
+  StaticCollision,  ///< moved into a static obstacle or across a blocked bounding-box cell
+  LeftMap,          ///< moved out of the map
+  MoverCollision,   ///< hit a moving obstacle (core::moveCollidesWithMovers)
+  StepLimit,        ///< the step limit was reached (the episode is truncated, not failed by a collision)
 };
 
 std::string toString(StepEvent event);

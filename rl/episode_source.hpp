@@ -21,8 +21,8 @@ enum class MapStream : std::uint64_t { Training = 0x7472616eULL, Evaluation = 0x
 struct EpisodeSource {
   enum class Kind { Builtin, Procedural };
   Kind kind = Kind::Builtin;
-  std::string builtin = "paper-3d";       ///< Kind::Builtin: a core::builtinScenario name
-  core::ProceduralSettings procedural;    ///< Kind::Procedural: the map family (its seed is replaced per episode)
+  std::string builtin = "paper-3d";     ///< Kind::Builtin: a core::builtinScenario name
+  core::ProceduralSettings procedural;  ///< Kind::Procedural: the map family (its seed is replaced per episode)
 
   /// "paper-3d" or "procedural 32x32x8 density 0.2 moving 4".
   std::string describe() const;

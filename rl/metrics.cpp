@@ -20,8 +20,8 @@ std::string episodesCsv(const std::vector<EpisodeRecord>& records) {
 nlohmann::json toJson(const std::vector<EpisodeRecord>& records) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : records) {
-    a.push_back({r.episode, r.episode_return, r.success, r.collision, r.steps, r.policy_loss, r.value_loss, r.kl,
-                 r.rollback});
+    a.push_back(
+        {r.episode, r.episode_return, r.success, r.collision, r.steps, r.policy_loss, r.value_loss, r.kl, r.rollback});
   }
   return a;
 }

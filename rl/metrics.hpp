@@ -16,10 +16,10 @@ struct EpisodeRecord {
   bool success = false;         ///< reached the goal
   bool collision = false;       ///< ended on a collision (static, moving or leaving the map)
   int steps = 0;
-  double policy_loss = 0.0;     ///< of the update this episode was trained in
+  double policy_loss = 0.0;  ///< of the update this episode was trained in
   double value_loss = 0.0;
-  double kl = 0.0;              ///< KL(π_old ‖ π_new) of that update
-  bool rollback = false;        ///< that update was rolled back (eq 12)
+  double kl = 0.0;        ///< KL(π_old ‖ π_new) of that update
+  bool rollback = false;  ///< that update was rolled back (eq 12)
 };
 
 /// Header line plus one line per record.

@@ -12,14 +12,17 @@ namespace {
 
 constexpr double kMasked = -1e9;  // finite, so that masked entries give exact zeros and no NaN
 
-torch::Tensor eluOf(const torch::Tensor& x) { return torch::elu(x); }
+torch::Tensor eluOf(const torch::Tensor& x) {
+  return torch::elu(x);
+}
 
 }  // namespace
 
 GatLayerImpl::GatLayerImpl(int in_dim, int heads, int head_dim, const WindowSpec& window)
     : heads_(heads), head_dim_(head_dim) {
   w_ = register_module("w", torch::nn::Linear(torch::nn::LinearOptions(in_dim, heads * head_dim).bias(false)));
-  residual_ = register_module("residual", torch::nn::Linear(torch::nn::LinearOptions(in_dim, heads * head_dim).bias(false)));
+  residual_ =
+      register_module("residual", torch::nn::Linear(torch::nn::LinearOptions(in_dim, heads * head_dim).bias(false)));
   const double bound = std::sqrt(6.0 / (head_dim + 1.0));
   a_src_ = register_parameter("a_src", torch::empty({heads, head_dim}).uniform_(-bound, bound));
   a_dst_ = register_parameter("a_dst", torch::empty({heads, head_dim}).uniform_(-bound, bound));
@@ -49,8 +52,8 @@ torch::Tensor GatLayerImpl::forward(const torch::Tensor& x, const torch::Tensor&
   const auto b = x.size(0);
   const auto n = x.size(1);
   const torch::Tensor wh = w_(x).view({b, n, heads_, head_dim_});
-  const torch::Tensor alpha = torch::softmax(scores(wh, valid), -1);          // [B, M, N, N]
-  const torch::Tensor h = torch::matmul(alpha, wh.transpose(1, 2));           // [B, M, N, dh]  (eq 21)
+  const torch::Tensor alpha = torch::softmax(scores(wh, valid), -1);                     // [B, M, N, N]
+  const torch::Tensor h = torch::matmul(alpha, wh.transpose(1, 2));                      // [B, M, N, dh]  (eq 21)
   const torch::Tensor z = eluOf(h).transpose(1, 2).reshape({b, n, heads_ * head_dim_});  // eq 22
   return (z + residual_(x)) * valid.unsqueeze(-1);
 }
@@ -106,9 +109,7 @@ class GatEncoderImpl : public EncoderImpl {
     out_dim_ = s.embedding;
     gat_ = register_module("gat", GatLayer(kNodeFeatures, s.heads, s.embedding / s.heads, w));
   }
-  torch::Tensor forward(const torch::Tensor& nodes, const torch::Tensor& valid) override {
-    return gat_(nodes, valid);
-  }
+  torch::Tensor forward(const torch::Tensor& nodes, const torch::Tensor& valid) override { return gat_(nodes, valid); }
 
  private:
   GatLayer gat_{nullptr};
@@ -151,10 +152,14 @@ class GatMhaEncoderImpl : public EncoderImpl {
 std::shared_ptr<EncoderImpl> makeEncoder(const NetworkSettings& settings, const WindowSpec& window) {
   settings.validate();
   switch (settings.encoder) {
-    case EncoderKind::Mlp: return std::make_shared<MlpEncoderImpl>(settings);
-    case EncoderKind::Gat: return std::make_shared<GatEncoderImpl>(settings, window);
-    case EncoderKind::Mha: return std::make_shared<MhaEncoderImpl>(settings);
-    case EncoderKind::GatMha: return std::make_shared<GatMhaEncoderImpl>(settings, window);
+    case EncoderKind::Mlp:
+      return std::make_shared<MlpEncoderImpl>(settings);
+    case EncoderKind::Gat:
+      return std::make_shared<GatEncoderImpl>(settings, window);
+    case EncoderKind::Mha:
+      return std::make_shared<MhaEncoderImpl>(settings);
+    case EncoderKind::GatMha:
+      return std::make_shared<GatMhaEncoderImpl>(settings, window);
   }
   throw std::invalid_argument("unknown encoder kind");
 }
@@ -165,9 +170,11 @@ PolicyNetImpl::PolicyNetImpl(const NetworkSettings& s, const WindowSpec& window)
   // The first head layer acts on [centre; target; raw target features; global]; it is split into
   // one linear map per part so that the target part runs once per node instead of once per action.
   target_ = register_module("target", torch::nn::Linear(d, s.head_hidden));
-  target_raw_ = register_module("target_raw", torch::nn::Linear(torch::nn::LinearOptions(kNodeFeatures, s.head_hidden).bias(false)));
+  target_raw_ = register_module("target_raw",
+                                torch::nn::Linear(torch::nn::LinearOptions(kNodeFeatures, s.head_hidden).bias(false)));
   center_ = register_module("center", torch::nn::Linear(torch::nn::LinearOptions(d, s.head_hidden).bias(false)));
-  global_ = register_module("global_features", torch::nn::Linear(torch::nn::LinearOptions(kGlobalFeatures, s.head_hidden).bias(false)));
+  global_ = register_module("global_features",
+                            torch::nn::Linear(torch::nn::LinearOptions(kGlobalFeatures, s.head_hidden).bias(false)));
   out_ = register_module("out", torch::nn::Linear(s.head_hidden, 1));
   {
     // A near-uniform initial policy: small output weights.
@@ -180,11 +187,11 @@ PolicyNetImpl::PolicyNetImpl(const NetworkSettings& s, const WindowSpec& window)
       "action_nodes", torch::from_blob(nodes.data(), {static_cast<std::int64_t>(nodes.size())}, torch::kInt64).clone());
 }
 
-torch::Tensor PolicyNetImpl::forward(const torch::Tensor& nodes, const torch::Tensor& valid, const torch::Tensor& global,
-                                     const torch::Tensor& mask) {
-  const torch::Tensor z = encoder_->forward(nodes, valid);                        // [B, N, D]
-  const torch::Tensor per_node = target_(z) + target_raw_(nodes);                // [B, N, H]
-  const torch::Tensor shared = center_(z.select(1, center_node_)) + global_(global);  // [B, H]
+torch::Tensor PolicyNetImpl::forward(const torch::Tensor& nodes, const torch::Tensor& valid,
+                                     const torch::Tensor& global, const torch::Tensor& mask) {
+  const torch::Tensor z = encoder_->forward(nodes, valid);                                       // [B, N, D]
+  const torch::Tensor per_node = target_(z) + target_raw_(nodes);                                // [B, N, H]
+  const torch::Tensor shared = center_(z.select(1, center_node_)) + global_(global);             // [B, H]
   const torch::Tensor h = eluOf(per_node.index_select(1, action_nodes_) + shared.unsqueeze(1));  // [B, A, H]
   return out_(h).squeeze(-1).masked_fill(mask.logical_not(), kMasked);
 }
@@ -196,7 +203,8 @@ ValueNetImpl::ValueNetImpl(const NetworkSettings& s, const WindowSpec& window) :
   h2_ = register_module("h2", torch::nn::Linear(s.head_hidden, 1));
 }
 
-torch::Tensor ValueNetImpl::forward(const torch::Tensor& nodes, const torch::Tensor& valid, const torch::Tensor& global) {
+torch::Tensor ValueNetImpl::forward(const torch::Tensor& nodes, const torch::Tensor& valid,
+                                    const torch::Tensor& global) {
   const torch::Tensor z = eluOf(l2_(eluOf(l1_(nodes)))) * valid.unsqueeze(-1);  // [B, N, D]
   const torch::Tensor pooled = z.sum(1) / valid.sum(1, true).clamp_min(1.0);
   const torch::Tensor h = eluOf(h1_(torch::cat({pooled, z.select(1, center_node_), global}, -1)));

@@ -23,10 +23,13 @@ bool adjacent(core::Connectivity connectivity, const std::array<int, 3>& a, cons
   const int axes = dx + dy + dz;
   switch (connectivity) {
     case core::Connectivity::Four:
-    case core::Connectivity::Six: return axes <= 1;
-    case core::Connectivity::Eighteen: return axes <= 2;
+    case core::Connectivity::Six:
+      return axes <= 1;
+    case core::Connectivity::Eighteen:
+      return axes <= 2;
     case core::Connectivity::Eight:
-    case core::Connectivity::TwentySix: return true;
+    case core::Connectivity::TwentySix:
+      return true;
   }
   return false;
 }
@@ -36,7 +39,9 @@ const double kLog65 = std::log(65.0);
 }  // namespace
 
 WindowSpec::WindowSpec(core::Connectivity connectivity, const ObservationSettings& settings, bool hover)
-    : connectivity_(connectivity), hover_(hover), radius_xy_(settings.radius_xy),
+    : connectivity_(connectivity),
+      hover_(hover),
+      radius_xy_(settings.radius_xy),
       radius_z_(core::isPlanar(connectivity) ? 0 : settings.radius_z) {
   settings.validate();
   for (int dz = -radius_z_; dz <= radius_z_; ++dz)
@@ -48,7 +53,8 @@ WindowSpec::WindowSpec(core::Connectivity connectivity, const ObservationSetting
   const std::size_t n = offsets_.size();
   adjacency_.assign(n * n, 0);
   for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) adjacency_[i * n + j] = adjacent(connectivity, offsets_[i], offsets_[j]) ? 1 : 0;
+    for (std::size_t j = 0; j < n; ++j)
+      adjacency_[i * n + j] = adjacent(connectivity, offsets_[i], offsets_[j]) ? 1 : 0;
   const auto nodeOf = [&](int dx, int dy, int dz) {
     return ((dz + radius_z_) * (2 * radius_xy_ + 1) + (dy + radius_xy_)) * (2 * radius_xy_ + 1) + (dx + radius_xy_);
   };

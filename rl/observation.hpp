@@ -24,28 +24,28 @@ struct ObservationSettings {
 
 /// Per-node features, in this order (kNodeFeatures floats per window cell).
 enum NodeFeature : int {
-  kBlocked = 0,       ///< 1 for a static obstacle or a cell outside the map
-  kOutside,           ///< 1 outside the map (such nodes are also masked out of attention)
-  kMoverNow,          ///< 1 when a moving obstacle overlaps the cell at the current step
-  kMoverNext,         ///< 1 when one overlaps it at the next step (the step a move arrives)
-  kAgent,             ///< 1 at the agent's cell (the window centre)
-  kGoal,              ///< 1 at the goal cell
-  kOffsetX,           ///< position relative to the agent, divided by the window radius (3 floats)
+  kBlocked = 0,  ///< 1 for a static obstacle or a cell outside the map
+  kOutside,      ///< 1 outside the map (such nodes are also masked out of attention)
+  kMoverNow,     ///< 1 when a moving obstacle overlaps the cell at the current step
+  kMoverNext,    ///< 1 when one overlaps it at the next step (the step a move arrives)
+  kAgent,        ///< 1 at the agent's cell (the window centre)
+  kGoal,         ///< 1 at the goal cell
+  kOffsetX,      ///< position relative to the agent, divided by the window radius (3 floats)
   kOffsetY,
   kOffsetZ,
-  kGoalDirX,          ///< unit vector from the cell to the goal (0 at the goal) (3 floats)
+  kGoalDirX,  ///< unit vector from the cell to the goal (0 at the goal) (3 floats)
   kGoalDirY,
   kGoalDirZ,
-  kGoalDistance,      ///< straight-line distance from the cell to the goal: log(1 + d) / log(65), d in cells
-  kGeodesicDelta,     ///< (geodesic distance of the cell − that of the agent) / 2, clipped to [−2, 2]
-  kNoGeodesic,        ///< 1 when the cell has no geodesic distance (blocked, outside, cut off from the goal)
-  kGeodesicExcess,    ///< detour through the cell: d(cell) + h(agent, cell) − d(agent) in cells, clipped to [−1, 1];
-                      ///< h the obstacle-free move distance; 0 on a shortest static path; the agent's own
-                      ///< cell carries the cost of hovering (one cell)
-  kOnShortestPath,    ///< 1 when the excess is 0 (a cell other than the agent's on a shortest static path)
-  kMoveCollides,      ///< 1 on a cell the agent can move to (its own cell: hovering) when that move
-                      ///< collides with a moving obstacle (core::moveCollidesWithMovers): one-step lookahead
-  kMoverNext2,        ///< 1 when a moving obstacle overlaps the cell two steps ahead
+  kGoalDistance,    ///< straight-line distance from the cell to the goal: log(1 + d) / log(65), d in cells
+  kGeodesicDelta,   ///< (geodesic distance of the cell − that of the agent) / 2, clipped to [−2, 2]
+  kNoGeodesic,      ///< 1 when the cell has no geodesic distance (blocked, outside, cut off from the goal)
+  kGeodesicExcess,  ///< detour through the cell: d(cell) + h(agent, cell) − d(agent) in cells, clipped to [−1, 1];
+                    ///< h the obstacle-free move distance; 0 on a shortest static path; the agent's own
+                    ///< cell carries the cost of hovering (one cell)
+  kOnShortestPath,  ///< 1 when the excess is 0 (a cell other than the agent's on a shortest static path)
+  kMoveCollides,    ///< 1 on a cell the agent can move to (its own cell: hovering) when that move
+                    ///< collides with a moving obstacle (core::moveCollidesWithMovers): one-step lookahead
+  kMoverNext2,      ///< 1 when a moving obstacle overlaps the cell two steps ahead
   kNodeFeatures
 };
 
@@ -57,7 +57,7 @@ enum GlobalFeature : int {
   kGlobalDirX,        ///< unit vector from the agent to the goal: the global goal direction (3 floats)
   kGlobalDirY,
   kGlobalDirZ,
-  kGlobalDistance,    ///< log(1 + straight-line distance) / log(65)
+  kGlobalDistance,  ///< log(1 + straight-line distance) / log(65)
   kGlobalFeatures
 };
 
@@ -99,7 +99,7 @@ class WindowSpec {
 /// kGlobalFeatures and actionCount() elements.
 struct ObservationView {
   float* nodes = nullptr;
-  float* node_valid = nullptr;   ///< 1 inside the map, 0 outside (attention mask)
+  float* node_valid = nullptr;  ///< 1 inside the map, 0 outside (attention mask)
   float* global = nullptr;
   std::uint8_t* action_mask = nullptr;  ///< 1 when the action is statically legal (or masking is off)
 };

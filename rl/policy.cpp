@@ -3,8 +3,8 @@
 #include <chrono>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
 #include <torch/utils.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "rl/policy_model.hpp"
@@ -30,9 +30,12 @@ std::vector<int> greedyActions(const torch::Tensor& logits) {
 }
 
 ObservationBatch::ObservationBatch(const WindowSpec& window, int rows)
-    : n(window.nodeCount()), a(window.actionCount()),
-      nodes_(static_cast<std::size_t>(rows) * n * kNodeFeatures), valid_(static_cast<std::size_t>(rows) * n),
-      global_(static_cast<std::size_t>(rows) * kGlobalFeatures), mask_(static_cast<std::size_t>(rows) * a) {}
+    : n(window.nodeCount()),
+      a(window.actionCount()),
+      nodes_(static_cast<std::size_t>(rows) * n * kNodeFeatures),
+      valid_(static_cast<std::size_t>(rows) * n),
+      global_(static_cast<std::size_t>(rows) * kGlobalFeatures),
+      mask_(static_cast<std::size_t>(rows) * a) {}
 
 ObservationView ObservationBatch::row(int r) {
   const auto rr = static_cast<std::size_t>(r);
@@ -43,7 +46,9 @@ ObservationView ObservationBatch::row(int r) {
 torch::Tensor ObservationBatch::nodes(int rows) {
   return torch::from_blob(nodes_.data(), {rows, n, kNodeFeatures}, torch::kFloat32);
 }
-torch::Tensor ObservationBatch::valid(int rows) { return torch::from_blob(valid_.data(), {rows, n}, torch::kFloat32); }
+torch::Tensor ObservationBatch::valid(int rows) {
+  return torch::from_blob(valid_.data(), {rows, n}, torch::kFloat32);
+}
 torch::Tensor ObservationBatch::global(int rows) {
   return torch::from_blob(global_.data(), {rows, kGlobalFeatures}, torch::kFloat32);
 }
@@ -64,7 +69,8 @@ Policy Policy::load(const std::filesystem::path& path) {
     torch::serialize::InputArchive archive;
     archive.load_from(file.string());
     if (readString(archive, kFormatKey) != kFormatTag) throw std::runtime_error("not a gmaponet policy checkpoint");
-    auto model = std::make_shared<PolicyModel>(PolicyConfig::fromJson(nlohmann::json::parse(readString(archive, kConfigKey))));
+    auto model =
+        std::make_shared<PolicyModel>(PolicyConfig::fromJson(nlohmann::json::parse(readString(archive, kConfigKey))));
     torch::serialize::InputArchive weights;
     archive.read(kPolicyKey, weights);
     model->net->load(weights);
@@ -78,7 +84,9 @@ Policy Policy::load(const std::filesystem::path& path) {
   }
 }
 
-const PolicyConfig& Policy::config() const { return model_->config; }
+const PolicyConfig& Policy::config() const {
+  return model_->config;
+}
 
 std::int64_t Policy::parameterCount() const {
   std::int64_t n = 0;

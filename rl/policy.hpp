@@ -15,12 +15,12 @@ struct PolicyModel;  // the network (rl/policy_model.hpp, torch inside)
 
 /// One greedy episode of a policy.
 struct PolicyRollout {
-  StepEvent end = StepEvent::None;   ///< Goal, a collision or StepLimit
-  std::vector<core::Cell> cells;     ///< start first, one cell per step (hovering repeats the cell)
-  double length_cells = 0.0;         ///< sum of move lengths, cells
+  StepEvent end = StepEvent::None;  ///< Goal, a collision or StepLimit
+  std::vector<core::Cell> cells;    ///< start first, one cell per step (hovering repeats the cell)
+  double length_cells = 0.0;        ///< sum of move lengths, cells
   int steps = 0;
-  double episode_return = 0.0;       ///< undiscounted sum of rewards
-  double decision_ms = 0.0;          ///< wall time spent in the network, milliseconds (all decisions)
+  double episode_return = 0.0;  ///< undiscounted sum of rewards
+  double decision_ms = 0.0;     ///< wall time spent in the network, milliseconds (all decisions)
 };
 
 /// A policy for inference. Copies share one network. Greedy: each step takes the most probable

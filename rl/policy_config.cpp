@@ -6,10 +6,14 @@ namespace gmaponet::rl {
 
 std::string toString(EncoderKind kind) {
   switch (kind) {
-    case EncoderKind::Mlp: return "mlp";
-    case EncoderKind::Gat: return "gat";
-    case EncoderKind::Mha: return "mha";
-    case EncoderKind::GatMha: return "gat_mha";
+    case EncoderKind::Mlp:
+      return "mlp";
+    case EncoderKind::Gat:
+      return "gat";
+    case EncoderKind::Mha:
+      return "mha";
+    case EncoderKind::GatMha:
+      return "gat_mha";
   }
   return "?";
 }
@@ -42,23 +46,24 @@ const AlgoInfo& algorithm(const std::string& name) {
 
 void NetworkSettings::validate() const {
   if (embedding < 4 || embedding > 1024) throw std::invalid_argument("network.embedding must lie in [4, 1024]");
-  if (heads < 1 || embedding % heads != 0) throw std::invalid_argument("network.heads must be >= 1 and divide embedding");
+  if (heads < 1 || embedding % heads != 0)
+    throw std::invalid_argument("network.heads must be >= 1 and divide embedding");
   if (head_hidden < 1 || head_hidden > 4096) throw std::invalid_argument("network.head_hidden must lie in [1, 4096]");
 }
 
 nlohmann::json toJson(const EnvSettings& env) {
-  nlohmann::json j = {{"hover", env.hover},
-                      {"max_steps", env.max_steps},
-                      {"mask_static", env.mask_static},
-                      {"reward",
-                       {{"goal_reward", env.reward.goal_reward},
-                        {"collision_penalty", env.reward.collision_penalty},
-                        {"step_cost_per_cell", env.reward.step_cost_per_cell},
-                        {"hover_cost_cells", env.reward.hover_cost_cells},
-                        {"shaping_per_cell", env.reward.shaping_per_cell},
-                        {"discount", env.reward.discount}}},
-                      {"observation",
-                       {{"radius_xy", env.observation.radius_xy}, {"radius_z", env.observation.radius_z}}}};
+  nlohmann::json j = {
+      {"hover", env.hover},
+      {"max_steps", env.max_steps},
+      {"mask_static", env.mask_static},
+      {"reward",
+       {{"goal_reward", env.reward.goal_reward},
+        {"collision_penalty", env.reward.collision_penalty},
+        {"step_cost_per_cell", env.reward.step_cost_per_cell},
+        {"hover_cost_cells", env.reward.hover_cost_cells},
+        {"shaping_per_cell", env.reward.shaping_per_cell},
+        {"discount", env.reward.discount}}},
+      {"observation", {{"radius_xy", env.observation.radius_xy}, {"radius_z", env.observation.radius_z}}}};
   j["connectivity"] = env.connectivity ? nlohmann::json(core::toString(*env.connectivity)) : nlohmann::json(nullptr);
   return j;
 }
@@ -66,7 +71,8 @@ nlohmann::json toJson(const EnvSettings& env) {
 EnvSettings envSettingsFromJson(const nlohmann::json& j) {
   EnvSettings e;
   try {
-    if (!j.at("connectivity").is_null()) e.connectivity = core::parseConnectivity(j.at("connectivity").get<std::string>());
+    if (!j.at("connectivity").is_null())
+      e.connectivity = core::parseConnectivity(j.at("connectivity").get<std::string>());
     e.hover = j.at("hover").get<bool>();
     e.max_steps = j.at("max_steps").get<int>();
     e.mask_static = j.at("mask_static").get<bool>();

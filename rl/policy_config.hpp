@@ -26,7 +26,7 @@ EncoderKind parseEncoderKind(const std::string& text);
 
 /// The paper's algorithms (Section 4): each is GRPO with one encoder.
 struct AlgoInfo {
-  std::string name;      ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo"
+  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo"
   EncoderKind encoder;
 };
 const std::vector<AlgoInfo>& algorithms();

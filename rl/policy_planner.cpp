@@ -20,6 +20,13 @@ core::PlanResult PolicyPlanner::plan(const core::World& world, const core::PlanQ
     result.message = why;
     return finish();
   }
+  if (query.start == query.goal) {
+    result.status = core::PlanStatus::Success;
+    result.cells = {query.start};
+    result.waypoints_m = {world.grid().center(query.start)};
+    result.times_s = {query.start_time_s};
+    return finish();
+  }
   const core::Connectivity conn = policy_.config().connectivity;
   if (world.grid().is2D() != core::isPlanar(conn)) {
     result.status = core::PlanStatus::Failed;

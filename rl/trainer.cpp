@@ -16,7 +16,9 @@
 
 namespace gmaponet::rl {
 
-std::string toString(GrpoVariant v) { return v == GrpoVariant::Paper ? "paper" : "group"; }
+std::string toString(GrpoVariant v) {
+  return v == GrpoVariant::Paper ? "paper" : "group";
+}
 
 GrpoVariant parseGrpoVariant(const std::string& text) {
   if (text == "paper") return GrpoVariant::Paper;
@@ -24,7 +26,9 @@ GrpoVariant parseGrpoVariant(const std::string& text) {
   throw std::invalid_argument("GRPO variant must be paper or group, got '" + text + "'");
 }
 
-std::string toString(PolicyStep s) { return s == PolicyStep::Normalized ? "normalized" : "adam"; }
+std::string toString(PolicyStep s) {
+  return s == PolicyStep::Normalized ? "normalized" : "adam";
+}
 
 PolicyStep parsePolicyStep(const std::string& text) {
   if (text == "normalized") return PolicyStep::Normalized;
@@ -66,12 +70,22 @@ void TrainerSettings::validate() const {
 namespace {
 
 nlohmann::json grpoJson(const GrpoSettings& g) {
-  return {{"variant", toString(g.variant)}, {"discount", g.discount},       {"gae_lambda", g.gae_lambda},
-          {"clip", g.clip},                 {"policy_step", toString(g.policy_step)},
-          {"policy_lr", g.policy_lr},       {"value_lr", g.value_lr},       {"norm_constant", g.norm_constant},
-          {"kl_threshold", g.kl_threshold}, {"rollback", g.rollback},       {"policy_epochs", g.policy_epochs},
-          {"value_epochs", g.value_epochs}, {"minibatch", g.minibatch},     {"entropy_coef", g.entropy_coef},
-          {"group_size", g.group_size},     {"kl_coef", g.kl_coef}};
+  return {{"variant", toString(g.variant)},
+          {"discount", g.discount},
+          {"gae_lambda", g.gae_lambda},
+          {"clip", g.clip},
+          {"policy_step", toString(g.policy_step)},
+          {"policy_lr", g.policy_lr},
+          {"value_lr", g.value_lr},
+          {"norm_constant", g.norm_constant},
+          {"kl_threshold", g.kl_threshold},
+          {"rollback", g.rollback},
+          {"policy_epochs", g.policy_epochs},
+          {"value_epochs", g.value_epochs},
+          {"minibatch", g.minibatch},
+          {"entropy_coef", g.entropy_coef},
+          {"group_size", g.group_size},
+          {"kl_coef", g.kl_coef}};
 }
 
 GrpoSettings grpoFromJson(const nlohmann::json& j) {
@@ -105,7 +119,7 @@ struct EpisodeData {
   std::vector<float> logp;      // log π_old(a_t | s_t)
   std::vector<float> logp_all;  // log π_old(· | s_t), A per step
   std::vector<float> rewards;
-  int steps = 0;                // observations = steps + 1 (the final one bootstraps truncations)
+  int steps = 0;  // observations = steps + 1 (the final one bootstraps truncations)
   bool terminal = false;
   StepEvent end = StepEvent::None;
   double episode_return = 0.0;
@@ -113,16 +127,16 @@ struct EpisodeData {
 
 // Concatenated batch of episodes as tensors.
 struct Batch {
-  torch::Tensor nodes;     // [O, N, F]
-  torch::Tensor valid;     // [O, N]
-  torch::Tensor global;    // [O, G]
-  torch::Tensor mask;      // [O, A] bool
-  torch::Tensor obs_of;    // [T] observation index of transition t
-  torch::Tensor actions;   // [T]
-  torch::Tensor old_logp;  // [T]
-  torch::Tensor old_logp_all;  // [T, A]
-  std::vector<std::int64_t> obs_base;  // first observation of each episode
-  std::vector<std::int64_t> step_base; // first transition of each episode
+  torch::Tensor nodes;                  // [O, N, F]
+  torch::Tensor valid;                  // [O, N]
+  torch::Tensor global;                 // [O, G]
+  torch::Tensor mask;                   // [O, A] bool
+  torch::Tensor obs_of;                 // [T] observation index of transition t
+  torch::Tensor actions;                // [T]
+  torch::Tensor old_logp;               // [T]
+  torch::Tensor old_logp_all;           // [T, A]
+  std::vector<std::int64_t> obs_base;   // first observation of each episode
+  std::vector<std::int64_t> step_base;  // first transition of each episode
   std::int64_t transitions = 0;
 };
 
@@ -169,8 +183,8 @@ struct Trainer::Impl {
       policy_adam = std::make_unique<torch::optim::Adam>(model->net->parameters(),
                                                          torch::optim::AdamOptions(settings.grpo.policy_lr));
     }
-    value_adam = std::make_unique<torch::optim::Adam>(value->parameters(),
-                                                      torch::optim::AdamOptions(settings.grpo.value_lr));
+    value_adam =
+        std::make_unique<torch::optim::Adam>(value->parameters(), torch::optim::AdamOptions(settings.grpo.value_lr));
     rng.seed(settings.seed ^ 0x5eedULL);
   }
 
@@ -431,9 +445,10 @@ struct Trainer::Impl {
         const double not_done = last && d.terminal ? 0.0 : 1.0;
         const double next_v = not_done * v[ob + k + 1];
         const double delta = d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v - v[ob + k];  // eq 5
-        const double a = delta + g.discount * g.gae_lambda * (last ? 0.0 : next_adv);                  // eq 6
+        const double a = delta + g.discount * g.gae_lambda * (last ? 0.0 : next_adv);                   // eq 6
         adv[static_cast<std::size_t>(sb + k)] = static_cast<float>(a);
-        target[static_cast<std::size_t>(sb + k)] = static_cast<float>(d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v);
+        target[static_cast<std::size_t>(sb + k)] =
+            static_cast<float>(d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v);
         next_adv = a;
       }
     }
@@ -452,8 +467,8 @@ struct Trainer::Impl {
         std::vector<std::int64_t> mb(order.begin() + start, order.begin() + start + len);
         const torch::Tensor t_idx = torch::from_blob(mb.data(), {len}, torch::kInt64).clone();
         const torch::Tensor o_idx = b.obs_of.index_select(0, t_idx);
-        const torch::Tensor pred =
-            value->forward(b.nodes.index_select(0, o_idx), b.valid.index_select(0, o_idx), b.global.index_select(0, o_idx));
+        const torch::Tensor pred = value->forward(b.nodes.index_select(0, o_idx), b.valid.index_select(0, o_idx),
+                                                  b.global.index_select(0, o_idx));
         const torch::Tensor loss = (pred - targets.index_select(0, t_idx)).pow(2).mean();  // eq 14
         value_adam->zero_grad();
         loss.backward();
@@ -476,11 +491,13 @@ struct Trainer::Impl {
       for (std::size_t e = first; e < last; ++e) mean += data[e].episode_return;
       mean /= static_cast<double>(last - first);
       double var = 0.0;
-      for (std::size_t e = first; e < last; ++e) var += (data[e].episode_return - mean) * (data[e].episode_return - mean);
+      for (std::size_t e = first; e < last; ++e)
+        var += (data[e].episode_return - mean) * (data[e].episode_return - mean);
       const double sd = last - first > 1 ? std::sqrt(var / static_cast<double>(last - first - 1)) : 0.0;
       for (std::size_t e = first; e < last; ++e) {
         const double a = (data[e].episode_return - mean) / (sd + g.norm_constant);
-        for (int k = 0; k < data[e].steps; ++k) adv[static_cast<std::size_t>(b.step_base[e] + k)] = static_cast<float>(a);
+        for (int k = 0; k < data[e].steps; ++k)
+          adv[static_cast<std::size_t>(b.step_base[e] + k)] = static_cast<float>(a);
       }
     }
     const torch::Tensor advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
@@ -556,12 +573,9 @@ void Trainer::save(const std::filesystem::path& file) const {
   archive.write(kValueOptimKey, vo);
   std::ostringstream rng_state;
   rng_state << m.rng;
-  const nlohmann::json state = {{"settings", m.settingsJson()},
-                                {"source", m.source.toJson()},
-                                {"env_steps", m.env_steps},
-                                {"wall_s", m.wall_s},
-                                {"rng", rng_state.str()},
-                                {"records", toJson(m.records)}};
+  const nlohmann::json state = {{"settings", m.settingsJson()}, {"source", m.source.toJson()},
+                                {"env_steps", m.env_steps},     {"wall_s", m.wall_s},
+                                {"rng", rng_state.str()},       {"records", toJson(m.records)}};
   archive.write(kTrainerKey, c10::IValue(state.dump()));
   std::ostringstream bytes;
   archive.save_to(bytes);
@@ -614,15 +628,35 @@ Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
   }
 }
 
-Policy Trainer::policy() const { return Policy(impl_->model); }
-const std::vector<EpisodeRecord>& Trainer::records() const { return impl_->records; }
-int Trainer::episodes() const { return static_cast<int>(impl_->records.size()); }
-std::uint64_t Trainer::envSteps() const { return impl_->env_steps; }
-double Trainer::wallSeconds() const { return impl_->wall_s; }
-double Trainer::rolloutSeconds() const { return impl_->collect_s; }
-double Trainer::updateSeconds() const { return impl_->update_s; }
-const TrainerSettings& Trainer::settings() const { return impl_->settings; }
-const EpisodeSource& Trainer::source() const { return impl_->source; }
-const EpisodeMaps& Trainer::maps() const { return *impl_->maps; }
+Policy Trainer::policy() const {
+  return Policy(impl_->model);
+}
+const std::vector<EpisodeRecord>& Trainer::records() const {
+  return impl_->records;
+}
+int Trainer::episodes() const {
+  return static_cast<int>(impl_->records.size());
+}
+std::uint64_t Trainer::envSteps() const {
+  return impl_->env_steps;
+}
+double Trainer::wallSeconds() const {
+  return impl_->wall_s;
+}
+double Trainer::rolloutSeconds() const {
+  return impl_->collect_s;
+}
+double Trainer::updateSeconds() const {
+  return impl_->update_s;
+}
+const TrainerSettings& Trainer::settings() const {
+  return impl_->settings;
+}
+const EpisodeSource& Trainer::source() const {
+  return impl_->source;
+}
+const EpisodeMaps& Trainer::maps() const {
+  return *impl_->maps;
+}
 
 }  // namespace gmaponet::rl

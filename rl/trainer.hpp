@@ -43,21 +43,21 @@ PolicyStep parsePolicyStep(const std::string& text);
 /// clip 0.2.
 struct GrpoSettings {
   GrpoVariant variant = GrpoVariant::Paper;
-  double discount = 0.95;          ///< ε of eqs 5 and 13
-  double gae_lambda = 0.95;        ///< l of eq 6
-  double clip = 0.2;               ///< ratio clip of eqs 8–9
+  double discount = 0.95;    ///< ε of eqs 5 and 13
+  double gae_lambda = 0.95;  ///< l of eq 6
+  double clip = 0.2;         ///< ratio clip of eqs 8–9
   PolicyStep policy_step = PolicyStep::Adam;
-  double policy_lr = 1e-3;         ///< γ of eq 11 (or Adam's step size)
-  double value_lr = 1e-3;          ///< γ of eq 15 (Adam's step size)
-  double norm_constant = 1e-8;     ///< C of eqs 7 and 11
-  double kl_threshold = 0.05;      ///< δ of eq 12; 0 disables the rollback
-  double rollback = 0.5;           ///< η of eq 12: θ ← θ − η (θ − θ_old)
-  int policy_epochs = 4;           ///< passes over a batch per update
+  double policy_lr = 1e-3;      ///< γ of eq 11 (or Adam's step size)
+  double value_lr = 1e-3;       ///< γ of eq 15 (Adam's step size)
+  double norm_constant = 1e-8;  ///< C of eqs 7 and 11
+  double kl_threshold = 0.05;   ///< δ of eq 12; 0 disables the rollback
+  double rollback = 0.5;        ///< η of eq 12: θ ← θ − η (θ − θ_old)
+  int policy_epochs = 4;        ///< passes over a batch per update
   int value_epochs = 4;
-  int minibatch = 256;             ///< transitions per gradient step
-  double entropy_coef = 0.01;      ///< entropy bonus (exploration; 0 turns it off)
-  int group_size = 8;              ///< Group: rollouts per start
-  double kl_coef = 0.04;           ///< Group: β of the k3 KL penalty
+  int minibatch = 256;         ///< transitions per gradient step
+  double entropy_coef = 0.01;  ///< entropy bonus (exploration; 0 turns it off)
+  int group_size = 8;          ///< Group: rollouts per start
+  double kl_coef = 0.04;       ///< Group: β of the k3 KL penalty
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -65,12 +65,12 @@ struct GrpoSettings {
 
 /// Everything a training run is configured by.
 struct TrainerSettings {
-  std::string algo = "gmaponet";    ///< gmaponet | grpo | gat_grpo | mha_grpo (fixes the encoder)
-  NetworkSettings network;          ///< its encoder is set from algo
-  EnvSettings env;                  ///< env.reward.discount is set to grpo.discount (1 for group GRPO)
+  std::string algo = "gmaponet";  ///< gmaponet | grpo | gat_grpo | mha_grpo (fixes the encoder)
+  NetworkSettings network;        ///< its encoder is set from algo
+  EnvSettings env;                ///< env.reward.discount is set to grpo.discount (1 for group GRPO)
   GrpoSettings grpo;
-  int episodes_per_update = 16;     ///< episodes collected (in lockstep) before each update
-  std::uint64_t seed = 1;           ///< weights, action sampling, minibatch order and training maps
+  int episodes_per_update = 16;  ///< episodes collected (in lockstep) before each update
+  std::uint64_t seed = 1;        ///< weights, action sampling, minibatch order and training maps
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;

@@ -18,8 +18,8 @@ using core::Cell;
 using core::Connectivity;
 
 std::shared_ptr<const core::World> emptyWorld(int nx, int ny, int nz, std::vector<core::MovingObstacle> movers = {}) {
-  return std::make_shared<const core::World>(core::VoxelGrid(nx, ny, nz, 1.0), std::vector<double>{},
-                                             std::move(movers), core::GeoOrigin{}, 1.0);
+  return std::make_shared<const core::World>(core::VoxelGrid(nx, ny, nz, 1.0), std::vector<double>{}, std::move(movers),
+                                             core::GeoOrigin{}, 1.0);
 }
 
 int actionFor(const WindowSpec& w, int dx, int dy, int dz) {
@@ -144,7 +144,7 @@ TEST(GridEnv, MoverCollisionsFollowTheSpaceTimeRuleOfAStar) {
     EXPECT_EQ(r.event == StepEvent::MoverCollision, expected) << "action " << a;
   }
   env.reset(map);
-  env.step(actionFor(w, 0, 0, 0));  // t = 1: the mover is at x = 1
+  env.step(actionFor(w, 0, 0, 0));                       // t = 1: the mover is at x = 1
   const StepResult r = env.step(actionFor(w, 0, 1, 0));  // arrives at (2,2) at t = 2, when the mover is there
   EXPECT_EQ(r.event, StepEvent::MoverCollision);
 }
@@ -173,14 +173,14 @@ TEST(Observation, FeaturesDescribeTheWindowAndMasksOutsideCells) {
     return -1.0f;
   };
   EXPECT_EQ(feat(0, 0, kAgent), 1.0f);
-  EXPECT_EQ(feat(0, 1, kBlocked), 1.0f);         // (1,1) is an obstacle
-  EXPECT_EQ(feat(0, -1, kOutside), 1.0f);        // y = -1 is outside
+  EXPECT_EQ(feat(0, 1, kBlocked), 1.0f);   // (1,1) is an obstacle
+  EXPECT_EQ(feat(0, -1, kOutside), 1.0f);  // y = -1 is outside
   EXPECT_EQ(feat(0, -1, kBlocked), 1.0f);
-  EXPECT_EQ(feat(1, 0, kMoverNow), 1.0f);        // the mover starts at (2,0)
-  EXPECT_EQ(feat(1, 1, kMoverNext), 1.0f);       // and is at (2,1) at the next step
+  EXPECT_EQ(feat(1, 0, kMoverNow), 1.0f);   // the mover starts at (2,0)
+  EXPECT_EQ(feat(1, 1, kMoverNext), 1.0f);  // and is at (2,1) at the next step
   EXPECT_EQ(feat(1, 0, kMoverNext), 0.0f);
   EXPECT_EQ(feat(0, 0, kGeodesicDelta), 0.0f);
-  EXPECT_LT(feat(1, 1, kGeodesicDelta), 0.0f);   // (2,1) is closer to the goal
+  EXPECT_LT(feat(1, 1, kGeodesicDelta), 0.0f);  // (2,1) is closer to the goal
   EXPECT_EQ(feat(0, 1, kNoGeodesic), 1.0f);
   for (int i = 0; i < n; ++i) {
     const auto& o = w.offset(i);

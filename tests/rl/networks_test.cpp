@@ -63,8 +63,9 @@ TEST(GatLayer, AttentionSumsToOneOverNeighboursAndIgnoresMaskedCells) {
   const torch::Tensor alpha = gat->attention(in.nodes, in.valid);  // [B, M, N, N]
   const int n = w.nodeCount();
   ASSERT_EQ(alpha.sizes(), (std::vector<std::int64_t>{3, 4, n, n}));
-  const auto adj = torch::from_blob(std::vector<float>(w.adjacency().begin(), w.adjacency().end()).data(), {n, n},
-                                    torch::kFloat32).clone();
+  const auto adj =
+      torch::from_blob(std::vector<float>(w.adjacency().begin(), w.adjacency().end()).data(), {n, n}, torch::kFloat32)
+          .clone();
   for (int b = 0; b < 3; ++b) {
     for (int i = 0; i < n; ++i) {
       const bool row_valid = in.valid[b][i].item<double>() > 0.5;

@@ -57,8 +57,12 @@ void expectLearns(const std::string& algo, std::uint64_t seed) {
   EXPECT_EQ(greedy.end, StepEvent::Goal);
 }
 
-TEST(Trainer, PlainGrpoLearnsThePaper2dMap) { expectLearns("grpo", 1); }
-TEST(Trainer, GmaponetLearnsThePaper2dMap) { expectLearns("gmaponet", 2); }
+TEST(Trainer, PlainGrpoLearnsThePaper2dMap) {
+  expectLearns("grpo", 1);
+}
+TEST(Trainer, GmaponetLearnsThePaper2dMap) {
+  expectLearns("gmaponet", 2);
+}
 
 TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
   TrainerSettings s;
@@ -143,6 +147,9 @@ TEST(PolicyPlanner, ReturnsATimedWaypointPathOrNoPath) {
   EXPECT_EQ(r.waypoints_m.size(), r.times_s.size());
   EXPECT_EQ(r.times_s.back(), (r.cells.size() - 1) * sc.world.timeStep());
   EXPECT_NEAR(r.length_m, core::polylineLength(r.waypoints_m), 1e-9);
+  const core::PlanResult here = planner.plan(sc.world, {sc.start, sc.start});
+  EXPECT_EQ(here.status, core::PlanStatus::Success);
+  EXPECT_EQ(here.waypoints_m.size(), 1u);
   // A goal walled off from the start: NoPath, not a crash or an exception.
   core::VoxelGrid g = sc.world.grid();
   for (const core::Cell c : {core::Cell{5, 6, 0}, core::Cell{5, 5, 0}, core::Cell{6, 5, 0}}) g.setOccupied(c);
