@@ -31,6 +31,7 @@ const std::vector<AlgoInfo>& algorithms() {
       {"grpo", EncoderKind::Mlp},
       {"gat_grpo", EncoderKind::Gat},
       {"mha_grpo", EncoderKind::Mha},
+      {"ppo", EncoderKind::Mlp, true},
   };
   return table;
 }

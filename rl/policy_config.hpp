@@ -24,10 +24,13 @@ std::string toString(EncoderKind kind);
 /// Parses "mlp", "gat", "mha", "gat_mha"; throws std::invalid_argument otherwise.
 EncoderKind parseEncoderKind(const std::string& text);
 
-/// The paper's algorithms (Section 4): each is GRPO with one encoder.
+/// The paper's algorithms (Section 4): GRPO with one encoder each, and the PPO baseline.
 struct AlgoInfo {
-  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo"
+  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo", "ppo"
   EncoderKind encoder;
+  /// PPO (Schulman et al. 2017) instead of GRPO: the same GAE and clipped ratio, but no KL rollback
+  /// and the value net regressed on λ-returns instead of TD(0) targets.
+  bool ppo = false;
 };
 const std::vector<AlgoInfo>& algorithms();
 /// Throws std::invalid_argument listing the names for an unknown one.

@@ -62,6 +62,9 @@ void TrainerSettings::validate() const {
   env.validate();
   grpo.validate();
   if (episodes_per_update < 1) throw std::invalid_argument("trainer.episodes_per_update must be >= 1");
+  if (algorithm(algo).ppo && grpo.variant == GrpoVariant::Group) {
+    throw std::invalid_argument("trainer.algo ppo uses GAE with a value network; the group variant does not apply");
+  }
   if (grpo.variant == GrpoVariant::Group && episodes_per_update < grpo.group_size) {
     throw std::invalid_argument("trainer.episodes_per_update must be >= grpo.group_size for group GRPO");
   }
@@ -159,6 +162,7 @@ struct Trainer::Impl {
   std::vector<EpisodeRecord> records;
   std::uint64_t env_steps = 0;
   double wall_s = 0.0;
+  bool ppo = false;        // the PPO baseline instead of GRPO
   double collect_s = 0.0;  // this process only (not checkpointed)
   double update_s = 0.0;
 
@@ -169,6 +173,7 @@ struct Trainer::Impl {
     // loiter far from the goal would collect (1 − γ)·|Φ| per step and outscore arriving.
     settings.env.reward.discount = settings.grpo.variant == GrpoVariant::Group ? 1.0 : settings.grpo.discount;
     settings.validate();
+    ppo = algorithm(settings.algo).ppo;
     maps = std::make_unique<EpisodeMaps>(source, settings.env);
     torch::set_num_threads(1);  // tiny networks run faster on one thread than split across cores
     torch::manual_seed(settings.seed);
@@ -339,8 +344,9 @@ struct Trainer::Impl {
   }
 
   // Policy epochs over the transitions with per-transition advantages; returns the stats.
-  UpdateStats policyUpdate(const Batch& b, const torch::Tensor& advantages) {
-    const GrpoSettings& g = settings.grpo;
+  UpdateStats policyUpdate(const Batch& b, const torch::Tensor& advantages, bool allow_rollback = true) {
+    GrpoSettings g = settings.grpo;
+    if (!allow_rollback) g.kl_threshold = 0.0;
     UpdateStats st;
     std::vector<torch::Tensor> old_params;
     {
@@ -447,15 +453,17 @@ struct Trainer::Impl {
         const double delta = d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v - v[ob + k];  // eq 5
         const double a = delta + g.discount * g.gae_lambda * (last ? 0.0 : next_adv);                   // eq 6
         adv[static_cast<std::size_t>(sb + k)] = static_cast<float>(a);
+        // GRPO: TD(0) targets (eq 13); PPO: λ-returns (advantage + value).
         target[static_cast<std::size_t>(sb + k)] =
-            static_cast<float>(d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v);
+            ppo ? static_cast<float>(a + v[ob + k])
+                : static_cast<float>(d.rewards[static_cast<std::size_t>(k)] + g.discount * next_v);
         next_adv = a;
       }
     }
     torch::Tensor advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
     const double std_a = b.transitions > 1 ? advantages.std().item<double>() : 0.0;
     advantages = (advantages - advantages.mean()) / (std_a + g.norm_constant);  // eq 7
-    UpdateStats st = policyUpdate(b, advantages);
+    UpdateStats st = policyUpdate(b, advantages, !ppo);
     // Value net on the TD targets, mean squared error, gradient steps (eqs 13–15).
     const torch::Tensor targets = torch::from_blob(target.data(), {b.transitions}, torch::kFloat32).clone();
     double vloss_sum = 0.0;

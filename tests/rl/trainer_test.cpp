@@ -63,6 +63,7 @@ TEST(Trainer, PlainGrpoLearnsThePaper2dMap) {
 TEST(Trainer, GmaponetLearnsThePaper2dMap) {
   expectLearns("gmaponet", 2);
 }
+TEST(Trainer, PpoBaselineLearnsThePaper2dMap) { expectLearns("ppo", 1); }
 
 TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
   TrainerSettings s;
