@@ -13,8 +13,9 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GmaponetDependencies)
 include(GmaponetWarnings)
 
-# Absolute path of the shared benchmark data (Moving AI, OctoMap, CVRPLIB); tests read it from here.
-set(GMAPONET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH "External benchmark data folder")
+# Benchmark data (Moving AI, OctoMap, CVRPLIB; copied from ../shared/data with its provenance in
+# data/README.md); tests and benchmarks read it from here.
+set(GMAPONET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "External benchmark data folder")
 
 add_subdirectory(core)
 add_subdirectory(baselines)

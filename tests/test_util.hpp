@@ -8,7 +8,7 @@
 
 namespace gmaponet::test {
 
-/// Path of a file in ../shared/data (Moving AI, OctoMap, VRP benchmark data).
+/// Path of a file in data/ (Moving AI, OctoMap, VRP benchmark data copied from ../shared/data).
 inline std::string dataPath(const std::string& relative) { return std::string(GMAPONET_DATA_DIR) + "/" + relative; }
 
 /// A fresh, empty folder under the system temp folder, removed when the object dies.

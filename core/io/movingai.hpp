@@ -1,6 +1,6 @@
 #pragma once
 /// @file Moving AI Lab benchmark files: 2D `.map` / `.scen` and 3D `.3dmap` / `.3dscen`
-/// (Sturtevant 2012; Brewer & Sturtevant 2018). Formats in ../shared/data/README.md.
+/// (Sturtevant 2012; Brewer & Sturtevant 2018). Formats in data/README.md.
 
 #include <string>
 #include <vector>
