@@ -1,8 +1,6 @@
 #include "cli/rl_env_options.hpp"
 
-#include <sstream>
-#include <vector>
-
+#include "cli/scenario_source.hpp"
 #include "core/error.hpp"
 
 namespace gmaponet::cli {
@@ -29,23 +27,7 @@ rl::EpisodeSource RlEnvOptions::resolve() const {
     throw InputError("command line", "--env", "must be paper-2d, paper-3d or procedural, got '" + env + "'");
   }
   s.kind = rl::EpisodeSource::Kind::Procedural;
-  std::vector<int> dims;
-  std::stringstream ss(size);
-  std::string part;
-  while (std::getline(ss, part, 'x')) {
-    try {
-      std::size_t used = 0;
-      dims.push_back(std::stoi(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw InputError("command line", "--size", "expected WxH or WxHxD, got '" + size + "'");
-    }
-  }
-  if (dims.size() != 2 && dims.size() != 3)
-    throw InputError("command line", "--size", "expected WxH or WxHxD, got '" + size + "'");
-  s.procedural.nx = dims[0];
-  s.procedural.ny = dims[1];
-  s.procedural.nz = dims.size() == 3 ? dims[2] : 1;
+  parseGridSize(size, "--size", s.procedural);
   s.procedural.density = density;
   s.procedural.moving = moving;
   try {

@@ -1,6 +1,7 @@
 #include "cli/scenario_source.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "core/builtin_scenarios.hpp"
@@ -35,44 +36,48 @@ bool ScenarioSource::given() const {
   return !scenario_file.empty() || !builtin.empty() || !map_file.empty() || !procedural_size.empty();
 }
 
-core::Cell parseCell(const std::string& text, const std::string& option) {
+namespace {
+
+// Integers separated by `sep`; nullopt on anything else (empty parts, trailing characters).
+std::optional<std::vector<int>> parseInts(const std::string& text, char sep) {
+  if (text.empty() || text.back() == sep) return std::nullopt;
   std::vector<int> v;
   std::stringstream ss(text);
   std::string part;
-  while (std::getline(ss, part, ',')) {
+  while (std::getline(ss, part, sep)) {
     try {
       std::size_t used = 0;
       v.push_back(std::stoi(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
+      if (used != part.size()) return std::nullopt;
     } catch (const std::exception&) {
-      throw InputError("command line", option, "expected integers x,y[,z], got '" + text + "'");
+      return std::nullopt;
     }
   }
-  if (v.size() == 2) return {v[0], v[1], 0};
-  if (v.size() == 3) return {v[0], v[1], v[2]};
-  throw InputError("command line", option, "expected x,y or x,y,z, got '" + text + "'");
+  return v;
+}
+
+}  // namespace
+
+core::Cell parseCell(const std::string& text, const std::string& option) {
+  const auto v = parseInts(text, ',');
+  if (v && v->size() == 2) return {(*v)[0], (*v)[1], 0};
+  if (v && v->size() == 3) return {(*v)[0], (*v)[1], (*v)[2]};
+  throw InputError("command line", option, "expected integers x,y or x,y,z, got '" + text + "'");
+}
+
+void parseGridSize(const std::string& text, const std::string& option, core::ProceduralSettings& settings) {
+  const auto v = parseInts(text, 'x');
+  if (!v || (v->size() != 2 && v->size() != 3)) {
+    throw InputError("command line", option, "expected WxH or WxHxD, got '" + text + "'");
+  }
+  settings.nx = (*v)[0];
+  settings.ny = (*v)[1];
+  settings.nz = v->size() == 3 ? (*v)[2] : 1;
 }
 
 core::ProceduralSettings ScenarioSource::proceduralSettings() const {
   core::ProceduralSettings p;
-  std::vector<int> dims;
-  std::stringstream ss(procedural_size);
-  std::string part;
-  while (std::getline(ss, part, 'x')) {
-    try {
-      std::size_t used = 0;
-      dims.push_back(std::stoi(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw InputError("command line", "--procedural", "expected WxH or WxHxD, got '" + procedural_size + "'");
-    }
-  }
-  if (dims.size() != 2 && dims.size() != 3) {
-    throw InputError("command line", "--procedural", "expected WxH or WxHxD, got '" + procedural_size + "'");
-  }
-  p.nx = dims[0];
-  p.ny = dims[1];
-  p.nz = dims.size() == 3 ? dims[2] : 1;
+  parseGridSize(procedural_size, "--procedural", p);
   p.density = density;
   p.moving = moving;
   p.seed = map_seed;

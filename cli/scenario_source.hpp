@@ -37,4 +37,8 @@ struct ScenarioSource {
 /// Parses "x,y" or "x,y,z" into a cell; throws core::InputError naming the option.
 core::Cell parseCell(const std::string& text, const std::string& option);
 
+/// Parses "WxH" or "WxHxD" into settings.nx/ny/nz (nz = 1 for WxH); throws core::InputError naming
+/// the option. Only the syntax is checked here: ProceduralSettings::validate() judges the values.
+void parseGridSize(const std::string& text, const std::string& option, core::ProceduralSettings& settings);
+
 }  // namespace gmaponet::cli

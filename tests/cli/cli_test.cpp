@@ -235,7 +235,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"bad_connectivity", "", "", "plan --builtin paper-2d --connectivity 7", "--connectivity"},
         BadInput{"wrong_connectivity_for_grid", "", "", "bench --builtin paper-3d --connectivity 8", "--connectivity"},
         BadInput{"procedural_zero", "", "", "plan --procedural 0x5", "--procedural"},
-        BadInput{"procedural_negative", "", "", "bench --procedural 8x-8", "--procedural"}),
+        BadInput{"procedural_negative", "", "", "bench --procedural 8x-8", "--procedural"},
+        BadInput{"procedural_trailing", "", "", "plan --procedural 8x8x", "--procedural"},
+        BadInput{"cell_trailing", "", "", "plan --map {data}/movingai/2d/arena.map --start 1,3, --goal 2,3", "--start"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
 
 }  // namespace
