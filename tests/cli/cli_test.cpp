@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 
 #include <nlohmann/json.hpp>
 
@@ -148,6 +149,9 @@ struct BadInput {
   const char* args;          // "{f}" is replaced by the file path, "{data}" by the data folder
   const char* expect_in_err; // must appear in the message
 };
+
+// Test logs name the case instead of dumping the struct's bytes.
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.label; }
 
 class CliBadInput : public ::testing::TestWithParam<BadInput> {};
 
