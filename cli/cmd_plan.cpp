@@ -1,5 +1,6 @@
 // `gmaponet plan`: one scenario, one planner, path files and a summary.
 
+#include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -109,8 +110,10 @@ int runPlan(const PlanOptions& o) {
 
   std::cout << scenario.name << ": " << planner->name() << " " << core::toString(result.status);
   if (result) {
+    std::ostringstream ms;
+    ms << std::fixed << std::setprecision(1) << result.planning_ms;
     std::cout << ", length " << result.length_m << " m, " << result.waypoints_m.size() << " waypoints, "
-              << result.planning_ms << " ms, validation " << (summary["validation"]["ok"].get<bool>() ? "ok" : "FAILED");
+              << ms.str() << " ms, validation " << (summary["validation"]["ok"].get<bool>() ? "ok" : "FAILED");
   } else if (!result.message.empty()) {
     std::cout << " (" << result.message << ")";
   }
