@@ -4,12 +4,24 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 namespace gmaponet::test {
 
 /// Path of a file in data/ (Moving AI, OctoMap, VRP benchmark data copied from ../shared/data).
 inline std::string dataPath(const std::string& relative) { return std::string(GMAPONET_DATA_DIR) + "/" + relative; }
+
+/// What `settings.validate()` throws as std::invalid_argument, or "" when it accepts the settings.
+template <class Settings>
+std::string validationMessage(const Settings& settings) {
+  try {
+    settings.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
 
 /// A fresh, empty folder under the system temp folder, removed when the object dies.
 class TempDir {

@@ -11,6 +11,7 @@
 #include "core/procedural.hpp"
 #include "core/raycast.hpp"
 #include "core/validator.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet {
 namespace {
@@ -212,14 +213,7 @@ TEST(ApfPlanner, StatusesForBadEndsAndTheStepLimit) {
 }
 
 TEST(ApfPlanner, SettingsValidationNamesTheField) {
-  const auto message = [](const ApfSettings& s) {
-    try {
-      s.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const ApfSettings& s) { return test::validationMessage(s); };
   ApfSettings s;
   EXPECT_EQ(message(s), "");
   s.step_cells = 1.5;

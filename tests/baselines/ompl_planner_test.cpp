@@ -12,6 +12,7 @@
 #include "core/procedural.hpp"
 #include "core/raycast.hpp"
 #include "core/validator.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet {
 namespace {
@@ -264,14 +265,7 @@ TEST(OmplPlanner, StatusesForBadEnds) {
 }
 
 TEST(OmplPlanner, SettingsValidationNamesTheField) {
-  const auto message = [](const OmplSettings& s) {
-    try {
-      s.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto message = [](const OmplSettings& s) { return test::validationMessage(s); };
   OmplSettings s;
   EXPECT_EQ(message(s), "");
   s.time_budget_ms = 0.0;

@@ -4,6 +4,7 @@
 
 #include "core/objective.hpp"
 #include "core/uav.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet::core {
 namespace {
@@ -12,12 +13,7 @@ TEST(Uav, DefaultsAreValidAndValidationNamesTheField) {
   UavParams u;
   EXPECT_NO_THROW(u.validate());
   u.max_speed_mps = 3.0;
-  try {
-    u.validate();
-    FAIL() << "expected a throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("max_speed_mps"), std::string::npos);
-  }
+  EXPECT_NE(test::validationMessage(u).find("max_speed_mps"), std::string::npos);
 }
 
 // Eq 34: thrust² = G² + (f_d v²)²; the speed limit solves it for v and shrinks as the load grows.

@@ -10,6 +10,7 @@
 #include "opt/mover_motion.hpp"
 #include "opt/smoother.hpp"
 #include "tests/opt/opt_test_worlds.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet {
 namespace {
@@ -166,12 +167,7 @@ TEST(SmootherSettings, ValidateNamesTheField) {
   opt::SmootherSettings s;
   EXPECT_NO_THROW(s.validate());
   s.smoothness_weight_s = -1.0;
-  try {
-    s.validate();
-    ADD_FAILURE();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("smoothness_weight_s"), std::string::npos);
-  }
+  EXPECT_NE(test::validationMessage(s).find("smoothness_weight_s"), std::string::npos);
   s = {};
   s.max_segment_cells = 0.0;
   EXPECT_THROW(s.validate(), std::invalid_argument);
