@@ -77,3 +77,8 @@ if(TARGET gmaponet)
   target_compile_definitions(opt_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
   add_dependencies(opt_cli_tests gmaponet)
 endif()
+
+# The figure script (Debian's python3-matplotlib, installed by scripts/setup.sh).
+add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(PlotScript.DrawsEveryFigureAndRejectsBadInput PROPERTIES TIMEOUT 120)
