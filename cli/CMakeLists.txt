@@ -2,6 +2,7 @@ add_executable(gmaponet
   main.cpp
   cmd_bench.cpp
   cmd_eval.cpp
+  cmd_experiment.cpp
   cmd_export.cpp
   cmd_plan.cpp
   cmd_solve.cpp

@@ -12,7 +12,7 @@
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
-#include "core/output_files.hpp"
+#include "experiments/training.hpp"
 #include "rl/metrics.hpp"
 #include "rl/trainer.hpp"
 
@@ -88,28 +88,6 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
   return s;
 }
 
-// Greedy episodes after training: PPTC and FRV from the first, OASR over all (DESIGN.md).
-nlohmann::json greedySummary(const rl::Trainer& trainer, int episodes) {
-  const rl::Policy policy = trainer.policy();
-  const rl::EpisodeMaps& maps = trainer.maps();
-  const int runs = maps.fixed() ? 1 : episodes;  // a fixed map and a greedy policy give one outcome
-  int clean = 0;
-  int success = 0;
-  nlohmann::json first;
-  for (int k = 0; k < runs; ++k) {
-    const rl::PolicyRollout r =
-        policy.rollout(maps.map(trainer.settings().seed, rl::MapStream::Evaluation, static_cast<std::uint64_t>(k)));
-    const bool ok = r.end == rl::StepEvent::Goal;
-    success += ok ? 1 : 0;
-    clean += rl::isCollision(r.end) ? 0 : 1;
-    if (k == 0) first = {{"pptc", ok}, {"frv", r.episode_return}, {"greedy_end", rl::toString(r.end)}};
-  }
-  first["oasr"] = static_cast<double>(clean) / runs;
-  first["greedy_episodes"] = runs;
-  first["greedy_success_rate"] = static_cast<double>(success) / runs;
-  return first;
-}
-
 int runTrain(const TrainOptions& o) {
   using core::InputError;
   if (o.episodes < 1) throw InputError("command line", "--episodes", "must be >= 1");
@@ -136,42 +114,16 @@ int runTrain(const TrainOptions& o) {
                      "the checkpoint already holds " + std::to_string(already) + " episodes; ask for more");
   }
 
-  auto writeCheckpoint = [&] {
-    core::writeFileAtomic(dir / "episodes.csv", rl::episodesCsv(trainer->records()));
-    trainer->save(checkpoint);
-  };
   Progress progress("train");
-  int updates = 0;
-  trainer->train(o.episodes, [&](const std::vector<rl::EpisodeRecord>&) {
-    ++updates;
-    if (updates % o.checkpoint_every == 0) writeCheckpoint();
+  experiments::TrainRunSettings run;
+  run.checkpoint_every = o.checkpoint_every;
+  run.eval_episodes = o.eval_episodes;
+  const nlohmann::json summary = experiments::trainToFolder(*trainer, o.episodes, dir, run, [&] {
     std::ostringstream note;
     note.precision(2);
     note << std::fixed << "success " << rl::recentSuccessRate(trainer->records(), 100) << " (last 100)";
     progress.update(static_cast<std::size_t>(trainer->episodes()), static_cast<std::size_t>(o.episodes), note.str());
   });
-  writeCheckpoint();
-
-  const auto& records = trainer->records();
-  nlohmann::json summary = greedySummary(*trainer, o.eval_episodes);
-  const auto nce = rl::convergenceEpisode(records);
-  summary["nce"] = nce ? nlohmann::json(*nce) : nlohmann::json("NE");
-  summary["ar"] = rl::averageReturn(records);
-  summary["episodes"] = trainer->episodes();
-  summary["env_steps"] = trainer->envSteps();
-  summary["wall_s"] = trainer->wallSeconds();
-  summary["env_steps_per_s"] = trainer->wallSeconds() > 0 ? trainer->envSteps() / trainer->wallSeconds() : 0.0;
-  summary["rollout_s"] = trainer->rolloutSeconds();
-  summary["update_s"] = trainer->updateSeconds();
-  summary["train_success_last100"] = rl::recentSuccessRate(records, 100);
-  summary["algo"] = trainer->settings().algo;
-  summary["encoder"] = rl::toString(trainer->settings().network.encoder);
-  summary["grpo"] = rl::toString(trainer->settings().grpo.variant);
-  summary["env"] = trainer->source().describe();
-  summary["seed"] = trainer->settings().seed;
-  summary["resumed_from_episode"] = already;
-  core::writeFileAtomic(dir / "config.json", trainer->policy().config().toJson().dump(1) + "\n");
-  core::writeFileAtomic(dir / "summary.json", summary.dump(1) + "\n");
   std::cout << summary.dump() << std::endl;
   return 0;
 }

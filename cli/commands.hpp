@@ -16,5 +16,6 @@ CommandFn addSolveCommand(CLI::App& app);
 CommandFn addExportCommand(CLI::App& app);
 CommandFn addTrainCommand(CLI::App& app);
 CommandFn addEvalCommand(CLI::App& app);
+CommandFn addExperimentCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

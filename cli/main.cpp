@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add("export", &cli::addExportCommand);
   add("train", &cli::addTrainCommand);
   add("eval", &cli::addEvalCommand);
+  add("experiment", &cli::addExperimentCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

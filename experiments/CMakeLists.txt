@@ -2,6 +2,7 @@ add_library(gmaponet_experiments
   bench.cpp
   delivery.cpp
   evaluate.cpp
+  training.cpp
   planner_factory.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)

@@ -45,7 +45,7 @@ gmaponet_test_suite(rl_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(rl_cli_tests
-    SOURCES rl/train_cli_test.cpp
+    SOURCES rl/train_cli_test.cpp rl/experiment_cli_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json)
   target_compile_definitions(rl_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
   add_dependencies(rl_cli_tests gmaponet)
