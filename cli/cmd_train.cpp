@@ -184,7 +184,10 @@ CommandFn addTrainCommand(CLI::App& app) {
                                      "Train a G-MAPONet policy with GRPO; writes DIR/{policy.pt,episodes.csv,"
                                      "config.json,summary.json}");
   o->env.addOptions(*cmd, false);
-  cmd->add_option("--algo", o->algo, "gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, or the ppo baseline (MLP)")->capture_default_str();
+  cmd->add_option("--algo", o->algo,
+                  "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "
+                  "inter_grpo, pos_grpo; or a baseline with the MLP encoder: ppo, trpo, a3c, dqn")
+      ->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling and training maps")->capture_default_str();

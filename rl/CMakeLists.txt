@@ -1,4 +1,5 @@
-# G-MAPONet: environment, observation, encoders (MLP, GAT, MHA, GAT+MHA), GRPO, trainer, checkpoints
+# G-MAPONet: environment, observation, encoders (MLP, GAT, MHA, GAT+MHA, Self, Inter, Pos), GRPO and
+# the PPO, TRPO, A3C and DQN baselines, trainer, checkpoints
 # and the trained policy as a core::Planner. Torch types stay inside this folder.
 add_library(gmaponet_rl
   environment.cpp
@@ -10,6 +11,7 @@ add_library(gmaponet_rl
   policy.cpp
   policy_config.cpp
   policy_planner.cpp
+  replay_buffer.cpp
   trainer.cpp
 )
 add_library(gmaponet::rl ALIAS gmaponet_rl)

@@ -85,6 +85,52 @@ torch::Tensor MhaLayerImpl::forward(const torch::Tensor& x, const torch::Tensor&
   return (x + z) * valid.unsqueeze(-1);
 }
 
+SelfAttentionLayerImpl::SelfAttentionLayerImpl(int d_model) : d_model_(d_model) {
+  qkv_ = register_module("qkv", torch::nn::Linear(d_model, 3 * d_model));
+  out_ = register_module("out", torch::nn::Linear(d_model, d_model));
+}
+
+torch::Tensor SelfAttentionLayerImpl::attention(const torch::Tensor& x, const torch::Tensor& valid) {
+  const std::vector<torch::Tensor> qkv = qkv_(x).chunk(3, -1);
+  const torch::Tensor scores =
+      torch::matmul(qkv[0], qkv[1].transpose(-1, -2)) / std::sqrt(static_cast<double>(d_model_));  // [B, N, N]
+  const torch::Tensor key_mask = ((1.0 - valid) * kMasked).unsqueeze(1);                           // [B, 1, N]
+  return torch::softmax(scores + key_mask, -1);
+}
+
+torch::Tensor SelfAttentionLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& valid) {
+  const std::vector<torch::Tensor> qkv = qkv_(x).chunk(3, -1);
+  const torch::Tensor scores =
+      torch::matmul(qkv[0], qkv[1].transpose(-1, -2)) / std::sqrt(static_cast<double>(d_model_));
+  const torch::Tensor key_mask = ((1.0 - valid) * kMasked).unsqueeze(1);
+  const torch::Tensor context = torch::matmul(torch::softmax(scores + key_mask, -1), qkv[2]);  // [B, N, d]
+  return (x + out_(context)) * valid.unsqueeze(-1);
+}
+
+InterAttentionLayerImpl::InterAttentionLayerImpl(int d_model, int query_node)
+    : d_model_(d_model), query_node_(query_node) {
+  q_ = register_module("q", torch::nn::Linear(d_model, d_model));
+  kv_ = register_module("kv", torch::nn::Linear(d_model, 2 * d_model));
+  out_ = register_module("out", torch::nn::Linear(d_model, d_model));
+}
+
+torch::Tensor InterAttentionLayerImpl::weights(const torch::Tensor& x, const torch::Tensor& valid) {
+  const torch::Tensor q = q_(x.select(1, query_node_));  // [B, d]
+  const torch::Tensor k = kv_(x).chunk(2, -1)[0];        // [B, N, d]
+  const torch::Tensor scores = torch::matmul(k, q.unsqueeze(-1)).squeeze(-1) / std::sqrt(static_cast<double>(d_model_));
+  return torch::softmax(scores + (1.0 - valid) * kMasked, -1);  // [B, N]
+}
+
+torch::Tensor InterAttentionLayerImpl::attention(const torch::Tensor& x, const torch::Tensor& valid) {
+  return weights(x, valid);
+}
+
+torch::Tensor InterAttentionLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& valid) {
+  const torch::Tensor v = kv_(x).chunk(2, -1)[1];                                        // [B, N, d]
+  const torch::Tensor summary = out_(torch::matmul(weights(x, valid).unsqueeze(1), v));  // [B, 1, d]
+  return (x + summary) * valid.unsqueeze(-1);
+}
+
 namespace {
 
 class MlpEncoderImpl : public EncoderImpl {
@@ -147,6 +193,73 @@ class GatMhaEncoderImpl : public EncoderImpl {
   MhaLayer mha_{nullptr};
 };
 
+// The cells' features through a linear embedding and ELU, zero at invalid cells: the input of the
+// single-head attention variants.
+class NodeEmbedding {
+ public:
+  NodeEmbedding() = default;
+  NodeEmbedding(torch::nn::Module& owner, int embedding)
+      : embed_(owner.register_module("embed", torch::nn::Linear(kNodeFeatures, embedding))) {}
+  torch::Tensor operator()(const torch::Tensor& nodes, const torch::Tensor& valid) {
+    return eluOf(embed_->forward(nodes)) * valid.unsqueeze(-1);
+  }
+
+ private:
+  torch::nn::Linear embed_{nullptr};
+};
+
+class SelfEncoderImpl : public EncoderImpl {
+ public:
+  explicit SelfEncoderImpl(const NetworkSettings& s) {
+    out_dim_ = s.embedding;
+    embed_ = NodeEmbedding(*this, s.embedding);
+    attention_ = register_module("attention", SelfAttentionLayer(s.embedding));
+  }
+  torch::Tensor forward(const torch::Tensor& nodes, const torch::Tensor& valid) override {
+    return attention_(embed_(nodes, valid), valid);
+  }
+
+ private:
+  NodeEmbedding embed_;
+  SelfAttentionLayer attention_{nullptr};
+};
+
+class InterEncoderImpl : public EncoderImpl {
+ public:
+  InterEncoderImpl(const NetworkSettings& s, const WindowSpec& w) {
+    out_dim_ = s.embedding;
+    embed_ = NodeEmbedding(*this, s.embedding);
+    attention_ = register_module("attention", InterAttentionLayer(s.embedding, w.centerNode()));
+  }
+  torch::Tensor forward(const torch::Tensor& nodes, const torch::Tensor& valid) override {
+    return attention_(embed_(nodes, valid), valid);
+  }
+
+ private:
+  NodeEmbedding embed_;
+  InterAttentionLayer attention_{nullptr};
+};
+
+// Self-attention after adding a learned vector per window slot (the slot, not the map position:
+// the window is egocentric, so slot i is always the same offset from the agent).
+class PosEncoderImpl : public EncoderImpl {
+ public:
+  PosEncoderImpl(const NetworkSettings& s, const WindowSpec& w) {
+    out_dim_ = s.embedding;
+    embed_ = NodeEmbedding(*this, s.embedding);
+    position_ = register_parameter("position", torch::randn({w.nodeCount(), s.embedding}) * 0.1);
+    attention_ = register_module("attention", SelfAttentionLayer(s.embedding));
+  }
+  torch::Tensor forward(const torch::Tensor& nodes, const torch::Tensor& valid) override {
+    return attention_((embed_(nodes, valid) + position_) * valid.unsqueeze(-1), valid);
+  }
+
+ private:
+  NodeEmbedding embed_;
+  torch::Tensor position_;
+  SelfAttentionLayer attention_{nullptr};
+};
+
 }  // namespace
 
 std::shared_ptr<EncoderImpl> makeEncoder(const NetworkSettings& settings, const WindowSpec& window) {
@@ -160,6 +273,12 @@ std::shared_ptr<EncoderImpl> makeEncoder(const NetworkSettings& settings, const 
       return std::make_shared<MhaEncoderImpl>(settings);
     case EncoderKind::GatMha:
       return std::make_shared<GatMhaEncoderImpl>(settings, window);
+    case EncoderKind::Self:
+      return std::make_shared<SelfEncoderImpl>(settings);
+    case EncoderKind::Inter:
+      return std::make_shared<InterEncoderImpl>(settings, window);
+    case EncoderKind::Pos:
+      return std::make_shared<PosEncoderImpl>(settings, window);
   }
   throw std::invalid_argument("unknown encoder kind");
 }

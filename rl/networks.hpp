@@ -1,6 +1,6 @@
 #pragma once
-/// @file The encoders (MLP, GAT, MHA, GAT+MHA), the policy head and the value network. Internal to
-/// rl/: torch types do not leave this folder.
+/// @file The encoders (MLP, GAT, MHA, GAT+MHA and the paper's Self, Inter, Pos attention variants),
+/// the policy head and the value network. Internal to rl/: torch types do not leave this folder.
 
 #include <memory>
 
@@ -68,6 +68,48 @@ class MhaLayerImpl : public torch::nn::Module {
   torch::nn::Linear out_{nullptr};
 };
 TORCH_MODULE(MhaLayer);
+
+/// Single-head scaled dot-product self-attention over the valid window cells, the "Self" variant
+/// of the paper's Experiments 1–2. The paper names Self, Inter and Pos without defining them; this
+/// is our reading: q, k, v = x W_q, x W_k, x W_v, out = x + softmax(q kᵀ / sqrt(d) + mask) v W_o,
+/// with invalid cells masked out as keys and zeroed as outputs. No positional information beyond
+/// the node features (which carry each cell's offset from the agent). Also the core of "Pos".
+class SelfAttentionLayerImpl : public torch::nn::Module {
+ public:
+  explicit SelfAttentionLayerImpl(int d_model);
+  /// [B, N, d] -> [B, N, d]
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& valid);
+  /// The attention weights [B, N (query), N (key)]; columns of invalid cells are zero.
+  torch::Tensor attention(const torch::Tensor& x, const torch::Tensor& valid);
+
+ private:
+  int d_model_;
+  torch::nn::Linear qkv_{nullptr};
+  torch::nn::Linear out_{nullptr};
+};
+TORCH_MODULE(SelfAttentionLayer);
+
+/// Inter-node (cross) attention, our reading of the paper's "Inter" variant: the agent's (centre)
+/// node is the only query, every valid window cell a key and value; the single-head result
+/// softmax(q_c kᵀ / sqrt(d) + mask) v W_o is a summary of the window, added to every valid node's
+/// embedding, so that the policy head (which reads the centre and the target nodes) sees it.
+class InterAttentionLayerImpl : public torch::nn::Module {
+ public:
+  InterAttentionLayerImpl(int d_model, int query_node);
+  /// [B, N, d] -> [B, N, d]
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& valid);
+  /// The centre node's attention weights over the cells [B, N]; zero at invalid cells.
+  torch::Tensor attention(const torch::Tensor& x, const torch::Tensor& valid);
+
+ private:
+  torch::Tensor weights(const torch::Tensor& x, const torch::Tensor& valid);
+  int d_model_;
+  int query_node_;
+  torch::nn::Linear q_{nullptr};
+  torch::nn::Linear kv_{nullptr};
+  torch::nn::Linear out_{nullptr};
+};
+TORCH_MODULE(InterAttentionLayer);
 
 /// Builds the encoder of a kind.
 std::shared_ptr<EncoderImpl> makeEncoder(const NetworkSettings& settings, const WindowSpec& window);

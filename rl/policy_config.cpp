@@ -14,15 +14,22 @@ std::string toString(EncoderKind kind) {
       return "mha";
     case EncoderKind::GatMha:
       return "gat_mha";
+    case EncoderKind::Self:
+      return "self";
+    case EncoderKind::Inter:
+      return "inter";
+    case EncoderKind::Pos:
+      return "pos";
   }
   return "?";
 }
 
 EncoderKind parseEncoderKind(const std::string& text) {
-  for (EncoderKind k : {EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha}) {
+  for (EncoderKind k : {EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha, EncoderKind::Self,
+                        EncoderKind::Inter, EncoderKind::Pos}) {
     if (toString(k) == text) return k;
   }
-  throw std::invalid_argument("encoder must be mlp, gat, mha or gat_mha, got '" + text + "'");
+  throw std::invalid_argument("encoder must be mlp, gat, mha, gat_mha, self, inter or pos, got '" + text + "'");
 }
 
 const std::vector<AlgoInfo>& algorithms() {
@@ -31,7 +38,13 @@ const std::vector<AlgoInfo>& algorithms() {
       {"grpo", EncoderKind::Mlp},
       {"gat_grpo", EncoderKind::Gat},
       {"mha_grpo", EncoderKind::Mha},
-      {"ppo", EncoderKind::Mlp, true},
+      {"self_grpo", EncoderKind::Self},
+      {"inter_grpo", EncoderKind::Inter},
+      {"pos_grpo", EncoderKind::Pos},
+      {"ppo", EncoderKind::Mlp, Method::Ppo},
+      {"trpo", EncoderKind::Mlp, Method::Trpo},
+      {"a3c", EncoderKind::Mlp, Method::A3c},
+      {"dqn", EncoderKind::Mlp, Method::Dqn},
   };
   return table;
 }

@@ -12,25 +12,46 @@
 namespace gmaponet::rl {
 
 /// Node encoder in front of the policy head. Every kind maps window nodes [B, N, F] to embeddings
-/// [B, N, D]; the paper's other attention variants (Self, Inter, Pos) fit the same interface.
+/// [B, N, D]. The paper compares Self, Inter, Pos, Gat, Mha and Gat_Mha (Experiments 1–2) but
+/// defines only the last three; Self, Inter and Pos are our reading (rl/networks.hpp).
 enum class EncoderKind {
   Mlp,     ///< node-wise MLP, no attention: the plain GRPO of the ablation
   Gat,     ///< graph attention over the window graph (eqs 16–23)
   Mha,     ///< multi-head scaled dot-product attention over the window cells (eqs 26–30)
   GatMha,  ///< G-MAPONet: GAT for local perception, then MHA for global reasoning
+  Self,    ///< single-head self-attention over the window cells
+  Inter,   ///< the agent's node attending to all cells, the summary added to every node
+  Pos,     ///< single-head self-attention after a learned embedding of each window slot
 };
 
 std::string toString(EncoderKind kind);
-/// Parses "mlp", "gat", "mha", "gat_mha"; throws std::invalid_argument otherwise.
+/// Parses "mlp", "gat", "mha", "gat_mha", "self", "inter", "pos"; throws std::invalid_argument
+/// otherwise.
 EncoderKind parseEncoderKind(const std::string& text);
 
-/// The paper's algorithms (Section 4): GRPO with one encoder each, and the PPO baseline.
+/// How an algorithm trains (rl/trainer.hpp).
+enum class Method {
+  Grpo,  ///< the paper's GRPO (Algorithm 1) or canonical group GRPO
+  /// PPO (Schulman et al. 2017): the same GAE and clipped ratio as GRPO, but no KL rollback and the
+  /// value net regressed on λ-returns instead of TD(0) targets.
+  Ppo,
+  /// TRPO (Schulman et al. 2015): natural-gradient step by conjugate gradient on Fisher-vector
+  /// products, scaled to a KL bound, with a backtracking line search.
+  Trpo,
+  /// A3C's loss (Mnih et al. 2016): advantage actor-critic on n-step returns, with synchronous
+  /// (A2C-style) updates over the lockstep episodes.
+  A3c,
+  /// DQN (Mnih et al. 2015): Q-network with replay, target network, ε-greedy, Huber loss; the
+  /// policy network's per-action outputs are the Q-values.
+  Dqn,
+};
+
+/// The paper's algorithms (Section 4): GRPO with one encoder each (Experiments 1–3) and the RL
+/// baselines of Experiment 4, which use the MLP encoder so that they see the same observation.
 struct AlgoInfo {
-  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo", "ppo"
+  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo", "self_grpo", ..., "dqn"
   EncoderKind encoder;
-  /// PPO (Schulman et al. 2017) instead of GRPO: the same GAE and clipped ratio, but no KL rollback
-  /// and the value net regressed on λ-returns instead of TD(0) targets.
-  bool ppo = false;
+  Method method = Method::Grpo;
 };
 const std::vector<AlgoInfo>& algorithms();
 /// Throws std::invalid_argument listing the names for an unknown one.

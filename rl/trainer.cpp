@@ -3,16 +3,23 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
 
+// clip_grad.h uses torch::Tensor without including its declaration.
+#include <torch/types.h>
+
+#include <torch/autograd.h>
+#include <torch/nn/utils/clip_grad.h>
 #include <torch/optim/adam.h>
 #include <torch/utils.h>
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
 #include "rl/policy_model.hpp"
+#include "rl/replay_buffer.hpp"
 
 namespace gmaponet::rl {
 
@@ -56,14 +63,49 @@ void GrpoSettings::validate() const {
   if (!(kl_coef >= 0.0)) fail("kl_coef", "must be >= 0");
 }
 
+void TrpoSettings::validate() const {
+  if (!(max_kl > 0.0 && max_kl < 1.0)) throw std::invalid_argument("trpo.max_kl must lie in (0, 1)");
+  if (cg_iterations < 1) throw std::invalid_argument("trpo.cg_iterations must be >= 1");
+  if (!(damping >= 0.0)) throw std::invalid_argument("trpo.damping must be >= 0");
+  if (backtracks < 1) throw std::invalid_argument("trpo.backtracks must be >= 1");
+  if (!(backtrack_ratio > 0.0 && backtrack_ratio < 1.0))
+    throw std::invalid_argument("trpo.backtrack_ratio must lie in (0, 1)");
+}
+
+void A3cSettings::validate() const {
+  if (n_steps < 1) throw std::invalid_argument("a3c.n_steps must be >= 1");
+  if (minibatch < 1) throw std::invalid_argument("a3c.minibatch must be >= 1");
+}
+
+void DqnSettings::validate() const {
+  auto fail = [](const std::string& field, const std::string& rule) {
+    throw std::invalid_argument("dqn." + field + " " + rule);
+  };
+  if (replay_capacity < 1) fail("replay_capacity", "must be >= 1");
+  if (batch < 1) fail("batch", "must be >= 1");
+  if (warmup < 1 || warmup > replay_capacity) fail("warmup", "must lie in [1, replay_capacity]");
+  if (steps_per_update < 1) fail("steps_per_update", "must be >= 1");
+  if (target_sync < 1) fail("target_sync", "must be >= 1");
+  if (!(epsilon_start >= 0.0 && epsilon_start <= 1.0)) fail("epsilon_start", "must lie in [0, 1]");
+  if (!(epsilon_end >= 0.0 && epsilon_end <= 1.0)) fail("epsilon_end", "must lie in [0, 1]");
+  if (epsilon_decay_episodes < 1) fail("epsilon_decay_episodes", "must be >= 1");
+  if (!(max_grad_norm > 0.0)) fail("max_grad_norm", "must be > 0");
+}
+
 void TrainerSettings::validate() const {
-  (void)algorithm(algo);
+  const Method method = algorithm(algo).method;
   network.validate();
   env.validate();
   grpo.validate();
+  trpo.validate();
+  a3c.validate();
+  dqn.validate();
   if (episodes_per_update < 1) throw std::invalid_argument("trainer.episodes_per_update must be >= 1");
-  if (algorithm(algo).ppo && grpo.variant == GrpoVariant::Group) {
-    throw std::invalid_argument("trainer.algo ppo uses GAE with a value network; the group variant does not apply");
+  if (method != Method::Grpo && grpo.variant == GrpoVariant::Group) {
+    throw std::invalid_argument("trainer.algo " + algo + " is not GRPO; the group variant does not apply");
+  }
+  if (method == Method::Dqn && grpo.policy_step != PolicyStep::Adam) {
+    throw std::invalid_argument("trainer.algo dqn takes Adam steps; the normalized policy step does not apply");
   }
   if (grpo.variant == GrpoVariant::Group && episodes_per_update < grpo.group_size) {
     throw std::invalid_argument("trainer.episodes_per_update must be >= grpo.group_size for group GRPO");
@@ -89,6 +131,52 @@ nlohmann::json grpoJson(const GrpoSettings& g) {
           {"entropy_coef", g.entropy_coef},
           {"group_size", g.group_size},
           {"kl_coef", g.kl_coef}};
+}
+
+nlohmann::json trpoJson(const TrpoSettings& t) {
+  return {{"max_kl", t.max_kl},
+          {"cg_iterations", t.cg_iterations},
+          {"damping", t.damping},
+          {"backtracks", t.backtracks},
+          {"backtrack_ratio", t.backtrack_ratio}};
+}
+
+nlohmann::json a3cJson(const A3cSettings& a) {
+  return {{"n_steps", a.n_steps}, {"minibatch", a.minibatch}};
+}
+
+nlohmann::json dqnJson(const DqnSettings& d) {
+  return {{"replay_capacity", d.replay_capacity},
+          {"batch", d.batch},
+          {"warmup", d.warmup},
+          {"steps_per_update", d.steps_per_update},
+          {"target_sync", d.target_sync},
+          {"epsilon_start", d.epsilon_start},
+          {"epsilon_end", d.epsilon_end},
+          {"epsilon_decay_episodes", d.epsilon_decay_episodes},
+          {"max_grad_norm", d.max_grad_norm},
+          {"double_dqn", d.double_dqn}};
+}
+
+// Checkpoints written before TRPO and A3C existed have no entry for them: their defaults apply.
+TrpoSettings trpoFromJson(const nlohmann::json& settings) {
+  TrpoSettings t;
+  if (!settings.contains("trpo")) return t;
+  const auto& j = settings.at("trpo");
+  t.max_kl = j.at("max_kl").get<double>();
+  t.cg_iterations = j.at("cg_iterations").get<int>();
+  t.damping = j.at("damping").get<double>();
+  t.backtracks = j.at("backtracks").get<int>();
+  t.backtrack_ratio = j.at("backtrack_ratio").get<double>();
+  return t;
+}
+
+A3cSettings a3cFromJson(const nlohmann::json& settings) {
+  A3cSettings a;
+  if (!settings.contains("a3c")) return a;
+  a.n_steps = settings.at("a3c").at("n_steps").get<int>();
+  a.minibatch = settings.at("a3c").at("minibatch").get<int>();
+  return a;
 }
 
 GrpoSettings grpoFromJson(const nlohmann::json& j) {
@@ -162,9 +250,14 @@ struct Trainer::Impl {
   std::vector<EpisodeRecord> records;
   std::uint64_t env_steps = 0;
   double wall_s = 0.0;
-  bool ppo = false;        // the PPO baseline instead of GRPO
+  Method method = Method::Grpo;
+  bool ppo = false;        // PPO or TRPO: the value net on λ-returns instead of TD(0) targets
   double collect_s = 0.0;  // this process only (not checkpointed)
   double update_s = 0.0;
+  // DQN only (not checkpointed: a DQN run cannot be resumed).
+  std::shared_ptr<PolicyModel> target;
+  std::unique_ptr<ReplayBuffer> replay;
+  std::uint64_t gradient_steps = 0;
 
   Impl(TrainerSettings s, EpisodeSource src) : settings(std::move(s)), source(std::move(src)) {
     settings.network.encoder = algorithm(settings.algo).encoder;
@@ -173,7 +266,8 @@ struct Trainer::Impl {
     // loiter far from the goal would collect (1 − γ)·|Φ| per step and outscore arriving.
     settings.env.reward.discount = settings.grpo.variant == GrpoVariant::Group ? 1.0 : settings.grpo.discount;
     settings.validate();
-    ppo = algorithm(settings.algo).ppo;
+    method = algorithm(settings.algo).method;
+    ppo = method == Method::Ppo || method == Method::Trpo;
     maps = std::make_unique<EpisodeMaps>(source, settings.env);
     torch::set_num_threads(1);  // tiny networks run faster on one thread than split across cores
     torch::manual_seed(settings.seed);
@@ -184,6 +278,13 @@ struct Trainer::Impl {
     config.connectivity = maps->connectivity();
     model = std::make_shared<PolicyModel>(config);
     value = ValueNet(settings.network, *model->window);
+    if (method == Method::Dqn) {
+      target = std::make_shared<PolicyModel>(config);
+      syncTarget();
+      const WindowSpec& w = *model->window;
+      replay = std::make_unique<ReplayBuffer>(settings.dqn.replay_capacity,
+                                              w.nodeCount() * (kNodeFeatures + 1) + kGlobalFeatures, w.actionCount());
+    }
     if (settings.grpo.policy_step == PolicyStep::Adam) {
       policy_adam = std::make_unique<torch::optim::Adam>(model->net->parameters(),
                                                          torch::optim::AdamOptions(settings.grpo.policy_lr));
@@ -198,12 +299,24 @@ struct Trainer::Impl {
             {"network", model->config.toJson().at("network")},
             {"env", toJson(settings.env)},
             {"grpo", grpoJson(settings.grpo)},
+            {"trpo", trpoJson(settings.trpo)},
+            {"a3c", a3cJson(settings.a3c)},
+            {"dqn", dqnJson(settings.dqn)},
             {"episodes_per_update", settings.episodes_per_update},
             {"seed", settings.seed}};
   }
 
-  // Runs `count` episodes in lockstep; episode i starts on map `map_index[i]`.
-  std::vector<EpisodeData> collect(const std::vector<std::uint64_t>& map_index) {
+  void syncTarget() {
+    torch::NoGradGuard no_grad;
+    const auto from = model->net->parameters();
+    auto to = target->net->parameters();
+    for (std::size_t k = 0; k < from.size(); ++k) to[k].copy_(from[k]);
+  }
+
+  // Runs `count` episodes in lockstep; episode i starts on map `map_index[i]`. Actions are sampled
+  // from the policy's softmax, or, given an ε (DQN), ε-greedy on the network's outputs.
+  std::vector<EpisodeData> collect(const std::vector<std::uint64_t>& map_index,
+                                   std::optional<double> epsilon = std::nullopt) {
     torch::NoGradGuard no_grad;
     const WindowSpec& w = *model->window;
     const int count = static_cast<int>(map_index.size());
@@ -245,20 +358,24 @@ struct Trainer::Impl {
       for (int r = 0; r < rows; ++r) {
         const auto i = static_cast<std::size_t>(active[static_cast<std::size_t>(r)]);
         const float* row = lp + static_cast<std::ptrdiff_t>(r) * a;
-        // Sample from π_old(· | s) with the trainer's own generator (reproducible, checkpointed).
-        double u = uniform(rng);
         int action = -1;
-        int last_legal = 0;
-        for (int k = 0; k < a; ++k) {
-          const double p = std::exp(static_cast<double>(row[k]));
-          if (p > 0.0) last_legal = k;
-          u -= p;
-          if (u <= 0.0) {
-            action = k;
-            break;
+        if (epsilon) {
+          action = epsilonGreedy(row, batch.mask_.data() + static_cast<std::ptrdiff_t>(r) * a, a, *epsilon);
+        } else {
+          // Sample from π_old(· | s) with the trainer's own generator (reproducible, checkpointed).
+          double u = uniform(rng);
+          int last_legal = 0;
+          for (int k = 0; k < a; ++k) {
+            const double p = std::exp(static_cast<double>(row[k]));
+            if (p > 0.0) last_legal = k;
+            u -= p;
+            if (u <= 0.0) {
+              action = k;
+              break;
+            }
           }
+          if (action < 0) action = last_legal;  // rounding left u slightly above 0
         }
-        if (action < 0) action = last_legal;  // rounding left u slightly above 0
         EpisodeData& d = data[i];
         d.actions.push_back(action);
         d.logp.push_back(row[action]);
@@ -429,10 +546,19 @@ struct Trainer::Impl {
   }
 
   UpdateStats updatePaper(std::vector<EpisodeData>& data) {
-    const GrpoSettings& g = settings.grpo;
     Batch b = makeBatch(data);
-    // Values of every observation under the current value net, then GAE (eqs 5–6) and TD targets
-    // (eq 13) per episode, backwards in time.
+    torch::Tensor advantages, targets;
+    gae(data, b, advantages, targets);
+    UpdateStats st = policyUpdate(b, advantages, !ppo);
+    st.value_loss = valueUpdate(b, targets);
+    return st;
+  }
+
+  // Values of every observation under the current value net, then GAE (eqs 5–6), normalised over
+  // the batch (eq 7), and the value targets per episode, backwards in time: TD(0) targets (eq 13)
+  // for GRPO, λ-returns for PPO and TRPO.
+  void gae(const std::vector<EpisodeData>& data, const Batch& b, torch::Tensor& advantages, torch::Tensor& targets) {
+    const GrpoSettings& g = settings.grpo;
     torch::Tensor values;
     {
       torch::NoGradGuard no_grad;
@@ -460,18 +586,23 @@ struct Trainer::Impl {
         next_adv = a;
       }
     }
-    torch::Tensor advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
+    advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
     const double std_a = b.transitions > 1 ? advantages.std().item<double>() : 0.0;
     advantages = (advantages - advantages.mean()) / (std_a + g.norm_constant);  // eq 7
-    UpdateStats st = policyUpdate(b, advantages, !ppo);
-    // Value net on the TD targets, mean squared error, gradient steps (eqs 13–15).
-    const torch::Tensor targets = torch::from_blob(target.data(), {b.transitions}, torch::kFloat32).clone();
+    targets = torch::from_blob(target.data(), {b.transitions}, torch::kFloat32).clone();
+  }
+
+  // Value net on per-transition targets, mean squared error, Adam steps (eqs 13–15); the mean loss.
+  double valueUpdate(const Batch& b, const torch::Tensor& targets, int epochs = 0, int minibatch = 0) {
+    const GrpoSettings& g = settings.grpo;
+    if (epochs == 0) epochs = g.value_epochs;
+    if (minibatch == 0) minibatch = g.minibatch;
     double vloss_sum = 0.0;
     int vloss_count = 0;
-    for (int epoch = 0; epoch < g.value_epochs; ++epoch) {
+    for (int epoch = 0; epoch < epochs; ++epoch) {
       const std::vector<std::int64_t> order = shuffled(b.transitions);
-      for (std::int64_t start = 0; start < b.transitions; start += g.minibatch) {
-        const std::int64_t len = std::min<std::int64_t>(g.minibatch, b.transitions - start);
+      for (std::int64_t start = 0; start < b.transitions; start += minibatch) {
+        const std::int64_t len = std::min<std::int64_t>(minibatch, b.transitions - start);
         std::vector<std::int64_t> mb(order.begin() + start, order.begin() + start + len);
         const torch::Tensor t_idx = torch::from_blob(mb.data(), {len}, torch::kInt64).clone();
         const torch::Tensor o_idx = b.obs_of.index_select(0, t_idx);
@@ -485,8 +616,7 @@ struct Trainer::Impl {
         ++vloss_count;
       }
     }
-    st.value_loss = vloss_count ? vloss_sum / vloss_count : 0.0;
-    return st;
+    return vloss_count ? vloss_sum / vloss_count : 0.0;
   }
 
   UpdateStats updateGroup(std::vector<EpisodeData>& data, int group_size) {
@@ -511,6 +641,284 @@ struct Trainer::Impl {
     const torch::Tensor advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
     return policyUpdate(b, advantages);
   }
+
+  // ε-greedy on one row of network outputs (masked entries at −1e9): with probability ε a uniformly
+  // drawn unmasked action, else the best unmasked one.
+  int epsilonGreedy(const float* row, const std::uint8_t* mask, int a, double epsilon) {
+    std::uniform_real_distribution<double> uniform(0.0, 1.0);
+    if (uniform(rng) < epsilon) {
+      std::vector<int> legal;
+      for (int k = 0; k < a; ++k) {
+        if (mask[k]) legal.push_back(k);
+      }
+      if (!legal.empty()) {
+        std::uniform_int_distribution<std::size_t> pick(0, legal.size() - 1);
+        return legal[pick(rng)];
+      }
+    }
+    return static_cast<int>(std::max_element(row, row + a) - row);
+  }
+
+  // All of a batch's transitions as network inputs.
+  struct Transitions {
+    torch::Tensor nodes, valid, global, mask;
+  };
+  static Transitions transitionsOf(const Batch& b) {
+    return {b.nodes.index_select(0, b.obs_of), b.valid.index_select(0, b.obs_of), b.global.index_select(0, b.obs_of),
+            b.mask.index_select(0, b.obs_of)};
+  }
+
+  torch::Tensor logProbs(const Transitions& t) {
+    return torch::log_softmax(model->net->forward(t.nodes, t.valid, t.global, t.mask), -1);
+  }
+
+  static torch::Tensor meanKl(const torch::Tensor& old_all, const torch::Tensor& new_all) {
+    return (torch::exp(old_all) * (old_all - new_all)).sum(-1).mean();
+  }
+
+  static torch::Tensor flat(const std::vector<torch::Tensor>& tensors, const std::vector<torch::Tensor>& like) {
+    std::vector<torch::Tensor> parts;
+    for (std::size_t k = 0; k < tensors.size(); ++k) {
+      parts.push_back(tensors[k].defined() ? tensors[k].reshape(-1) : torch::zeros({like[k].numel()}));
+    }
+    return torch::cat(parts);
+  }
+
+  void setFlat(std::vector<torch::Tensor>& params, const torch::Tensor& values) {
+    torch::NoGradGuard no_grad;
+    std::int64_t at = 0;
+    for (auto& p : params) {
+      p.copy_(values.slice(0, at, at + p.numel()).view_as(p));
+      at += p.numel();
+    }
+  }
+
+  // TRPO (Schulman et al. 2015, Appendix C): natural-gradient direction by conjugate gradient on
+  // Fisher-vector products, scaled to the KL bound, backtracking line search.
+  UpdateStats updateTrpo(std::vector<EpisodeData>& data) {
+    const TrpoSettings& tr = settings.trpo;
+    Batch b = makeBatch(data);
+    torch::Tensor advantages, targets;
+    gae(data, b, advantages, targets);
+    const Transitions t = transitionsOf(b);
+    const torch::Tensor act = b.actions.unsqueeze(1);
+    std::vector<torch::Tensor> params = model->net->parameters();
+    torch::Tensor old_all;
+    {
+      torch::NoGradGuard no_grad;
+      old_all = logProbs(t);
+    }
+    const torch::Tensor old_logp = old_all.gather(1, act).squeeze(1);
+    auto surrogateOf = [&](const torch::Tensor& logp_all) {
+      return (torch::exp(logp_all.gather(1, act).squeeze(1) - old_logp) * advantages).mean();
+    };
+    const torch::Tensor surrogate = surrogateOf(logProbs(t));
+    const double surrogate_old = surrogate.item<double>();
+    const torch::Tensor g = flat(torch::autograd::grad({surrogate}, params, {}, false, false, true), params);
+
+    // Fisher-vector products: F v = ∇(∇KL · v) at θ_old, where ∇KL = 0 but its Jacobian is F.
+    const torch::Tensor kl = meanKl(old_all, logProbs(t));
+    const torch::Tensor kl_grad = flat(torch::autograd::grad({kl}, params, {}, true, true, true), params);
+    auto fisher = [&](const torch::Tensor& v) {
+      const torch::Tensor hv =
+          flat(torch::autograd::grad({(kl_grad * v).sum()}, params, {}, true, false, true), params);
+      return hv + tr.damping * v;
+    };
+    // Conjugate gradient on F x = g.
+    torch::Tensor x = torch::zeros_like(g);
+    torch::Tensor r = g.clone();
+    torch::Tensor p = g.clone();
+    double rr = r.dot(r).item<double>();
+    for (int i = 0; i < tr.cg_iterations && rr > 1e-10; ++i) {
+      const torch::Tensor fp = fisher(p);
+      const double alpha = rr / std::max(p.dot(fp).item<double>(), 1e-12);
+      x = x + alpha * p;
+      r = r - alpha * fp;
+      const double rr_new = r.dot(r).item<double>();
+      p = r + (rr_new / rr) * p;
+      rr = rr_new;
+    }
+    UpdateStats st;
+    const double xfx = x.dot(fisher(x)).item<double>();
+    const torch::Tensor theta_old = flat(params, params).detach().clone();
+    bool accepted = false;
+    if (xfx > 0.0 && std::isfinite(xfx)) {
+      const torch::Tensor full_step = x * std::sqrt(2.0 * tr.max_kl / xfx);
+      torch::NoGradGuard no_grad;
+      double fraction = 1.0;
+      for (int k = 0; k < tr.backtracks; ++k, fraction *= tr.backtrack_ratio) {
+        setFlat(params, theta_old + fraction * full_step);
+        const torch::Tensor logp_all = logProbs(t);
+        const double kl_new = meanKl(old_all, logp_all).item<double>();
+        const double surrogate_new = surrogateOf(logp_all).item<double>();
+        if (std::isfinite(kl_new) && kl_new <= tr.max_kl && surrogate_new > surrogate_old) {
+          accepted = true;
+          st.kl = kl_new;
+          st.policy_loss = -surrogate_new;
+          break;
+        }
+      }
+    }
+    if (!accepted) {
+      setFlat(params, theta_old);
+      st.policy_loss = -surrogate_old;
+      st.rollback = true;
+    }
+    st.value_loss = valueUpdate(b, targets);
+    return st;
+  }
+
+  // A3C's loss with synchronous updates: n-step returns bootstrapped from the value net (at the
+  // step limit too; not after the goal or a collision), advantage R − V(s), one pass of minibatches.
+  UpdateStats updateA3c(std::vector<EpisodeData>& data) {
+    const GrpoSettings& g = settings.grpo;
+    const int n = settings.a3c.n_steps;
+    Batch b = makeBatch(data);
+    torch::Tensor values;
+    {
+      torch::NoGradGuard no_grad;
+      values = value->forward(b.nodes, b.valid, b.global).contiguous();
+    }
+    const float* v = values.data_ptr<float>();
+    std::vector<float> adv(static_cast<std::size_t>(b.transitions));
+    std::vector<float> ret(static_cast<std::size_t>(b.transitions));
+    for (std::size_t e = 0; e < data.size(); ++e) {
+      const EpisodeData& d = data[e];
+      const std::int64_t ob = b.obs_base[e];
+      const std::int64_t sb = b.step_base[e];
+      for (int k = 0; k < d.steps; ++k) {
+        const int end = std::min(k + n, d.steps);
+        double r = end == d.steps && d.terminal ? 0.0 : v[ob + end];
+        for (int j = end - 1; j >= k; --j) r = d.rewards[static_cast<std::size_t>(j)] + g.discount * r;
+        ret[static_cast<std::size_t>(sb + k)] = static_cast<float>(r);
+        adv[static_cast<std::size_t>(sb + k)] = static_cast<float>(r - v[ob + k]);
+      }
+    }
+    const torch::Tensor advantages = torch::from_blob(adv.data(), {b.transitions}, torch::kFloat32).clone();
+    const torch::Tensor returns = torch::from_blob(ret.data(), {b.transitions}, torch::kFloat32).clone();
+    UpdateStats st;
+    double loss_sum = 0.0;
+    int loss_count = 0;
+    const std::int64_t mbs = settings.a3c.minibatch;
+    const std::vector<std::int64_t> order = shuffled(b.transitions);
+    for (std::int64_t start = 0; start < b.transitions; start += mbs) {
+      const std::int64_t len = std::min<std::int64_t>(mbs, b.transitions - start);
+      std::vector<std::int64_t> mb(order.begin() + start, order.begin() + start + len);
+      const torch::Tensor t_idx = torch::from_blob(mb.data(), {len}, torch::kInt64).clone();
+      const torch::Tensor o_idx = b.obs_of.index_select(0, t_idx);
+      const torch::Tensor logp_all =
+          torch::log_softmax(model->net->forward(b.nodes.index_select(0, o_idx), b.valid.index_select(0, o_idx),
+                                                 b.global.index_select(0, o_idx), b.mask.index_select(0, o_idx)),
+                             -1);
+      const torch::Tensor logp = logp_all.gather(1, b.actions.index_select(0, t_idx).unsqueeze(1)).squeeze(1);
+      torch::Tensor loss = -(logp * advantages.index_select(0, t_idx)).mean();
+      if (g.entropy_coef > 0.0) loss = loss + g.entropy_coef * (torch::exp(logp_all) * logp_all).sum(-1).mean();
+      policyStep(loss);
+      loss_sum += loss.item<double>();
+      ++loss_count;
+    }
+    st.policy_loss = loss_count ? loss_sum / loss_count : 0.0;
+    {
+      torch::NoGradGuard no_grad;
+      st.kl = meanKl(b.old_logp_all, logProbs(transitionsOf(b))).item<double>();
+    }
+    st.value_loss = valueUpdate(b, returns, 1, static_cast<int>(mbs));
+    return st;
+  }
+
+  double epsilonAt(int episodes_done) const {
+    const DqnSettings& d = settings.dqn;
+    const double f = std::min(1.0, static_cast<double>(episodes_done) / d.epsilon_decay_episodes);
+    return d.epsilon_start + f * (d.epsilon_end - d.epsilon_start);
+  }
+
+  // DQN: the new transitions into the replay, then one gradient step per steps_per_update of them
+  // on minibatches drawn from the replay, the target network copied every target_sync steps.
+  UpdateStats updateDqn(std::vector<EpisodeData>& data) {
+    const DqnSettings& dq = settings.dqn;
+    const WindowSpec& w = *model->window;
+    const int n = w.nodeCount();
+    const int a = w.actionCount();
+    const int width = replay->observationFloats();
+    std::vector<float> obs(static_cast<std::size_t>(width));
+    std::vector<float> next(static_cast<std::size_t>(width));
+    auto pack = [&](const EpisodeData& d, int k, std::vector<float>& out) {
+      auto it = std::copy_n(d.nodes.begin() + static_cast<std::ptrdiff_t>(k) * n * kNodeFeatures, n * kNodeFeatures,
+                            out.begin());
+      it = std::copy_n(d.valid.begin() + static_cast<std::ptrdiff_t>(k) * n, n, it);
+      std::copy_n(d.global.begin() + static_cast<std::ptrdiff_t>(k) * kGlobalFeatures, kGlobalFeatures, it);
+    };
+    std::int64_t fresh = 0;
+    for (const EpisodeData& d : data) {
+      for (int k = 0; k < d.steps; ++k) {
+        pack(d, k, obs);
+        pack(d, k + 1, next);
+        replay->push(obs.data(), d.mask.data() + static_cast<std::ptrdiff_t>(k) * a,
+                     static_cast<int>(d.actions[static_cast<std::size_t>(k)]), d.rewards[static_cast<std::size_t>(k)],
+                     next.data(), d.mask.data() + static_cast<std::ptrdiff_t>(k + 1) * a,
+                     k == d.steps - 1 && d.terminal);
+      }
+      fresh += d.steps;
+    }
+    UpdateStats st;
+    if (replay->size() < dq.warmup) return st;
+    const std::int64_t steps = std::max<std::int64_t>(1, fresh / dq.steps_per_update);
+    const std::int64_t bs = dq.batch;
+    std::vector<float> s_obs(static_cast<std::size_t>(bs * width)), n_obs(s_obs.size());
+    std::vector<std::uint8_t> s_mask(static_cast<std::size_t>(bs * a)), n_mask(s_mask.size());
+    std::vector<std::int64_t> actions(static_cast<std::size_t>(bs));
+    std::vector<float> rewards(static_cast<std::size_t>(bs)), not_done(static_cast<std::size_t>(bs));
+    auto split = [&](std::vector<float>& o, std::vector<std::uint8_t>& m, torch::Tensor& nodes, torch::Tensor& valid,
+                     torch::Tensor& global, torch::Tensor& mask) {
+      const torch::Tensor all = torch::from_blob(o.data(), {bs, width}, torch::kFloat32).clone();
+      nodes = all.slice(1, 0, n * kNodeFeatures).reshape({bs, n, kNodeFeatures});
+      valid = all.slice(1, n * kNodeFeatures, n * (kNodeFeatures + 1));
+      global = all.slice(1, n * (kNodeFeatures + 1), width);
+      mask = torch::from_blob(m.data(), {bs, a}, torch::kUInt8).to(torch::kBool);
+    };
+    double loss_sum = 0.0;
+    for (std::int64_t step = 0; step < steps; ++step) {
+      const std::vector<int> slots = replay->sample(static_cast<int>(bs), rng);
+      for (std::int64_t i = 0; i < bs; ++i) {
+        const int slot = slots[static_cast<std::size_t>(i)];
+        const auto iu = static_cast<std::size_t>(i);
+        std::copy_n(replay->observation(slot), width, s_obs.begin() + static_cast<std::ptrdiff_t>(iu) * width);
+        std::copy_n(replay->nextObservation(slot), width, n_obs.begin() + static_cast<std::ptrdiff_t>(iu) * width);
+        std::copy_n(replay->mask(slot), a, s_mask.begin() + static_cast<std::ptrdiff_t>(iu) * a);
+        std::copy_n(replay->nextMask(slot), a, n_mask.begin() + static_cast<std::ptrdiff_t>(iu) * a);
+        actions[iu] = replay->action(slot);
+        rewards[iu] = replay->reward(slot);
+        not_done[iu] = replay->done(slot) ? 0.0F : 1.0F;
+      }
+      torch::Tensor sn, sv, sg, sm, nn, nv, ng, nm;
+      split(s_obs, s_mask, sn, sv, sg, sm);
+      split(n_obs, n_mask, nn, nv, ng, nm);
+      torch::Tensor y;
+      {
+        torch::NoGradGuard no_grad;
+        const torch::Tensor q_next_target = target->net->forward(nn, nv, ng, nm);
+        const torch::Tensor best =
+            dq.double_dqn ? model->net->forward(nn, nv, ng, nm).argmax(1, true) : q_next_target.argmax(1, true);
+        // A state with every move masked has no successor value (its outputs are all −1e9).
+        const torch::Tensor has_move = nm.any(1).to(torch::kFloat32);
+        const torch::Tensor next_q = q_next_target.gather(1, best).squeeze(1) * has_move;
+        y = torch::from_blob(rewards.data(), {bs}, torch::kFloat32).clone() +
+            settings.grpo.discount * torch::from_blob(not_done.data(), {bs}, torch::kFloat32).clone() * next_q;
+      }
+      const torch::Tensor act = torch::from_blob(actions.data(), {bs, 1}, torch::kInt64).clone();
+      const torch::Tensor q = model->net->forward(sn, sv, sg, sm).gather(1, act).squeeze(1);
+      const torch::Tensor loss = torch::huber_loss(q, y, at::Reduction::Mean, 1.0);
+      policy_adam->zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(model->net->parameters(), dq.max_grad_norm);
+      policy_adam->step();
+      loss_sum += loss.item<double>();
+      ++gradient_steps;
+      if (gradient_steps % static_cast<std::uint64_t>(dq.target_sync) == 0) syncTarget();
+    }
+    st.policy_loss = loss_sum / static_cast<double>(steps);
+    return st;
+  }
 };
 
 Trainer::Trainer(TrainerSettings settings, EpisodeSource source)
@@ -534,9 +942,27 @@ void Trainer::train(int total_episodes, const UpdateCallback& after_update) {
       const int first = group ? (i / s.grpo.group_size) * s.grpo.group_size : i;
       map_index[static_cast<std::size_t>(i)] = static_cast<std::uint64_t>(done + first);
     }
-    std::vector<EpisodeData> data = m.collect(map_index);
+    const bool dqn = m.method == Method::Dqn;
+    std::vector<EpisodeData> data = m.collect(map_index, dqn ? std::optional<double>(m.epsilonAt(done)) : std::nullopt);
     const auto t1 = std::chrono::steady_clock::now();
-    const UpdateStats st = group ? m.updateGroup(data, s.grpo.group_size) : m.updatePaper(data);
+    UpdateStats st;
+    switch (m.method) {
+      case Method::Grpo:
+        st = group ? m.updateGroup(data, s.grpo.group_size) : m.updatePaper(data);
+        break;
+      case Method::Ppo:
+        st = m.updatePaper(data);
+        break;
+      case Method::Trpo:
+        st = m.updateTrpo(data);
+        break;
+      case Method::A3c:
+        st = m.updateA3c(data);
+        break;
+      case Method::Dqn:
+        st = m.updateDqn(data);
+        break;
+    }
     m.collect_s += std::chrono::duration<double>(t1 - t0).count();
     m.update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     std::vector<EpisodeRecord> fresh;
@@ -606,6 +1032,13 @@ Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
     s.network = pc.network;
     s.env = envSettingsFromJson(sj.at("env"));
     s.grpo = grpoFromJson(sj.at("grpo"));
+    s.trpo = trpoFromJson(sj);
+    s.a3c = a3cFromJson(sj);
+    if (algorithm(s.algo).method == Method::Dqn) {
+      throw std::runtime_error(
+          "a dqn run cannot be resumed: its replay buffer and target network are not checkpointed "
+          "(the policy in it still loads for eval and plan; train again with more --episodes)");
+    }
     s.episodes_per_update = sj.at("episodes_per_update").get<int>();
     s.seed = sj.at("seed").get<std::uint64_t>();
     auto impl = std::make_unique<Impl>(s, EpisodeSource::fromJson(state.at("source")));
@@ -638,6 +1071,13 @@ Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
 
 Policy Trainer::policy() const {
   return Policy(impl_->model);
+}
+Policy Trainer::targetPolicy() const {
+  if (!impl_->target) throw std::logic_error("only a dqn trainer has a target network");
+  return Policy(impl_->target);
+}
+std::uint64_t Trainer::gradientSteps() const {
+  return impl_->gradient_steps;
 }
 const std::vector<EpisodeRecord>& Trainer::records() const {
   return impl_->records;

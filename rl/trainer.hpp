@@ -1,6 +1,6 @@
 #pragma once
-/// @file GRPO training of a G-MAPONet (or ablation) policy: rollouts, updates, checkpoints.
-/// No torch types here.
+/// @file Training of a G-MAPONet (or ablation, or baseline) policy: rollouts, updates (GRPO, PPO,
+/// TRPO, A3C, DQN), checkpoints. No torch types here.
 
 #include <cstdint>
 #include <filesystem>
@@ -63,12 +63,69 @@ struct GrpoSettings {
   void validate() const;
 };
 
+/// TRPO settings (Schulman et al. 2015, "Trust Region Policy Optimization"). The step maximises the
+/// surrogate mean(π_θ(a|s) / π_old(a|s) · Â) subject to mean KL(π_old ‖ π_θ) ≤ δ: direction
+/// x = F⁻¹ g by conjugate gradient on Fisher-vector products (the KL's Hessian-vector products,
+/// by double backpropagation), scaled to sqrt(2δ / xᵀFx), then halved until the KL bound holds and
+/// the surrogate improves. Advantages are GAE from the value net (grpo.gae_lambda), which is
+/// regressed on λ-returns with Adam (grpo.value_lr, value_epochs, minibatch).
+struct TrpoSettings {
+  double max_kl = 0.01;          ///< δ
+  int cg_iterations = 10;        ///< conjugate-gradient iterations
+  double damping = 0.1;          ///< F + damping · I, for a well-conditioned system
+  int backtracks = 10;           ///< line-search steps before the update is abandoned
+  double backtrack_ratio = 0.5;  ///< step fraction multiplier per line-search step
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// A3C settings (Mnih et al. 2016, "Asynchronous Methods for Deep Reinforcement Learning"): its
+/// loss, −log π(a|s) (R⁽ⁿ⁾ − V(s)) − β H(π(·|s)) with n-step returns R⁽ⁿ⁾ bootstrapped from the
+/// value net, but synchronous (A2C-style) updates: the lockstep episodes of an update are cut into
+/// shuffled minibatches, one Adam step each and one pass, so training stays deterministic. The
+/// entropy weight β is grpo.entropy_coef; the learning rates are grpo.policy_lr and value_lr.
+struct A3cSettings {
+  int n_steps = 5;     ///< n of the n-step returns (A3C's t_max)
+  int minibatch = 64;  ///< transitions per gradient step
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// DQN settings (Mnih et al. 2015, "Human-level control through deep reinforcement learning"). The
+/// Q-network is the policy network (its per-action outputs, masked actions at −1e9, are Q(s, ·)),
+/// so the greedy policy is argmax Q over unmasked actions. Experience replay, a target network
+/// copied every target_sync gradient steps, ε-greedy exploration with linear decay, Huber loss
+/// (δ = 1), Adam with grpo.policy_lr, discount grpo.discount. With double_dqn the target is
+/// r + γ Q_target(s′, argmax_a Q(s′, a)) (van Hasselt et al. 2016), else r + γ max_a Q_target(s′, a).
+struct DqnSettings {
+  int replay_capacity = 20000;       ///< transitions kept
+  int batch = 64;                    ///< transitions per gradient step
+  int warmup = 500;                  ///< transitions stored before the first gradient step
+  int steps_per_update = 4;          ///< environment steps per gradient step
+  int target_sync = 250;             ///< gradient steps between copies into the target network
+  double epsilon_start = 1.0;        ///< ε at episode 0
+  double epsilon_end = 0.05;         ///< ε after the decay
+  int epsilon_decay_episodes = 500;  ///< episodes of linear decay
+  double max_grad_norm = 10.0;       ///< gradient-norm clip of each step
+  bool double_dqn = true;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
 /// Everything a training run is configured by.
 struct TrainerSettings {
-  std::string algo = "gmaponet";  ///< gmaponet | grpo | gat_grpo | mha_grpo (fixes the encoder)
+  std::string algo = "gmaponet";  ///< a name of algorithms(): fixes the encoder and the method
   NetworkSettings network;        ///< its encoder is set from algo
   EnvSettings env;                ///< env.reward.discount is set to grpo.discount (1 for group GRPO)
+  /// GRPO's settings; its discount, learning rates, entropy_coef and value-net fields are shared by
+  /// PPO, TRPO, A3C and DQN.
   GrpoSettings grpo;
+  TrpoSettings trpo;
+  A3cSettings a3c;
+  DqnSettings dqn;
   int episodes_per_update = 16;  ///< episodes collected (in lockstep) before each update
   std::uint64_t seed = 1;        ///< weights, action sampling, minibatch order and training maps
 
@@ -76,7 +133,12 @@ struct TrainerSettings {
   void validate() const;
 };
 
-/// Loss statistics of one update.
+/// Loss statistics of one update, as written to episodes.csv. What they hold per method:
+/// GRPO / PPO: clipped-surrogate loss, value MSE, KL(π_old ‖ π_new), eq 12 rollback (never for PPO).
+/// TRPO: −surrogate after the step, value MSE, the accepted step's KL, rollback = the line search
+/// found no acceptable step and the update was abandoned. A3C: actor loss, value MSE, KL after
+/// the update, rollback never. DQN: mean Huber TD loss (0 before warm-up), value_loss, kl and
+/// rollback not applicable (0, false).
 struct UpdateStats {
   double policy_loss = 0.0;
   double value_loss = 0.0;
@@ -94,7 +156,8 @@ class Trainer {
   Trainer(Trainer&&) noexcept;
   Trainer& operator=(Trainer&&) noexcept;
 
-  /// Continues a run from a checkpoint written by save(). Throws core::InputError naming the file.
+  /// Continues a run from a checkpoint written by save(). Throws core::InputError naming the file,
+  /// also for DQN, whose replay buffer and target network are not checkpointed.
   static Trainer resume(const std::filesystem::path& checkpoint);
 
   /// Called after every update with the episodes it trained on.
@@ -107,6 +170,10 @@ class Trainer {
 
   /// The current policy (shares the network: it follows further training).
   Policy policy() const;
+  /// DQN: the target network as a greedy policy (shares it). Throws std::logic_error otherwise.
+  Policy targetPolicy() const;
+  /// DQN: gradient steps taken so far (0 for the other methods).
+  std::uint64_t gradientSteps() const;
   const std::vector<EpisodeRecord>& records() const;
   int episodes() const;
   std::uint64_t envSteps() const;

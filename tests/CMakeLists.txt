@@ -38,6 +38,7 @@ gmaponet_test_suite(baselines_tests
 
 gmaponet_test_suite(rl_tests
   SOURCES
+    rl/baselines_test.cpp
     rl/environment_test.cpp
     rl/networks_test.cpp
     rl/trainer_test.cpp

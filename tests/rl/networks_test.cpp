@@ -52,7 +52,8 @@ TEST_P(EncoderShapes, MapNodesToEmbeddingsAndActionsToLogits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, EncoderShapes,
-                         ::testing::Values(EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha),
+                         ::testing::Values(EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha,
+                                           EncoderKind::Self, EncoderKind::Inter, EncoderKind::Pos),
                          [](const auto& info) { return toString(info.param); });
 
 TEST(GatLayer, AttentionSumsToOneOverNeighboursAndIgnoresMaskedCells) {
@@ -105,6 +106,86 @@ TEST(MhaLayer, AttentionIsAProbabilityOverValidCellsOnly) {
   EXPECT_TRUE(torch::allclose(att.sum(-1), torch::ones({2, 4, w.nodeCount()}), 1e-5, 1e-5));
   const torch::Tensor masked_cols = att[0] * (1 - in.valid[0]).view({1, 1, -1});
   EXPECT_EQ(masked_cols.abs().sum().item<double>(), 0.0);
+}
+
+TEST(SelfAttentionLayer, AttentionIsAProbabilityOverValidCellsOnly) {
+  torch::manual_seed(5);
+  const WindowSpec w(core::Connectivity::Eight, ObservationSettings{2, 1}, true);
+  SelfAttentionLayer layer(32);
+  const Inputs in = randomInputs(w, 3);
+  const torch::Tensor x = torch::rand({3, w.nodeCount(), 32});
+  const torch::Tensor att = layer->attention(x, in.valid);  // [B, N, N]
+  ASSERT_EQ(att.sizes(), (std::vector<std::int64_t>{3, w.nodeCount(), w.nodeCount()}));
+  EXPECT_TRUE(torch::allclose(att.sum(-1), torch::ones({3, w.nodeCount()}), 1e-5, 1e-5));
+  EXPECT_EQ((att[0] * (1 - in.valid[0]).view({1, -1})).abs().sum().item<double>(), 0.0);
+  for (int j = 0; j < w.nodeCount(); ++j) {
+    if (in.valid[0][j].item<double>() > 0.5) {
+      EXPECT_GT(att[0].select(1, j).min().item<double>(), 0.0) << "cell " << j;
+    }
+  }
+}
+
+TEST(InterAttentionLayer, TheAgentsAttentionIsAProbabilityOverValidCellsOnly) {
+  torch::manual_seed(6);
+  const WindowSpec w(core::Connectivity::TwentySix, ObservationSettings{1, 1}, true);
+  InterAttentionLayer layer(32, w.centerNode());
+  const Inputs in = randomInputs(w, 3);
+  const torch::Tensor x = torch::rand({3, w.nodeCount(), 32});
+  const torch::Tensor att = layer->attention(x, in.valid);  // [B, N]
+  ASSERT_EQ(att.sizes(), (std::vector<std::int64_t>{3, w.nodeCount()}));
+  EXPECT_TRUE(torch::allclose(att.sum(-1), torch::ones({3}), 1e-5, 1e-5));
+  for (int i = 0; i < w.nodeCount(); ++i) {
+    if (in.valid[0][i].item<double>() < 0.5) {
+      EXPECT_EQ(att[0][i].item<double>(), 0.0) << "node " << i;
+    } else {
+      EXPECT_GT(att[0][i].item<double>(), 0.0) << "node " << i;
+    }
+  }
+  // The summary reaches every valid node: changing one valid non-centre cell changes all of them.
+  int other = w.centerNode() == 0 ? 1 : 0;
+  while (in.valid[1][other].item<double>() < 0.5) ++other;
+  torch::Tensor changed = x.clone();
+  changed[1][other] = 5.0;
+  const torch::Tensor delta = (layer(changed, in.valid) - layer(x, in.valid))[1].abs().sum(-1);  // [N]
+  for (int i = 0; i < w.nodeCount(); ++i) EXPECT_GT(delta[i].item<double>(), 0.0) << "node " << i;
+}
+
+class OutsideCells : public ::testing::TestWithParam<EncoderKind> {};
+
+TEST_P(OutsideCells, DoNotChangeTheEmbeddingsOfValidCells) {
+  torch::manual_seed(7);
+  const WindowSpec w(core::Connectivity::TwentySix, ObservationSettings{1, 1}, true);
+  NetworkSettings s;
+  s.encoder = GetParam();
+  auto enc = makeEncoder(s, w);
+  const Inputs in = randomInputs(w, 2);
+  torch::Tensor other = in.nodes.clone();
+  for (int i = 0; i < w.nodeCount(); ++i) {
+    if (in.valid[0][i].item<double>() < 0.5) other[0][i] = 100.0;
+  }
+  ASSERT_FALSE(torch::equal(other, in.nodes));
+  EXPECT_TRUE(torch::allclose(enc->forward(in.nodes, in.valid), enc->forward(other, in.valid)));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, OutsideCells,
+                         ::testing::Values(EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha,
+                                           EncoderKind::Self, EncoderKind::Inter, EncoderKind::Pos),
+                         [](const auto& info) { return toString(info.param); });
+
+TEST(EncoderKind, NamesRoundTripAndTheAttentionVariantsAreTrainable) {
+  for (EncoderKind k : {EncoderKind::Mlp, EncoderKind::Gat, EncoderKind::Mha, EncoderKind::GatMha, EncoderKind::Self,
+                        EncoderKind::Inter, EncoderKind::Pos}) {
+    EXPECT_EQ(parseEncoderKind(toString(k)), k);
+  }
+  EXPECT_THROW(parseEncoderKind("cross"), std::invalid_argument);
+  EXPECT_EQ(algorithm("self_grpo").encoder, EncoderKind::Self);
+  EXPECT_EQ(algorithm("inter_grpo").encoder, EncoderKind::Inter);
+  EXPECT_EQ(algorithm("pos_grpo").encoder, EncoderKind::Pos);
+  for (const char* name : {"ppo", "trpo", "a3c", "dqn"}) EXPECT_EQ(algorithm(name).encoder, EncoderKind::Mlp) << name;
+  PolicyConfig c;
+  c.algo = "pos_grpo";
+  c.network.encoder = EncoderKind::Pos;
+  EXPECT_EQ(PolicyConfig::fromJson(c.toJson()).toJson(), c.toJson());
 }
 
 }  // namespace

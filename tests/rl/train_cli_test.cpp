@@ -66,7 +66,7 @@ TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
   const std::string dir = tmp.file("bad");
   EXPECT_EQ(runGmaponet("train --env nowhere --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env procedural --size 8x8x0 --episodes 5 --out " + dir, tmp).code, 2);
-  EXPECT_EQ(runGmaponet("train --env paper-2d --algo dqn --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --algo sarsa --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env paper-3d --connectivity 8 --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --resume --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir));

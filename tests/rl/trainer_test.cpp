@@ -9,6 +9,7 @@
 #include "rl/metrics.hpp"
 #include "rl/policy.hpp"
 #include "rl/policy_planner.hpp"
+#include "rl/replay_buffer.hpp"
 #include "rl/trainer.hpp"
 #include "tests/test_util.hpp"
 
@@ -108,10 +109,10 @@ TEST(Trainer, SavedPolicyLoadsWithIdenticalGreedyActions) {
   EXPECT_THROW(Policy::load(junk), core::InputError);
 }
 
-TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
+void expectResumeMatchesAnUninterruptedRun(const std::string& algo) {
   test::TempDir tmp;
   TrainerSettings s;
-  s.algo = "mha_grpo";
+  s.algo = algo;
   s.episodes_per_update = 8;
   Trainer straight(s, procedural3d());
   straight.train(24);
@@ -131,6 +132,16 @@ TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
   }
   EXPECT_EQ(resumed.envSteps(), straight.envSteps());
   EXPECT_THROW(Trainer::resume(tmp.path() / "nope.pt"), core::InputError);
+}
+
+TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("mha_grpo");
+}
+TEST(Trainer, ResumedTrpoRunMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("trpo");
+}
+TEST(Trainer, ResumedA3cRunMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("a3c");
 }
 
 TEST(PolicyPlanner, ReturnsATimedWaypointPathOrNoPath) {
