@@ -61,12 +61,31 @@ TEST(TrainCli, WritesCheckpointEpisodesAndSummaryAndResumeContinuesTheCount) {
   EXPECT_TRUE(std::filesystem::exists(tmp.file("plan") + "/summary.json"));
 }
 
+TEST(TrainCli, DqnPolicyServesEvalAndPlanButItsRunCannotBeResumed) {
+  TempDir tmp;
+  const std::string dir = tmp.file("dqn");
+  RunResult r = runGmaponet("train --env paper-2d --algo dqn --episodes 48 --seed 2 --out " + dir, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 48);
+  EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/config.json"))["algo"], "dqn");
+  r = runGmaponet("eval --policy " + dir + " --env paper-2d --episodes 1 --seed 1", tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["episodes"], 1);
+  r = runGmaponet("plan --builtin paper-2d --planner gmaponet --policy " + dir + " --out " + tmp.file("plan"), tmp);
+  EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  r = runGmaponet("train --resume --episodes 64 --out " + dir, tmp);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("replay buffer"), std::string::npos) << r.err;
+  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 48);
+}
+
 TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
   TempDir tmp;
   const std::string dir = tmp.file("bad");
   EXPECT_EQ(runGmaponet("train --env nowhere --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env procedural --size 8x8x0 --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env paper-2d --algo sarsa --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --algo trpo --grpo group --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env paper-3d --connectivity 8 --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --resume --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir));
