@@ -1,4 +1,4 @@
-// `gmaponet train`: GRPO training of a G-MAPONet (or ablation) policy with checkpoints and a summary.
+// `gmaponet train`: training of a G-MAPONet (or ablation, or baseline) policy with checkpoints and a summary.
 
 #include <filesystem>
 #include <iostream>
@@ -180,9 +180,10 @@ int runTrain(const TrainOptions& o) {
 
 CommandFn addTrainCommand(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  CLI::App* cmd = app.add_subcommand("train",
-                                     "Train a G-MAPONet policy with GRPO; writes DIR/{policy.pt,episodes.csv,"
-                                     "config.json,summary.json}");
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train a G-MAPONet policy with GRPO (or a PPO, TRPO, A3C, DQN baseline); writes DIR/{policy.pt,episodes.csv,"
+      "config.json,summary.json}");
   o->env.addOptions(*cmd, false);
   cmd->add_option("--algo", o->algo,
                   "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "

@@ -66,6 +66,17 @@ TEST(Trainer, GmaponetLearnsThePaper2dMap) {
 }
 TEST(Trainer, PpoBaselineLearnsThePaper2dMap) { expectLearns("ppo", 1); }
 
+// Measured as above for seeds 1–3: first 32 episodes 0–6 %, last 32 100 %, NCE 56–73.
+TEST(Trainer, SelfAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("self_grpo", 1);
+}
+TEST(Trainer, InterAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("inter_grpo", 1);
+}
+TEST(Trainer, PositionalAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("pos_grpo", 1);
+}
+
 TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
   TrainerSettings s;
   s.algo = "gat_grpo";
