@@ -158,6 +158,22 @@ TEST(Baselines, DqnTargetNetworkChangesOnlyAtItsSyncs) {
   EXPECT_THROW((void)Trainer(settingsFor("ppo", 1), procedural3d()).targetPolicy(), std::logic_error);
 }
 
+TEST(Baselines, DqnTrainingIsDeterministic) {
+  TrainerSettings s = settingsFor("dqn", 3);
+  s.dqn.warmup = 100;
+  Trainer a(s, procedural3d());
+  Trainer b(s, procedural3d());
+  a.train(48);
+  b.train(48);
+  ASSERT_GT(a.gradientSteps(), 0u);
+  EXPECT_EQ(a.gradientSteps(), b.gradientSteps());
+  for (std::size_t i = 0; i < 48; ++i) {
+    EXPECT_EQ(a.records()[i].episode_return, b.records()[i].episode_return) << "episode " << i + 1;
+    EXPECT_EQ(a.records()[i].steps, b.records()[i].steps);
+    EXPECT_EQ(a.records()[i].policy_loss, b.records()[i].policy_loss);
+  }
+}
+
 TEST(Baselines, DqnCheckpointLoadsAsAGreedyPolicyButCannotBeResumed) {
   test::TempDir tmp;
   TrainerSettings s = settingsFor("dqn", 1);

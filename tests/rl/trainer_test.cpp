@@ -145,6 +145,17 @@ void expectResumeMatchesAnUninterruptedRun(const std::string& algo) {
   EXPECT_THROW(Trainer::resume(tmp.path() / "nope.pt"), core::InputError);
 }
 
+// New encoder kinds and algorithms leave the shipped checkpoint (trained before they existed) loadable.
+TEST(Trainer, TheShippedPolicyStillLoadsAndPlans) {
+  const Policy shipped = Policy::load(std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d");
+  EXPECT_EQ(shipped.config().algo, "gmaponet");
+  EXPECT_EQ(shipped.config().network.encoder, EncoderKind::GatMha);
+  EXPECT_EQ(PolicyConfig::fromJson(shipped.config().toJson()).toJson(), shipped.config().toJson());
+  EpisodeSource paper3d = builtin("paper-3d");
+  const EpisodeMaps maps(paper3d, shipped.config().env);
+  EXPECT_EQ(shipped.rollout(maps.map(1, MapStream::Evaluation, 0)).end, StepEvent::Goal);
+}
+
 TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
   expectResumeMatchesAnUninterruptedRun("mha_grpo");
 }
