@@ -107,6 +107,10 @@ void TrainerSettings::validate() const {
   if (method == Method::Dqn && grpo.policy_step != PolicyStep::Adam) {
     throw std::invalid_argument("trainer.algo dqn takes Adam steps; the normalized policy step does not apply");
   }
+  if (method == Method::Trpo && grpo.policy_step != PolicyStep::Adam) {
+    throw std::invalid_argument(
+        "trainer.algo trpo takes its own natural-gradient step; grpo.policy_step does not apply");
+  }
   if (grpo.variant == GrpoVariant::Group && episodes_per_update < grpo.group_size) {
     throw std::invalid_argument("trainer.episodes_per_update must be >= grpo.group_size for group GRPO");
   }

@@ -196,7 +196,12 @@ TEST(Baselines, SettingsAreValidatedByName) {
   TrainerSettings s = settingsFor("trpo", 1);
   s.trpo.max_kl = 0.0;
   EXPECT_THROW(s.validate(), std::invalid_argument);
+  s = settingsFor("trpo", 1);
+  s.grpo.policy_step = PolicyStep::Normalized;
+  EXPECT_THROW(s.validate(), std::invalid_argument);
   s = settingsFor("a3c", 1);
+  s.grpo.policy_step = PolicyStep::Normalized;
+  EXPECT_NO_THROW(s.validate());  // the eq 11 step applies to A3C's actor loss as to GRPO's
   s.grpo.variant = GrpoVariant::Group;
   EXPECT_THROW(s.validate(), std::invalid_argument);
   s = settingsFor("dqn", 1);
