@@ -36,7 +36,11 @@ struct ExperimentOptions {
 
 // The named lists, and any comma-separated list of algorithm names.
 std::vector<std::string> algorithmList(const std::string& text) {
-  if (text == "ablation") return {"grpo", "gat_grpo", "mha_grpo", "gmaponet"};  // the paper's Table 1
+  // The paper's comparisons: Table 1's ablation, Experiments 1-2's attention variants, Experiment 4's
+  // RL baselines.
+  if (text == "ablation") return {"grpo", "gat_grpo", "mha_grpo", "gmaponet"};
+  if (text == "attention") return {"self_grpo", "inter_grpo", "pos_grpo", "gat_grpo", "mha_grpo", "gmaponet"};
+  if (text == "baselines") return {"gmaponet", "grpo", "ppo", "trpo", "a3c", "dqn"};
   if (text == "all") {
     std::vector<std::string> names;
     for (const auto& a : rl::algorithms()) names.push_back(a.name);
@@ -57,7 +61,7 @@ std::vector<std::string> algorithmList(const std::string& text) {
     names.push_back(name);
   }
   if (names.empty() || text.back() == ',') {
-    throw core::InputError("command line", "--algos", "expected ablation, all or a list like grpo,gmaponet");
+    throw core::InputError("command line", "--algos", "expected ablation, attention, baselines, all or a list like grpo,gmaponet");
   }
   return names;
 }
@@ -166,7 +170,8 @@ CommandFn addExperimentCommand(CLI::App& app) {
       "writes DIR/ALGO/ (as train does), DIR/results.csv and DIR/results.md");
   o->env.addOptions(*cmd, true);
   cmd->add_option("--algos", o->algos,
-                  "ablation (grpo, gat_grpo, mha_grpo, gmaponet), all (every algorithm), or a list a,b,c")
+                  "ablation (grpo, gat_grpo, mha_grpo, gmaponet), attention (self_grpo, inter_grpo, pos_grpo, gat_grpo, "
+                  "mha_grpo, gmaponet), baselines (gmaponet, grpo, ppo, trpo, a3c, dqn), all, or a list a,b,c")
       ->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Training episodes per algorithm")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling, training and evaluation maps")->capture_default_str();

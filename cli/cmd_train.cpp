@@ -1,4 +1,4 @@
-// `gmaponet train`: GRPO training of a G-MAPONet (or ablation) policy with checkpoints and a summary.
+// `gmaponet train`: training of a G-MAPONet (or ablation, or baseline) policy with checkpoints and a summary.
 
 #include <filesystem>
 #include <iostream>
@@ -132,11 +132,15 @@ int runTrain(const TrainOptions& o) {
 
 CommandFn addTrainCommand(CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  CLI::App* cmd = app.add_subcommand("train",
-                                     "Train a G-MAPONet policy with GRPO; writes DIR/{policy.pt,episodes.csv,"
-                                     "config.json,summary.json}");
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Train a G-MAPONet policy with GRPO (or a PPO, TRPO, A3C, DQN baseline); writes DIR/{policy.pt,episodes.csv,"
+      "config.json,summary.json}");
   o->env.addOptions(*cmd, false);
-  cmd->add_option("--algo", o->algo, "gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, or the ppo baseline (MLP)")->capture_default_str();
+  cmd->add_option("--algo", o->algo,
+                  "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "
+                  "inter_grpo, pos_grpo; or a baseline with the MLP encoder: ppo, trpo, a3c, dqn")
+      ->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling and training maps")->capture_default_str();

@@ -9,6 +9,7 @@
 #include "rl/metrics.hpp"
 #include "rl/policy.hpp"
 #include "rl/policy_planner.hpp"
+#include "rl/replay_buffer.hpp"
 #include "rl/trainer.hpp"
 #include "tests/test_util.hpp"
 
@@ -65,6 +66,17 @@ TEST(Trainer, GmaponetLearnsThePaper2dMap) {
 }
 TEST(Trainer, PpoBaselineLearnsThePaper2dMap) { expectLearns("ppo", 1); }
 
+// Measured as above for seeds 1–3: first 32 episodes 0–6 %, last 32 100 %, NCE 56–73.
+TEST(Trainer, SelfAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("self_grpo", 1);
+}
+TEST(Trainer, InterAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("inter_grpo", 1);
+}
+TEST(Trainer, PositionalAttentionGrpoLearnsThePaper2dMap) {
+  expectLearns("pos_grpo", 1);
+}
+
 TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
   TrainerSettings s;
   s.algo = "gat_grpo";
@@ -108,10 +120,10 @@ TEST(Trainer, SavedPolicyLoadsWithIdenticalGreedyActions) {
   EXPECT_THROW(Policy::load(junk), core::InputError);
 }
 
-TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
+void expectResumeMatchesAnUninterruptedRun(const std::string& algo) {
   test::TempDir tmp;
   TrainerSettings s;
-  s.algo = "mha_grpo";
+  s.algo = algo;
   s.episodes_per_update = 8;
   Trainer straight(s, procedural3d());
   straight.train(24);
@@ -131,6 +143,27 @@ TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
   }
   EXPECT_EQ(resumed.envSteps(), straight.envSteps());
   EXPECT_THROW(Trainer::resume(tmp.path() / "nope.pt"), core::InputError);
+}
+
+// New encoder kinds and algorithms leave the shipped checkpoint (trained before they existed) loadable.
+TEST(Trainer, TheShippedPolicyStillLoadsAndPlans) {
+  const Policy shipped = Policy::load(std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d");
+  EXPECT_EQ(shipped.config().algo, "gmaponet");
+  EXPECT_EQ(shipped.config().network.encoder, EncoderKind::GatMha);
+  EXPECT_EQ(PolicyConfig::fromJson(shipped.config().toJson()).toJson(), shipped.config().toJson());
+  EpisodeSource paper3d = builtin("paper-3d");
+  const EpisodeMaps maps(paper3d, shipped.config().env);
+  EXPECT_EQ(shipped.rollout(maps.map(1, MapStream::Evaluation, 0)).end, StepEvent::Goal);
+}
+
+TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("mha_grpo");
+}
+TEST(Trainer, ResumedTrpoRunMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("trpo");
+}
+TEST(Trainer, ResumedA3cRunMatchesAnUninterruptedRun) {
+  expectResumeMatchesAnUninterruptedRun("a3c");
 }
 
 TEST(PolicyPlanner, ReturnsATimedWaypointPathOrNoPath) {
