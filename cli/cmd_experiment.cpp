@@ -17,7 +17,6 @@
 #include "core/output_files.hpp"
 #include "experiments/evaluate.hpp"
 #include "experiments/training.hpp"
-#include "rl/metrics.hpp"
 #include "rl/trainer.hpp"
 
 namespace gmaponet::cli {
@@ -136,13 +135,8 @@ int runExperiment(const ExperimentOptions& o) {
   for (const auto& s : settings) {
     rl::Trainer trainer(s, source);
     Progress progress("train " + s.algo);
-    const nlohmann::json train = experiments::trainToFolder(trainer, o.episodes, dir / s.algo, {}, [&] {
-      std::ostringstream note;
-      note.precision(2);
-      note << std::fixed << "success " << rl::recentSuccessRate(trainer.records(), 100) << " (last 100)";
-      progress.update(static_cast<std::size_t>(trainer.episodes()), static_cast<std::size_t>(o.episodes),
-                      note.str());
-    });
+    const nlohmann::json train = experiments::trainToFolder(trainer, o.episodes, dir / s.algo, {},
+                                                            [&] { showTraining(progress, trainer, o.episodes); });
     Progress eval_progress("eval " + s.algo);
     const experiments::EvalSummary eval = experiments::evaluatePolicy(
         trainer.policy(), source, o.eval_episodes, o.seed,

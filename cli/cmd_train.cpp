@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +12,6 @@
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
 #include "experiments/training.hpp"
-#include "rl/metrics.hpp"
 #include "rl/trainer.hpp"
 
 namespace gmaponet::cli {
@@ -118,12 +116,8 @@ int runTrain(const TrainOptions& o) {
   experiments::TrainRunSettings run;
   run.checkpoint_every = o.checkpoint_every;
   run.eval_episodes = o.eval_episodes;
-  const nlohmann::json summary = experiments::trainToFolder(*trainer, o.episodes, dir, run, [&] {
-    std::ostringstream note;
-    note.precision(2);
-    note << std::fixed << "success " << rl::recentSuccessRate(trainer->records(), 100) << " (last 100)";
-    progress.update(static_cast<std::size_t>(trainer->episodes()), static_cast<std::size_t>(o.episodes), note.str());
-  });
+  const nlohmann::json summary =
+      experiments::trainToFolder(*trainer, o.episodes, dir, run, [&] { showTraining(progress, *trainer, o.episodes); });
   std::cout << summary.dump() << std::endl;
   return 0;
 }

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <sstream>
+
+#include "rl/metrics.hpp"
 
 namespace gmaponet::cli {
 
@@ -26,6 +29,13 @@ void Progress::update(std::size_t done, std::size_t total, const std::string& no
                elapsed, eta, note.c_str());
   std::fflush(stderr);
   drawn_ = true;
+}
+
+void showTraining(Progress& progress, const rl::Trainer& trainer, int total_episodes) {
+  std::ostringstream note;
+  note.precision(2);
+  note << std::fixed << "success " << rl::recentSuccessRate(trainer.records(), 100) << " (last 100)";
+  progress.update(static_cast<std::size_t>(trainer.episodes()), static_cast<std::size_t>(total_episodes), note.str());
 }
 
 }  // namespace gmaponet::cli

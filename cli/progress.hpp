@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <string>
 
+#include "rl/trainer.hpp"
+
 namespace gmaponet::cli {
 
 class Progress {
@@ -24,5 +26,9 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_;
 };
+
+/// Redraws a training run's line: episodes done of `total_episodes` and the success rate of the
+/// last 100 episodes.
+void showTraining(Progress& progress, const rl::Trainer& trainer, int total_episodes);
 
 }  // namespace gmaponet::cli

@@ -12,33 +12,15 @@
 #include "rl/policy.hpp"
 #include "rl/replay_buffer.hpp"
 #include "rl/trainer.hpp"
+#include "tests/rl/rl_test_util.hpp"
 #include "tests/test_util.hpp"
 
 namespace gmaponet::rl {
 namespace {
 
-EpisodeSource paper2d() {
-  EpisodeSource s;
-  s.kind = EpisodeSource::Kind::Builtin;
-  s.builtin = "paper-2d";
-  return s;
-}
-
-EpisodeSource procedural3d() {
-  EpisodeSource s;
-  s.kind = EpisodeSource::Kind::Procedural;
-  s.procedural.nx = 8;
-  s.procedural.ny = 8;
-  s.procedural.nz = 3;
-  s.procedural.moving = 2;
-  return s;
-}
-
-double successRate(const std::vector<EpisodeRecord>& r, std::size_t first, std::size_t count) {
-  double ok = 0.0;
-  for (std::size_t i = first; i < first + count; ++i) ok += r[i].success ? 1.0 : 0.0;
-  return ok / static_cast<double>(count);
-}
+using rltest::builtin;
+using rltest::procedural3d;
+using rltest::successRate;
 
 struct LearningBar {
   int episodes;      ///< trained
@@ -47,7 +29,7 @@ struct LearningBar {
 };
 
 void expectLearns(const TrainerSettings& s, const LearningBar& bar) {
-  Trainer trainer(s, paper2d());
+  Trainer trainer(s, builtin("paper-2d"));
   trainer.train(bar.episodes);
   const auto& r = trainer.records();
   ASSERT_EQ(r.size(), static_cast<std::size_t>(bar.episodes));
@@ -90,7 +72,7 @@ TEST(Baselines, DqnLearnsThePaper2dMap) {
 TEST(Baselines, TrpoStepsRespectTheirKlBound) {
   TrainerSettings s = settingsFor("trpo", 2);
   s.trpo.max_kl = 0.005;
-  Trainer trainer(s, paper2d());
+  Trainer trainer(s, builtin("paper-2d"));
   trainer.train(64);
   int accepted = 0;
   for (const auto& r : trainer.records()) {

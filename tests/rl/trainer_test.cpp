@@ -11,33 +11,15 @@
 #include "rl/policy_planner.hpp"
 #include "rl/replay_buffer.hpp"
 #include "rl/trainer.hpp"
+#include "tests/rl/rl_test_util.hpp"
 #include "tests/test_util.hpp"
 
 namespace gmaponet::rl {
 namespace {
 
-EpisodeSource builtin(const std::string& name) {
-  EpisodeSource s;
-  s.kind = EpisodeSource::Kind::Builtin;
-  s.builtin = name;
-  return s;
-}
-
-EpisodeSource procedural3d() {
-  EpisodeSource s;
-  s.kind = EpisodeSource::Kind::Procedural;
-  s.procedural.nx = 8;
-  s.procedural.ny = 8;
-  s.procedural.nz = 3;
-  s.procedural.moving = 2;
-  return s;
-}
-
-double successRate(const std::vector<EpisodeRecord>& r, std::size_t first, std::size_t count) {
-  double ok = 0.0;
-  for (std::size_t i = first; i < first + count; ++i) ok += r[i].success ? 1.0 : 0.0;
-  return ok / static_cast<double>(count);
-}
+using rltest::builtin;
+using rltest::procedural3d;
+using rltest::successRate;
 
 // Thresholds measured on paper-2d (7 × 7, 160 episodes): the first 32 episodes succeed 0–6 % of the
 // time for seeds 1–3 and both encoders, the last 32 succeed 100 %; NCE 57–74.
