@@ -21,6 +21,7 @@ struct EvalOptions {
   int episodes = 200;
   std::uint64_t seed = 1;
   std::string out_csv;
+  bool shield = false;
 };
 
 int runEval(const EvalOptions& o) {
@@ -30,8 +31,11 @@ int runEval(const EvalOptions& o) {
   Progress progress("eval");
   experiments::EvalSummary summary;
   try {
-    summary = experiments::evaluatePolicy(policy, source, o.episodes, o.seed,
-                                          [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+    rl::RolloutOptions rollout;
+    rollout.shield = o.shield;
+    summary = experiments::evaluatePolicy(
+        policy, source, o.episodes, o.seed, [&](std::size_t done, std::size_t total) { progress.update(done, total); },
+        rollout);
   } catch (const std::invalid_argument& e) {
     throw core::InputError("command line", "--env", e.what());
   }
@@ -55,6 +59,8 @@ CommandFn addEvalCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the evaluation maps (a stream disjoint from training maps)")
       ->capture_default_str();
   cmd->add_option("--out", o->out_csv, "CSV file with one row per episode");
+  cmd->add_flag("--shield", o->shield,
+                "Veto moves into moving obstacles (the gmaponet_shield planner); default: the policy as trained");
   return [o] { return runEval(*o); };
 }
 

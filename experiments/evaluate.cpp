@@ -8,7 +8,7 @@
 namespace gmaponet::experiments {
 
 EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& source, int count, std::uint64_t seed,
-                           const EvalProgress& progress) {
+                           const EvalProgress& progress, const rl::RolloutOptions& rollout) {
   rl::EnvSettings env = policy.config().env;
   env.connectivity = policy.config().connectivity;
   const rl::EpisodeMaps maps(source, env);
@@ -17,11 +17,12 @@ EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& so
   baselines::AStar astar(astar_settings);
   EvalSummary s;
   s.episodes = count;
+  s.shield = rollout.shield;
   double decisions = 0.0;
   double decision_ms = 0.0;
   for (int k = 0; k < count; ++k) {
     const auto map = maps.map(seed, rl::MapStream::Evaluation, static_cast<std::uint64_t>(k));
-    const rl::PolicyRollout r = policy.rollout(map);
+    const rl::PolicyRollout r = policy.rollout(map, rollout);
     EvalEpisode e;
     e.index = static_cast<std::uint64_t>(k);
     e.end = rl::toString(r.end);
@@ -30,6 +31,8 @@ EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& so
     e.steps = r.steps;
     e.length_m = r.length_cells * map->world->cellSize();
     e.decision_ms = r.decision_ms;
+    e.shield_overrides = r.shield_overrides;
+    s.shield_overrides += r.shield_overrides;
     const core::PlanResult ref = astar.plan(*map->world, {map->start, map->goal, map->start_time_s});
     e.reference_found = static_cast<bool>(ref);
     e.optimal_length_m = ref ? ref.length_m : 0.0;
@@ -61,16 +64,19 @@ nlohmann::json evalJson(const EvalSummary& s) {
           {"spl", s.spl},
           {"mean_steps", s.mean_steps},
           {"reference_missing", s.reference_missing},
-          {"mean_decision_ms", s.mean_decision_ms}};
+          {"mean_decision_ms", s.mean_decision_ms},
+          {"shield", s.shield},
+          {"shield_overrides", s.shield_overrides}};
 }
 
 std::string evalCsv(const EvalSummary& s) {
   std::ostringstream o;
   o.precision(9);
-  o << "episode,end,success,collision,steps,length_m,optimal_length_m,spl_term,decision_ms\n";
+  o << "episode,end,success,collision,steps,length_m,optimal_length_m,spl_term,decision_ms,shield_overrides\n";
   for (const auto& e : s.rows) {
     o << e.index << ',' << e.end << ',' << (e.success ? 1 : 0) << ',' << (e.collision ? 1 : 0) << ',' << e.steps << ','
-      << e.length_m << ',' << e.optimal_length_m << ',' << e.spl_term << ',' << e.decision_ms << '\n';
+      << e.length_m << ',' << e.optimal_length_m << ',' << e.spl_term << ',' << e.decision_ms << ','
+      << e.shield_overrides << '\n';
   }
   return o.str();
 }

@@ -26,6 +26,7 @@ struct EvalEpisode {
   bool reference_found = false;
   double spl_term = 0.0;     ///< S · L_opt / max(L, L_opt)
   double decision_ms = 0.0;  ///< network time of the whole episode
+  int shield_overrides = 0;  ///< moves the safety shield replaced (0 without it)
 };
 
 /// Aggregate over the episodes.
@@ -37,6 +38,8 @@ struct EvalSummary {
   double mean_steps = 0.0;
   int reference_missing = 0;      ///< episodes where A* found no path (they count as SPL 0)
   double mean_decision_ms = 0.0;  ///< per decision, milliseconds
+  bool shield = false;            ///< evaluated with the safety shield
+  int shield_overrides = 0;       ///< moves the shield replaced, all episodes
   std::vector<EvalEpisode> rows;
 };
 
@@ -46,8 +49,9 @@ using EvalProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// maps from rl::mapSeed(seed, Evaluation, k), never training maps; a fixed map is the same each time)
 /// and compares each path with exact A* (baselines::AStar, default settings: time-aware with moving
 /// obstacles, hovering priced as one cell, the policy's connectivity). SPL uses geometric lengths.
+/// `rollout` chooses the policy as trained (default) or with the safety shield (rl::RolloutOptions).
 EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& source, int count, std::uint64_t seed,
-                           const EvalProgress& progress = {});
+                           const EvalProgress& progress = {}, const rl::RolloutOptions& rollout = {});
 
 /// {"success_rate", "collision_rate", "spl", "mean_steps", "episodes", …}
 nlohmann::json evalJson(const EvalSummary& summary);

@@ -28,6 +28,8 @@ Factory omplFactory(baselines::OmplAlgorithm algorithm) {
   };
 }
 
+std::unique_ptr<core::Planner> policyPlanner(const PlannerOptions& o, bool shield);
+
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> table = {
       {"astar",
@@ -49,21 +51,23 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
          s.avoid_movers = o.time_aware;
          return std::make_unique<baselines::ApfPlanner>(s);
        }},
-      {"gmaponet",
-       [](const PlannerOptions& o) -> std::unique_ptr<core::Planner> {
-         // The trained policy; connectivity and movers come from how it was trained.
-         if (o.policy_dir.empty()) {
-           throw core::InputError("command line", "--policy", "the gmaponet planner needs a policy folder (e.g. models/gmaponet-3d)");
-         }
-         rl::Policy policy = rl::Policy::load(o.policy_dir);
-         if (o.connectivity && *o.connectivity != policy.config().connectivity) {
-           throw core::InputError("command line", "--connectivity",
-                                  "the policy was trained with connectivity " + core::toString(policy.config().connectivity));
-         }
-         return std::make_unique<rl::PolicyPlanner>(std::move(policy));
-       }},
+      {"gmaponet", [](const PlannerOptions& o) { return policyPlanner(o, false); }},
+      {"gmaponet_shield", [](const PlannerOptions& o) { return policyPlanner(o, true); }},
   };
   return table;
+}
+
+// The trained policy; connectivity and movers come from how it was trained.
+std::unique_ptr<core::Planner> policyPlanner(const PlannerOptions& o, bool shield) {
+  if (o.policy_dir.empty()) {
+    throw core::InputError("command line", "--policy", "the gmaponet planner needs a policy folder (e.g. models/gmaponet-3d)");
+  }
+  rl::Policy policy = rl::Policy::load(o.policy_dir);
+  if (o.connectivity && *o.connectivity != policy.config().connectivity) {
+    throw core::InputError("command line", "--connectivity",
+                           "the policy was trained with connectivity " + core::toString(policy.config().connectivity));
+  }
+  return std::make_unique<rl::PolicyPlanner>(std::move(policy), shield);
 }
 
 }  // namespace

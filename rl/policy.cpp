@@ -94,7 +94,7 @@ std::int64_t Policy::parameterCount() const {
   return n;
 }
 
-PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map) const {
+PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map, const RolloutOptions& options) const {
   torch::NoGradGuard no_grad;
   GridEnv env(model_->config.env, *model_->window);
   env.reset(std::move(map));
@@ -105,8 +105,28 @@ PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map) const {
     env.observe(batch.row(0));
     const auto t0 = std::chrono::steady_clock::now();
     const torch::Tensor logits = model_->net->forward(batch.nodes(1), batch.valid(1), batch.global(1), batch.mask(1));
-    const int action = greedyActions(logits)[0];
+    int action = greedyActions(logits)[0];
     ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (options.shield) {
+      const ObservationView view = batch.row(0);
+      const std::vector<int>& nodes = model_->window->actionNodes();
+      const auto collides = [&](int a) {
+        return view.nodes[static_cast<std::ptrdiff_t>(nodes[static_cast<std::size_t>(a)]) * kNodeFeatures +
+                          kMoveCollides] > 0.5f;
+      };
+      if (collides(action)) {
+        const auto l = logits.accessor<float, 2>();
+        int best = -1;
+        for (int a = 0; a < static_cast<int>(nodes.size()); ++a) {
+          if (!view.action_mask[a] || collides(a)) continue;
+          if (best < 0 || l[0][a] > l[0][best]) best = a;
+        }
+        if (best >= 0) {
+          action = best;
+          ++out.shield_overrides;
+        }
+      }
+    }
     env.step(action);
   }
   out.end = env.lastEvent();

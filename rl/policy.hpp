@@ -21,6 +21,17 @@ struct PolicyRollout {
   int steps = 0;
   double episode_return = 0.0;  ///< undiscounted sum of rewards
   double decision_ms = 0.0;     ///< wall time spent in the network, milliseconds (all decisions)
+  int shield_overrides = 0;     ///< steps where the shield replaced the policy's move (RolloutOptions)
+};
+
+/// How a rollout picks its moves.
+struct RolloutOptions {
+  /// Safety shield (our addition, off for the learned policy as trained and measured): when the
+  /// greedy move would collide with a moving obstacle by the exact space–time rule
+  /// (core::moveCollidesWithMovers, the check behind the observation's one-step lookahead), take the
+  /// most probable move that does not; when every move collides, keep the policy's. It cannot help
+  /// with obstacles it has no move around, and it does not plan: it only vetoes.
+  bool shield = false;
 };
 
 /// A policy for inference. Copies share one network. Greedy: each step takes the most probable
@@ -34,7 +45,7 @@ class Policy {
   const PolicyConfig& config() const;
   /// Runs one greedy episode on the map with the environment rules the policy was trained under.
   /// Throws std::invalid_argument when the map does not fit the policy (2D vs 3D, connectivity).
-  PolicyRollout rollout(std::shared_ptr<const EpisodeMap> map) const;
+  PolicyRollout rollout(std::shared_ptr<const EpisodeMap> map, const RolloutOptions& options = {}) const;
   /// Number of trainable parameters of the policy network.
   std::int64_t parameterCount() const;
 

@@ -42,13 +42,16 @@ core::PlanResult PolicyPlanner::plan(const core::World& world, const core::PlanQ
     result.message = "goal not reachable from start";
     return finish();
   }
-  const PolicyRollout r = policy_.rollout(map);
+  RolloutOptions options;
+  options.shield = shield_;
+  const PolicyRollout r = policy_.rollout(map, options);
   int hovers = 0;
   for (std::size_t i = 1; i < r.cells.size(); ++i) hovers += r.cells[i] == r.cells[i - 1] ? 1 : 0;
   result.counters["steps"] = r.steps;
   result.counters["hovers"] = hovers;
   result.counters["decision_ms"] = r.decision_ms;
   result.counters["collision"] = isCollision(r.end) ? 1.0 : 0.0;
+  if (shield_) result.counters["shield_overrides"] = r.shield_overrides;
   if (r.end != StepEvent::Goal) {
     result.status = core::PlanStatus::NoPath;
     result.message = "the policy ended on " + toString(r.end) + " after " + std::to_string(r.steps) + " steps";

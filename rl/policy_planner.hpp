@@ -15,14 +15,17 @@ namespace gmaponet::rl {
 /// rollout ends on a collision or at the step limit, or when the goal is statically unreachable.
 class PolicyPlanner : public core::Planner {
  public:
-  explicit PolicyPlanner(Policy policy) : policy_(std::move(policy)) {}
+  /// With `shield`, the rollout vetoes moves into moving obstacles (RolloutOptions::shield); the
+  /// planner is then named gmaponet_shield.
+  explicit PolicyPlanner(Policy policy, bool shield = false) : policy_(std::move(policy)), shield_(shield) {}
 
-  std::string name() const override { return "gmaponet"; }
+  std::string name() const override { return shield_ ? "gmaponet_shield" : "gmaponet"; }
   core::PlanResult plan(const core::World& world, const core::PlanQuery& query) override;
   const Policy& policy() const { return policy_; }
 
  private:
   Policy policy_;
+  bool shield_ = false;
 };
 
 }  // namespace gmaponet::rl

@@ -79,3 +79,46 @@ TEST(ExperimentCli, BadAlgorithmListsExitTwoBeforeAnyTraining) {
 
 }  // namespace
 }  // namespace gmaponet::test
+
+namespace gmaponet::test {
+namespace {
+
+// The shipped policy meets a moving obstacle on this unseen map (found by `gmaponet bench`, map seed
+// 1006); the safety shield vetoes that move and the flight reaches the goal, validated.
+TEST(ShieldCli, VetoesTheMoverCollisionOfTheShippedPolicy) {
+  TempDir tmp;
+  const std::string policy = std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
+  const std::string map = "--procedural 16x16x6 --density 0.2 --moving 6 --map-seed 1006 --policy " + policy;
+  RunResult r = runGmaponet("plan " + map + " --planner gmaponet --out " + tmp.file("bare"), tmp);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("mover_collision"), std::string::npos) << r.out;
+
+  r = runGmaponet("plan " + map + " --planner gmaponet_shield --out " + tmp.file("shield"), tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(readAll(tmp.file("shield") + "/summary.json"));
+  EXPECT_EQ(summary["planner"], "gmaponet_shield");
+  EXPECT_TRUE(summary["validation"]["ok"].get<bool>());
+  EXPECT_GE(summary["counters"]["shield_overrides"].get<double>(), 1.0);
+  EXPECT_EQ(summary["counters"]["collision"].get<double>(), 0.0);
+
+  // Seeded episodes in denser traffic than training (16 movers): measured 2 % collisions and 98 %
+  // success without the shield, none and 100 % with it.
+  const std::string env = "--policy " + policy + " --env procedural --size 16x16x6 --density 0.2 --moving 16 "
+                          "--episodes 150 --seed 7";
+  const RunResult bare = runGmaponet("eval " + env, tmp);
+  const RunResult shield = runGmaponet("eval " + env + " --shield", tmp);
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  ASSERT_EQ(shield.code, 0) << shield.err;
+  const auto b = nlohmann::json::parse(bare.out);
+  const auto s = nlohmann::json::parse(shield.out);
+  EXPECT_FALSE(b["shield"].get<bool>());
+  EXPECT_TRUE(s["shield"].get<bool>());
+  EXPECT_EQ(b["shield_overrides"], 0);
+  EXPECT_GT(b["collision_rate"].get<double>(), 0.0);
+  EXPECT_EQ(s["collision_rate"].get<double>(), 0.0);
+  EXPECT_GT(s["shield_overrides"].get<int>(), 0);
+  EXPECT_GE(s["success_rate"].get<double>(), b["success_rate"].get<double>());
+}
+
+}  // namespace
+}  // namespace gmaponet::test
