@@ -1,6 +1,6 @@
 // G-MAPONet speed: training throughput (environment steps per second, rollouts + updates) and
 // per-decision inference latency (one greedy forward pass, batch 1, as the planner runs it) for
-// each encoder on paper-3d and on 32x32x8 procedural maps with moving obstacles.
+// each encoder and each RL baseline on paper-3d and on 32x32x8 procedural maps with moving obstacles.
 //
 //   cmake --build build --target bench_rl && build/bench/bench_rl
 
@@ -32,7 +32,10 @@ rl::EpisodeSource source(bool procedural) {
   return s;
 }
 
-const char* kAlgos[] = {"grpo", "gat_grpo", "mha_grpo", "gmaponet"};
+// Every encoder of the paper's Experiments 1-2 (GRPO with it), then the RL baselines of Experiment 4.
+const char* kAlgos[] = {"grpo",       "gat_grpo", "mha_grpo", "gmaponet", "self_grpo", "inter_grpo",
+                        "pos_grpo",   "ppo",      "trpo",     "a3c",      "dqn"};
+constexpr int kAlgoCount = static_cast<int>(sizeof(kAlgos) / sizeof(kAlgos[0]));
 
 // Arguments: algorithm index, procedural (0/1).
 void BM_TrainThroughput(benchmark::State& state) {
@@ -72,7 +75,7 @@ void BM_DecisionLatency(benchmark::State& state) {
 }
 
 void args(benchmark::internal::Benchmark* b) {
-  for (int a = 0; a < 4; ++a)
+  for (int a = 0; a < kAlgoCount; ++a)
     for (int p = 0; p < 2; ++p) b->Args({a, p});
 }
 
