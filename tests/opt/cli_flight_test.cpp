@@ -45,6 +45,31 @@ TEST(CliFlight, PlanSmoothsAndWritesEveryExport) {
   EXPECT_NE(r.out.find("ipopt solved"), std::string::npos) << r.out;
 }
 
+// The README's main command (scripts/run.sh): shipped policy -> Ipopt -> validator -> every export.
+TEST(CliFlight, TheMainCommandFliesThePolicysPathOnPaperFlight) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("main");
+  const std::string policy = std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
+  const auto r = runGmaponet("plan --builtin paper-flight --planner gmaponet --policy " + policy +
+                                 " --smooth ipopt --export all --out " + out,
+                             tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  EXPECT_EQ(summary["planner"], "gmaponet");
+  EXPECT_EQ(summary["status"], "success");
+  EXPECT_TRUE(summary["validation"]["ok"].get<bool>());
+  EXPECT_EQ(summary["files"].size(), 8u);
+  const auto astar = runGmaponet("plan --builtin paper-flight --planner astar --out " + tmp.file("astar"), tmp);
+  ASSERT_EQ(astar.code, 0) << astar.err;
+  const auto ref = nlohmann::json::parse(test::readAll(tmp.file("astar") + "/summary.json"));
+  // The policy never saw this map; its coarse path is as long as exact A*'s (README).
+  EXPECT_NEAR(summary["length_m"].get<double>(), ref["length_m"].get<double>(), 1e-6);
+  const auto& sm = summary["smoother"];
+  EXPECT_EQ(sm["status"], "solved");
+  EXPECT_TRUE(sm["validation"]["ok"].get<bool>());
+  EXPECT_LT(sm["objective"]["F"].get<double>(), sm["objective_before"]["F"].get<double>());
+}
+
 TEST(CliFlight, ExportConvertsATrajectoryToTheSameFilesPlanWrote) {
   test::TempDir tmp;
   const std::string a = tmp.file("a");
