@@ -33,8 +33,8 @@ rl::EpisodeSource source(bool procedural) {
 }
 
 // Every encoder of the paper's Experiments 1-2 (GRPO with it), then the RL baselines of Experiment 4.
-const char* kAlgos[] = {"grpo",       "gat_grpo", "mha_grpo", "gmaponet", "self_grpo", "inter_grpo",
-                        "pos_grpo",   "ppo",      "trpo",     "a3c",      "dqn"};
+const char* kAlgos[] = {"grpo",     "gat_grpo", "mha_grpo", "gmaponet", "self_grpo", "inter_grpo",
+                        "pos_grpo", "ppo",      "trpo",     "a3c",      "dqn"};
 constexpr int kAlgoCount = static_cast<int>(sizeof(kAlgos) / sizeof(kAlgos[0]));
 
 // Arguments: algorithm index, procedural (0/1).

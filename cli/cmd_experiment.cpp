@@ -60,9 +60,15 @@ std::vector<std::string> algorithmList(const std::string& text) {
     names.push_back(name);
   }
   if (names.empty() || text.back() == ',') {
-    throw core::InputError("command line", "--algos", "expected ablation, attention, baselines, all or a list like grpo,gmaponet");
+    throw core::InputError("command line", "--algos",
+                           "expected ablation, attention, baselines, all or a list like grpo,gmaponet");
   }
   return names;
+}
+
+// NCE is an episode number, or "NE" when the run never converged.
+std::string nceText(const nlohmann::json& train) {
+  return train["nce"].is_string() ? train["nce"].get<std::string>() : train["nce"].dump();
 }
 
 std::string resultsCsv(const std::vector<nlohmann::json>& rows) {
@@ -73,10 +79,9 @@ std::string resultsCsv(const std::vector<nlohmann::json>& rows) {
     const auto& t = r["train"];
     const auto& e = r["eval"];
     os << r["algo"].get<std::string>() << ',' << t["encoder"].get<std::string>() << ',' << t["episodes"] << ','
-       << t["env_steps"] << ',' << t["wall_s"] << ','
-       << (t["nce"].is_string() ? t["nce"].get<std::string>() : t["nce"].dump()) << ',' << t["ar"] << ','
-       << t["train_success_last100"] << ',' << e["episodes"] << ',' << e["success_rate"] << ','
-       << e["collision_rate"] << ',' << e["spl"] << ',' << e["mean_steps"] << '\n';
+       << t["env_steps"] << ',' << t["wall_s"] << ',' << nceText(t) << ',' << t["ar"] << ','
+       << t["train_success_last100"] << ',' << e["episodes"] << ',' << e["success_rate"] << ',' << e["collision_rate"]
+       << ',' << e["spl"] << ',' << e["mean_steps"] << '\n';
   }
   return os.str();
 }
@@ -96,9 +101,7 @@ std::string resultsMarkdown(const std::vector<nlohmann::json>& rows, const std::
     os << "| " << r["algo"].get<std::string>() << " (" << t["encoder"].get<std::string>() << ") | "
        << t["wall_s"].get<double>() << " s | ";
     os.precision(0);
-    os
-       << (t["nce"].is_string() ? t["nce"].get<std::string>() : t["nce"].dump()) << " | "
-       << 100.0 * t["train_success_last100"].get<double>() << " % | ";
+    os << nceText(t) << " | " << 100.0 * t["train_success_last100"].get<double>() << " % | ";
     os.precision(1);
     os << 100.0 * e["success_rate"].get<double>() << " % | " << 100.0 * e["collision_rate"].get<double>() << " % | ";
     os.precision(3);
@@ -138,18 +141,19 @@ int runExperiment(const ExperimentOptions& o) {
     const nlohmann::json train = experiments::trainToFolder(trainer, o.episodes, dir / s.algo, {},
                                                             [&] { showTraining(progress, trainer, o.episodes); });
     Progress eval_progress("eval " + s.algo);
-    const experiments::EvalSummary eval = experiments::evaluatePolicy(
-        trainer.policy(), source, o.eval_episodes, o.seed,
-        [&](std::size_t done, std::size_t total) { eval_progress.update(done, total); });
+    const experiments::EvalSummary eval =
+        experiments::evaluatePolicy(trainer.policy(), source, o.eval_episodes, o.seed,
+                                    [&](std::size_t done, std::size_t total) { eval_progress.update(done, total); });
     rows.push_back({{"algo", s.algo}, {"train", train}, {"eval", experiments::evalJson(eval)}});
     // Rewritten after every algorithm, so a long experiment shows its finished rows.
     core::writeFileAtomic(dir / "results.csv", resultsCsv(rows));
     core::writeFileAtomic(dir / "results.md", resultsMarkdown(rows, source.describe(), o.eval_episodes));
-    std::cerr << s.algo << ": trained " << train["wall_s"].get<double>() << " s, eval success "
-              << eval.success_rate << ", spl " << eval.spl << "\n";
+    std::cerr << s.algo << ": trained " << train["wall_s"].get<double>() << " s, eval success " << eval.success_rate
+              << ", spl " << eval.spl << "\n";
   }
   nlohmann::json out = {{"env", source.describe()}, {"seed", o.seed}, {"episodes", o.episodes}};
-  for (const auto& r : rows) out["results"][r["algo"].get<std::string>()] = {{"train", r["train"]}, {"eval", r["eval"]}};
+  for (const auto& r : rows)
+    out["results"][r["algo"].get<std::string>()] = {{"train", r["train"]}, {"eval", r["eval"]}};
   std::cout << out.dump() << std::endl;
   return 0;
 }
@@ -163,9 +167,10 @@ CommandFn addExperimentCommand(CLI::App& app) {
       "Train several algorithms on one environment and seed, evaluate each on the same unseen episodes; "
       "writes DIR/ALGO/ (as train does), DIR/results.csv and DIR/results.md");
   o->env.addOptions(*cmd, true);
-  cmd->add_option("--algos", o->algos,
-                  "ablation (grpo, gat_grpo, mha_grpo, gmaponet), attention (self_grpo, inter_grpo, pos_grpo, gat_grpo, "
-                  "mha_grpo, gmaponet), baselines (gmaponet, grpo, ppo, trpo, a3c, dqn), all, or a list a,b,c")
+  cmd->add_option(
+         "--algos", o->algos,
+         "ablation (grpo, gat_grpo, mha_grpo, gmaponet), attention (self_grpo, inter_grpo, pos_grpo, gat_grpo, "
+         "mha_grpo, gmaponet), baselines (gmaponet, grpo, ppo, trpo, a3c, dqn), all, or a list a,b,c")
       ->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Training episodes per algorithm")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling, training and evaluation maps")->capture_default_str();

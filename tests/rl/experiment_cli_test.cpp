@@ -103,7 +103,8 @@ TEST(ShieldCli, VetoesTheMoverCollisionOfTheShippedPolicy) {
 
   // Seeded episodes in denser traffic than training (16 movers): measured 2 % collisions and 98 %
   // success without the shield, none and 100 % with it.
-  const std::string env = "--policy " + policy + " --env procedural --size 16x16x6 --density 0.2 --moving 16 "
+  const std::string env = "--policy " + policy +
+                          " --env procedural --size 16x16x6 --density 0.2 --moving 16 "
                           "--episodes 150 --seed 7";
   const RunResult bare = runGmaponet("eval " + env, tmp);
   const RunResult shield = runGmaponet("eval " + env + " --shield", tmp);
