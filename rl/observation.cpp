@@ -36,6 +36,24 @@ bool adjacent(core::Connectivity connectivity, const std::array<int, 3>& a, cons
 
 const double kLog65 = std::log(65.0);
 
+// The unit vector from `from` to `goal` (zero at the goal) into out[0..2] and log(1 + distance) /
+// log(65) into out[3]: the layout of both kGoalDirX… kGoalDistance and kGlobalDirX… kGlobalDistance.
+void writeGoalDirection(const core::Cell& from, const core::Cell& goal, float* out) {
+  const double gx = goal.x - from.x;
+  const double gy = goal.y - from.y;
+  const double gz = goal.z - from.z;
+  const double dist = std::sqrt(gx * gx + gy * gy + gz * gz);
+  if (dist > 0.0) {
+    out[0] = static_cast<float>(gx / dist);
+    out[1] = static_cast<float>(gy / dist);
+    out[2] = static_cast<float>(gz / dist);
+  }
+  out[3] = static_cast<float>(std::log1p(dist) / kLog65);
+}
+
+static_assert(kGoalDirY == kGoalDirX + 1 && kGoalDirZ == kGoalDirX + 2 && kGoalDistance == kGoalDirX + 3);
+static_assert(kGlobalDirY == kGlobalDirX + 1 && kGlobalDirZ == kGlobalDirX + 2 && kGlobalDistance == kGlobalDirX + 3);
+
 }  // namespace
 
 WindowSpec::WindowSpec(core::Connectivity connectivity, const ObservationSettings& settings, bool hover)
@@ -100,16 +118,7 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
     f[kOffsetX] = static_cast<float>(o[0]) * inv_rxy;
     f[kOffsetY] = static_cast<float>(o[1]) * inv_rxy;
     f[kOffsetZ] = static_cast<float>(o[2]) * inv_rz;
-    const double gx = goal.x - c.x;
-    const double gy = goal.y - c.y;
-    const double gz = goal.z - c.z;
-    const double dist = std::sqrt(gx * gx + gy * gy + gz * gz);
-    if (dist > 0.0) {
-      f[kGoalDirX] = static_cast<float>(gx / dist);
-      f[kGoalDirY] = static_cast<float>(gy / dist);
-      f[kGoalDirZ] = static_cast<float>(gz / dist);
-    }
-    f[kGoalDistance] = static_cast<float>(std::log1p(dist) / kLog65);
+    writeGoalDirection(c, goal, f + kGoalDirX);
     const double d = field.at(c);
     if (std::isfinite(d) && std::isfinite(d_agent)) {
       f[kGeodesicDelta] = static_cast<float>(std::clamp((d - d_agent) / 2.0, -2.0, 2.0));
@@ -127,16 +136,7 @@ void buildObservation(const WindowSpec& window, const core::World& world, const 
   g[kGeodesicNear] = static_cast<float>(std::exp(-d / 20.0));
   g[kGeodesicLog] = static_cast<float>(std::log1p(d) / kLog65);
   g[kStepFraction] = max_steps > 0 ? static_cast<float>(step) / static_cast<float>(max_steps) : 0.0f;
-  const double gx = goal.x - agent.x;
-  const double gy = goal.y - agent.y;
-  const double gz = goal.z - agent.z;
-  const double dist = std::sqrt(gx * gx + gy * gy + gz * gz);
-  if (dist > 0.0) {
-    g[kGlobalDirX] = static_cast<float>(gx / dist);
-    g[kGlobalDirY] = static_cast<float>(gy / dist);
-    g[kGlobalDirZ] = static_cast<float>(gz / dist);
-  }
-  g[kGlobalDistance] = static_cast<float>(std::log1p(dist) / kLog65);
+  writeGoalDirection(agent, goal, g + kGlobalDirX);
   const auto blocked = [&](const core::Cell& c) { return grid.occupied(c); };
   for (int a = 0; a < window.actionCount(); ++a) {
     const core::Move& m = window.actionMove(a);
