@@ -167,7 +167,11 @@ TEST_P(OutsideCells, DoNotChangeTheEmbeddingsOfValidCells) {
     if (in.valid[0][i].item<double>() < 0.5) other[0][i] = 100.0;
   }
   ASSERT_FALSE(torch::equal(other, in.nodes));
-  EXPECT_TRUE(torch::allclose(enc->forward(in.nodes, in.valid), enc->forward(other, in.valid), 1e-5, 1e-6));
+  const torch::Tensor base = enc->forward(in.nodes, in.valid);
+  const torch::Tensor changed = enc->forward(other, in.valid);
+  EXPECT_TRUE(torch::allclose(base, changed, 1e-5, 1e-6))
+      << "largest difference " << (base - changed).abs().max().item<double>() << " at embeddings up to "
+      << base.abs().max().item<double>();
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, OutsideCells,
