@@ -1,13 +1,12 @@
 #include "cli/scenario_source.hpp"
 
 #include <filesystem>
-#include <optional>
-#include <sstream>
 
 #include "core/builtin_scenarios.hpp"
 #include "core/error.hpp"
 #include "core/io/movingai.hpp"
 #include "core/io/octomap_io.hpp"
+#include "core/io/option_values.hpp"
 #include "core/io/scenario_json.hpp"
 
 namespace gmaponet::cli {
@@ -36,43 +35,15 @@ bool ScenarioSource::given() const {
   return !scenario_file.empty() || !builtin.empty() || !map_file.empty() || !procedural_size.empty();
 }
 
-namespace {
-
-// Integers separated by `sep`; nullopt on anything else (empty parts, trailing characters).
-std::optional<std::vector<int>> parseInts(const std::string& text, char sep) {
-  if (text.empty() || text.back() == sep) return std::nullopt;
-  std::vector<int> v;
-  std::stringstream ss(text);
-  std::string part;
-  while (std::getline(ss, part, sep)) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stoi(part, &used));
-      if (used != part.size()) return std::nullopt;
-    } catch (const std::exception&) {
-      return std::nullopt;
-    }
-  }
-  return v;
-}
-
-}  // namespace
-
 core::Cell parseCell(const std::string& text, const std::string& option) {
-  const auto v = parseInts(text, ',');
-  if (v && v->size() == 2) return {(*v)[0], (*v)[1], 0};
-  if (v && v->size() == 3) return {(*v)[0], (*v)[1], (*v)[2]};
-  throw InputError("command line", option, "expected integers x,y or x,y,z, got '" + text + "'");
+  return core::io::parseCellOption(text, option);
 }
 
 void parseGridSize(const std::string& text, const std::string& option, core::ProceduralSettings& settings) {
-  const auto v = parseInts(text, 'x');
-  if (!v || (v->size() != 2 && v->size() != 3)) {
-    throw InputError("command line", option, "expected WxH or WxHxD, got '" + text + "'");
-  }
-  settings.nx = (*v)[0];
-  settings.ny = (*v)[1];
-  settings.nz = v->size() == 3 ? (*v)[2] : 1;
+  const auto size = core::io::parseGridSizeOption(text, option);
+  settings.nx = size[0];
+  settings.ny = size[1];
+  settings.nz = size[2];
 }
 
 core::ProceduralSettings ScenarioSource::proceduralSettings() const {
@@ -99,8 +70,10 @@ core::Scenario ScenarioSource::resolve() const {
     }
   }
   if (!procedural_size.empty()) {
+    // Settings are judged (and named) apart: only the generator's own failure is wrapped here.
+    const core::ProceduralSettings settings = proceduralSettings();
     try {
-      return core::generateProcedural(proceduralSettings());
+      return core::generateProcedural(settings);
     } catch (const std::runtime_error& e) {
       throw InputError("command line", "--procedural", e.what());
     }

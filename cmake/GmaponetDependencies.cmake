@@ -20,6 +20,7 @@ target_include_directories(gmaponet_dep_octomap SYSTEM INTERFACE ${OCTOMAP_INCLU
 target_link_libraries(gmaponet_dep_octomap INTERFACE ${OCTOMAP_LIBRARIES})
 add_library(gmaponet::dep::octomap ALIAS gmaponet_dep_octomap)
 
+if(NOT GMAPONET_PARSERS_ONLY)
 # OMPL 1.5.2 exports variables, no target. Boost serialization/filesystem/system are needed at link time.
 find_package(ompl REQUIRED)
 find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
@@ -46,6 +47,7 @@ add_library(gmaponet::dep::dynamicedt3d ALIAS gmaponet_dep_dynamicedt3d)
 set(_gmaponet_saved_cxx_flags "${CMAKE_CXX_FLAGS}")
 find_package(Torch REQUIRED)
 set(CMAKE_CXX_FLAGS "${_gmaponet_saved_cxx_flags}")
+endif()  # NOT GMAPONET_PARSERS_ONLY
 
 if(GMAPONET_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -8,6 +8,7 @@ add_library(gmaponet_core
   output_files.cpp
   planner.cpp
   procedural.cpp
+  resource_limits.cpp
   reachability.cpp
   scenario.cpp
   trajectory.cpp
@@ -18,9 +19,11 @@ add_library(gmaponet_core
   export/flight_formats.cpp
   export/flight_track.cpp
   export/geo_frame.cpp
+  io/input_file.cpp
   io/json_reader.cpp
   io/movingai.cpp
   io/octomap_io.cpp
+  io/option_values.cpp
   io/path_io.cpp
   io/scenario_json.cpp
 )

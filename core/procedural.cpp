@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/reachability.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::core {
 
@@ -15,7 +16,7 @@ void ProceduralSettings::validate() const {
     throw std::invalid_argument("procedural." + field + " " + rule);
   };
   if (nx < 2 || ny < 2 || nz < 1) fail("size", "must be at least 2x2x1");
-  if (static_cast<double>(nx) * ny * nz > 5.0e7) fail("size", "is too large (more than 5e7 cells)");
+  if (const std::string problem = gridLimitProblem(nx, ny, nz); !problem.empty()) fail("size", problem);
   if (!(cell_size_m > 0.0)) fail("cell_size_m", "must be > 0");
   if (!(density >= 0.0 && density <= 0.6)) fail("density", "must lie in [0, 0.6]");
   if (moving < 0) fail("moving", "must be >= 0");

@@ -49,15 +49,7 @@ std::vector<BenchProblem> movingAiProblems(const std::string& scen_path, const s
       }
       world = std::make_shared<const core::World>(core::io::readMovingAiAnyMap(map_path.string()));
     }
-    if (!world->grid().inBounds(e.start) || !world->grid().inBounds(e.goal)) {
-      throw core::InputError(scen_path, "line " + std::to_string(e.line),
-                             "start or goal outside map '" + e.map_name + "'");
-    }
-    if (!world->staticFree(e.start) || !world->staticFree(e.goal)) {
-      throw core::InputError(scen_path, "line " + std::to_string(e.line),
-                             std::string(world->staticFree(e.start) ? "goal" : "start") +
-                                 " inside an obstacle of map '" + e.map_name + "'");
-    }
+    core::io::checkProblemOnMap(e, world->grid(), scen_path);
     out.push_back(
         {e.map_name, world, e.start, e.goal, e.optimal_length * world->cellSize(), e.line, core::UavParams{}, 0.0});
   }

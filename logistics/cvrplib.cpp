@@ -2,11 +2,12 @@
 
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/io/input_file.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::logistics {
 
@@ -23,9 +24,10 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-CvrpInstance readCvrplib(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open file");
+CvrpInstance readCvrplib(const std::string& path) { return parseCvrplib(core::io::readInputFile(path), path); }
+
+CvrpInstance parseCvrplib(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   CvrpInstance inst;
   int dimension = 0;
   std::string format;
@@ -54,6 +56,16 @@ CvrpInstance readCvrplib(const std::string& path) {
             fail("DIMENSION must be an integer");
           }
           if (dimension < 2) fail("DIMENSION must be >= 2");
+          // The distance matrix is dense: check its size before anything is allocated. Every node
+          // also needs a demand line of at least 4 bytes ("N D\n"), so the text bounds it too.
+          const std::string problem = core::memoryLimitProblem(
+              8.0 * static_cast<double>(dimension) * static_cast<double>(dimension),
+              "the " + std::to_string(dimension) + "x" + std::to_string(dimension) + " distance matrix");
+          if (!problem.empty()) fail(problem);
+          if (static_cast<double>(dimension) > static_cast<double>(text.size()) / 4.0) {
+            fail("DIMENSION " + std::to_string(dimension) + " needs more lines than the " +
+                 std::to_string(text.size()) + "-byte file can hold");
+          }
         } else if (key == "CAPACITY") {
           try {
             inst.problem.capacity = std::stod(value);
@@ -62,7 +74,7 @@ CvrpInstance readCvrplib(const std::string& path) {
           }
         } else if (key == "EDGE_WEIGHT_TYPE") {
           inst.edge_weight_type = value;
-          if (value != "EUC_2D" && value != "EXPLICIT") fail("unsupported EDGE_WEIGHT_TYPE " + value);
+          if (value != "EUC_2D" && value != "EXPLICIT") fail("unsupported EDGE_WEIGHT_TYPE " + core::excerpt(value));
         } else if (key == "EDGE_WEIGHT_FORMAT") {
           format = value;
         }
@@ -71,7 +83,7 @@ CvrpInstance readCvrplib(const std::string& path) {
       section = t;
       if (section != "NODE_COORD_SECTION" && section != "DEMAND_SECTION" && section != "DEPOT_SECTION" &&
           section != "EDGE_WEIGHT_SECTION" && section != "DISPLAY_DATA_SECTION") {
-        fail("unknown section " + section);
+        fail("unknown section " + core::excerpt(section));
       }
       if (dimension < 2) fail(section + " before DIMENSION");
       if (section == "NODE_COORD_SECTION") inst.coords.assign(static_cast<std::size_t>(dimension), {0.0, 0.0});
@@ -140,7 +152,7 @@ CvrpInstance readCvrplib(const std::string& path) {
       for (std::size_t i = 0; i < n; ++i)
         for (std::size_t j = 0; j <= i; ++j) d[i][j] = d[j][i] = take();
     } else {
-      throw InputError(path, "EDGE_WEIGHT_FORMAT", "unsupported format '" + format + "'");
+      throw InputError(path, "EDGE_WEIGHT_FORMAT", "unsupported format '" + core::excerpt(format) + "'");
     }
     if (k != weights.size()) throw InputError(path, "EDGE_WEIGHT_SECTION", "too many weights");
   } else {
@@ -157,8 +169,11 @@ CvrpInstance readCvrplib(const std::string& path) {
 }
 
 CvrpSolutionFile readCvrpSolution(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "", "cannot open file");
+  return parseCvrpSolution(core::io::readInputFile(path), path);
+}
+
+CvrpSolutionFile parseCvrpSolution(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   CvrpSolutionFile sol;
   bool have_cost = false;
   std::string line;
@@ -181,7 +196,7 @@ CvrpSolutionFile readCvrpSolution(const std::string& path) {
       if (!(ls >> sol.cost)) throw InputError(path, "line " + std::to_string(line_no), "expected \"Cost N\"");
       have_cost = true;
     } else {
-      throw InputError(path, "line " + std::to_string(line_no), "unexpected line \"" + t + "\"");
+      throw InputError(path, "line " + std::to_string(line_no), "unexpected line \"" + core::excerpt(t) + "\"");
     }
   }
   if (!have_cost) throw InputError(path, "Cost", "missing");

@@ -17,7 +17,11 @@ struct CvrpInstance {
 };
 
 /// Throws core::InputError naming the file and the line for anything malformed.
+/// The dense distance matrix (8 bytes × DIMENSION²) is checked against the memory limit
+/// (core/resource_limits.hpp) before it is allocated.
 CvrpInstance readCvrplib(const std::string& path);
+/// The same on text in memory; `source` names it in errors.
+CvrpInstance parseCvrplib(const std::string& text, const std::string& source);
 
 /// A `.sol` file: "Route #k: c1 c2 …" lines (customer ids = node number − 1, as in CVRPLIB) and "Cost N".
 struct CvrpSolutionFile {
@@ -25,5 +29,6 @@ struct CvrpSolutionFile {
   double cost = 0.0;
 };
 CvrpSolutionFile readCvrpSolution(const std::string& path);
+CvrpSolutionFile parseCvrpSolution(const std::string& text, const std::string& source);
 
 }  // namespace gmaponet::logistics

@@ -74,6 +74,7 @@ DeliveryInstance deliveryFromJson(const nlohmann::json& json, const std::string&
   d.fleet.count = fleet.at("count").integer();
   if (d.fleet.count < 1) fleet.at("count").fail("must be >= 1");
   d.fleet.capacity_kg = fleet.at("capacity_kg").positive();
+  if (d.fleet.capacity_kg > core::io::kMaxLoad_kg) fleet.at("capacity_kg").fail("above the load range");
   const JsonField cs = root.at("customers");
   if (cs.size() == 0) cs.fail("needs at least one customer");
   for (std::size_t i = 0; i < cs.size(); ++i) {
@@ -84,8 +85,7 @@ DeliveryInstance deliveryFromJson(const nlohmann::json& json, const std::string&
     cu.cell = cellFrom(c.at("cell"));
     checkFree(c.at("cell"), w, cu.cell);
     if (cu.cell == d.depot) c.at("cell").fail("customer at the depot");
-    cu.load_kg = c.at("load_kg").number();
-    if (cu.load_kg < 0.0) c.at("load_kg").fail("must be >= 0");
+    cu.load_kg = c.at("load_kg").numberIn(0.0, core::io::kMaxLoad_kg);
     if (cu.load_kg > d.fleet.capacity_kg) c.at("load_kg").fail("exceeds fleet.capacity_kg");
     d.customers.push_back(cu);
   }

@@ -27,7 +27,15 @@ gmaponet_test_suite(core_tests
     core/validator_test.cpp
     core/export_formats_test.cpp
     core/export_geo_test.cpp
+    core/input_limits_test.cpp
   LIBS gmaponet::core)
+
+# Hostile-input builds (GMAPONET_PARSERS_ONLY: the sanitizer and fuzz builds) stop here, with the
+# parsers' own tests: core above, CVRPLIB (in the router tests) below, and the fuzz replays.
+if(GMAPONET_PARSERS_ONLY)
+  gmaponet_test_suite(logistics_tests SOURCES logistics/router_test.cpp LIBS gmaponet::logistics)
+  return()
+endif()
 
 gmaponet_test_suite(baselines_tests
   SOURCES

@@ -99,7 +99,9 @@ namespace {
 
 // Reads {x_m, y_m, z_m, lat_deg, lon_deg, alt_m}, checking that both halves describe the same place.
 void readPlace(const JsonField& f, const GeoFrame& frame, Vec3& local, GeoPoint& geo) {
-  local = Vec3(f.at("x_m").number(), f.at("y_m").number(), f.at("z_m").number());
+  local = Vec3(f.at("x_m").numberIn(-kMaxCoordinate_m, kMaxCoordinate_m),
+               f.at("y_m").numberIn(-kMaxCoordinate_m, kMaxCoordinate_m),
+               f.at("z_m").numberIn(-kMaxCoordinate_m, kMaxCoordinate_m));
   geo = {f.at("lat_deg").number(), f.at("lon_deg").number(), f.at("alt_m").number()};
   const GeoPoint expected = frame.toGeo(local);
   if (std::abs(expected.latitude_deg - geo.latitude_deg) > kDegreeTolerance) {
@@ -128,25 +130,24 @@ FlightTrack readTrajectoryJson(const nlohmann::json& json, const std::string& so
   const JsonField origin = root.at("origin");
   track.origin.latitude_deg = origin.at("latitude_deg").number();
   track.origin.longitude_deg = origin.at("longitude_deg").number();
-  track.origin.altitude_m = origin.at("altitude_m").number();
+  track.origin.altitude_m = origin.at("altitude_m").numberIn(-kMaxCoordinate_m, kMaxCoordinate_m);
   if (std::abs(track.origin.latitude_deg) > 90.0) origin.at("latitude_deg").fail("must lie in [-90, 90]");
   if (std::abs(track.origin.longitude_deg) > 180.0) origin.at("longitude_deg").fail("must lie in [-180, 180]");
   const GeoFrame frame(track.origin);
   readPlace(root.at("home"), frame, track.home_m, track.home);
-  track.load_kg = root.at("load_kg").number();
-  if (track.load_kg < 0.0) root.at("load_kg").fail("must be >= 0");
+  track.load_kg = root.at("load_kg").numberIn(0.0, kMaxLoad_kg);
   track.cruise_speed_mps = root.at("cruise_speed_mps").positive();
+  if (track.cruise_speed_mps > kMaxSpeed_mps) root.at("cruise_speed_mps").fail("above the speed range");
   track.altitude_from_eq33 = root.has("altitude_from_eq33") && root.at("altitude_from_eq33").boolean();
   const JsonField points = root.at("points");
   if (points.size() < 2) points.fail("needs at least two points");
   for (std::size_t i = 0; i < points.size(); ++i) {
     const JsonField f = points.at(i);
     TrackPoint p;
-    p.t_s = f.at("t_s").number();
+    p.t_s = f.at("t_s").numberIn(-kMaxTime_s, kMaxTime_s);
     if (i > 0 && p.t_s < track.points.back().t_s) f.at("t_s").fail("times must not decrease");
     readPlace(f, frame, p.local_m, p.geo);
-    p.speed_mps = f.at("speed_mps").number();
-    if (p.speed_mps < 0.0) f.at("speed_mps").fail("must be >= 0");
+    p.speed_mps = f.at("speed_mps").numberIn(0.0, kMaxSpeed_mps);
     track.points.push_back(p);
   }
   try {

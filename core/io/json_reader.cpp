@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <limits>
-#include <sstream>
+
+#include "core/io/input_file.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::core::io {
 
@@ -30,6 +32,7 @@ std::size_t JsonField::size() const {
 
 double JsonField::number() const {
   if (!value_->is_number()) fail("expected a number, got " + typeName());
+  // Integers beyond 2^53 lose precision as doubles but stay finite; they are judged by the field.
   const double v = value_->get<double>();
   if (!std::isfinite(v)) fail("expected a finite number");
   return v;
@@ -37,15 +40,28 @@ double JsonField::number() const {
 
 double JsonField::positive() const {
   const double v = number();
-  if (!(v > 0.0)) fail("must be > 0, got " + value_->dump());
+  if (!(v > 0.0)) fail("must be > 0, got " + excerpt(value_->dump()));
   return v;
 }
 
 int JsonField::integer() const {
-  if (!value_->is_number_integer()) fail("expected an integer, got " + typeName() + " " + value_->dump());
-  const auto v = value_->get<long long>();
-  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) fail("integer out of range");
+  if (!value_->is_number_integer()) fail("expected an integer, got " + typeName() + " " + excerpt(value_->dump()));
+  // Unsigned values above INT64_MAX would wrap if read as signed.
+  if (value_->is_number_unsigned() &&
+      value_->get<std::uint64_t>() > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+    fail("integer out of range, got " + excerpt(value_->dump()));
+  }
+  const auto v = value_->get<std::int64_t>();
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    fail("integer out of range, got " + excerpt(value_->dump()));
+  }
   return static_cast<int>(v);
+}
+
+double JsonField::numberIn(double lo, double hi) const {
+  const double v = number();
+  if (v < lo || v > hi) fail("must lie in [" + excerpt(nlohmann::json(lo).dump()) + ", " + excerpt(nlohmann::json(hi).dump()) + "], got " + excerpt(value_->dump()));
+  return v;
 }
 
 bool JsonField::boolean() const {
@@ -81,16 +97,40 @@ void JsonField::allowOnly(const std::vector<std::string>& allowed) const {
 
 std::string JsonField::typeName() const { return value_->type_name(); }
 
-nlohmann::json readJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+namespace {
+
+// Thrown from the parser callback to stop at the first value nested too deep.
+struct TooDeep {
+  std::size_t depth;
+};
+
+}  // namespace
+
+nlohmann::json parseJson(const std::string& text, const std::string& source) {
+  using nlohmann::json;
+  // The callback sees every value start; refusing deep ones bounds the parser's and the destructor's
+  // work (a document of a million '[' would otherwise be built, then torn down recursively).
+  const json::parser_callback_t limit_depth = [](int depth, json::parse_event_t event, json&) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= kMaxJsonDepth) {
+      throw TooDeep{static_cast<std::size_t>(depth)};
+    }
+    return true;
+  };
   try {
-    return nlohmann::json::parse(buffer.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, "byte " + std::to_string(e.byte), std::string("malformed JSON: ") + e.what());
+    return json::parse(text, limit_depth);
+  } catch (const TooDeep&) {
+    throw InputError(source, "", "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  } catch (const json::parse_error& e) {
+    throw InputError(source, "byte " + std::to_string(e.byte), std::string("malformed JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double ("1e999").
+    throw InputError(source, "", std::string("number out of range: ") + e.what());
+  } catch (const json::exception& e) {
+    throw InputError(source, "", std::string("malformed JSON: ") + e.what());
   }
 }
+
+nlohmann::json readJsonFile(const std::string& path) { return parseJson(readInputFile(path, kJsonBytesPerTextByte), path); }
 
 }  // namespace gmaponet::core::io

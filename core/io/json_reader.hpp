@@ -12,6 +12,14 @@
 
 namespace gmaponet::core::io {
 
+/// Ranges of numbers accepted on input; values outside are input errors rather than infinities or
+/// NaNs later. Generous for any real flight: 10 000 km, a 100 km cell, 10 km/s, ~30 years, 1 t.
+inline constexpr double kMaxCoordinate_m = 1e7;
+inline constexpr double kMaxCellSize_m = 1e5;
+inline constexpr double kMaxSpeed_mps = 1e4;
+inline constexpr double kMaxTime_s = 1e9;
+inline constexpr double kMaxLoad_kg = 1e3;
+
 /// A view of one JSON value together with where it came from. Every accessor throws InputError
 /// "<file>: <path>: <problem>" on a missing key or a wrong type.
 class JsonField {
@@ -33,6 +41,8 @@ class JsonField {
   double number() const;
   /// A number that is finite and > 0 (sizes, speeds, resolutions).
   double positive() const;
+  /// A number in [lo, hi] (out-of-range values are input errors, never inf or NaN downstream).
+  double numberIn(double lo, double hi) const;
   int integer() const;
   bool boolean() const;
   std::string string() const;
@@ -58,8 +68,15 @@ class JsonField {
   std::string path_;
 };
 
-/// Parses a JSON file; throws InputError naming the file (missing, unreadable, or malformed with the
-/// parser's byte position).
+/// Deepest nesting of arrays and objects a JSON input may have (our formats need at most 6).
+inline constexpr int kMaxJsonDepth = 64;
+
+/// Parses JSON text; throws InputError naming `source` when it is malformed (with the parser's byte
+/// position), nested deeper than kMaxJsonDepth, or holds a number out of the range of a double.
+nlohmann::json parseJson(const std::string& text, const std::string& source);
+
+/// Reads and parses a JSON file; throws InputError naming the file (missing, unreadable, too large for
+/// the memory limit, or as parseJson).
 nlohmann::json readJsonFile(const std::string& path);
 
 }  // namespace gmaponet::core::io

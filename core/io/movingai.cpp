@@ -1,10 +1,13 @@
 #include "core/io/movingai.hpp"
 
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "core/error.hpp"
+#include "core/io/input_file.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::core::io {
 
@@ -14,14 +17,17 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// Line-by-line reader that remembers the line number for error messages and strips '\r'.
+// Line-by-line reader over text in memory that remembers the line number for error messages and
+// strips '\r'.
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : path_(path), in_(path, std::ios::binary) {
-    if (!in_) throw InputError(path, "", "cannot open file");
-  }
+  LineReader(const std::string& text, const std::string& source) : source_(source), text_(text) {}
   bool next(std::string& line) {
-    if (!std::getline(in_, line)) return false;
+    if (pos_ >= text_.size()) return false;
+    const std::size_t end = text_.find('\n', pos_);
+    const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
+    line.assign(text_.substr(pos_, stop - pos_));
+    pos_ = end == std::string_view::npos ? text_.size() : end + 1;
     ++number_;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     return true;
@@ -32,15 +38,19 @@ class LineReader {
     return line;
   }
   [[noreturn]] void fail(const std::string& problem, int line = -1) const {
-    throw InputError(path_, "line " + std::to_string(line < 0 ? number_ : line), problem);
+    throw InputError(source_, "line " + std::to_string(line < 0 ? number_ : line), problem);
   }
   int number() const { return number_; }
+  const std::string& source() const { return source_; }
 
  private:
-  std::string path_;
-  std::ifstream in_;
+  std::string source_;
+  std::string_view text_;
+  std::size_t pos_ = 0;
   int number_ = 0;
 };
+
+std::string quotedLine(const std::string& line) { return "\"" + excerpt(line) + "\""; }
 
 // Parses "<key> <int>" exactly.
 int keyedInt(LineReader& r, const std::string& line, const std::string& key) {
@@ -48,8 +58,8 @@ int keyedInt(LineReader& r, const std::string& line, const std::string& key) {
   std::string k;
   long long v = 0;
   std::string rest;
-  if (!(is >> k >> v) || k != key || (is >> rest)) r.fail("expected \"" + key + " <integer>\", got \"" + line + "\"");
-  if (v <= 0 || v > 1000000) r.fail(key + " must be a positive size, got " + std::to_string(v));
+  if (!(is >> k >> v) || k != key || (is >> rest)) r.fail("expected \"" + key + " <integer>\", got " + quotedLine(line));
+  if (v <= 0 || v > 1000000) r.fail(key + " must be a positive size up to 1000000, got " + std::to_string(v));
   return static_cast<int>(v);
 }
 
@@ -57,10 +67,10 @@ std::string fileName(const std::string& path) { return std::filesystem::path(pat
 
 }  // namespace
 
-VoxelGrid readMovingAiMap(const std::string& path) {
-  LineReader r(path);
+VoxelGrid parseMovingAiMap(const std::string& text, const std::string& source) {
+  LineReader r(text, source);
   const std::string type = r.expect("\"type octile\"");
-  if (type.rfind("type", 0) != 0) r.fail("expected \"type <name>\", got \"" + type + "\"");
+  if (type.rfind("type", 0) != 0) r.fail("expected \"type <name>\", got " + quotedLine(type));
   int height = 0;
   int width = 0;
   // height and width may come in either order.
@@ -71,12 +81,17 @@ VoxelGrid readMovingAiMap(const std::string& path) {
     } else if (line.rfind("width", 0) == 0) {
       width = keyedInt(r, line, "width");
     } else {
-      r.fail("expected \"height H\" or \"width W\", got \"" + line + "\"");
+      r.fail("expected \"height H\" or \"width W\", got " + quotedLine(line));
     }
   }
   if (height == 0 || width == 0) r.fail("needs both height and width");
+  {
+    const std::string problem = gridLimitProblem(width, height, 1);
+    if (!problem.empty()) r.fail(problem);
+  }
   if (r.expect("\"map\"") != "map") r.fail("expected \"map\"");
-  VoxelGrid grid(width, height, 1, 1.0);
+  // Rows are collected first, so that what is allocated never exceeds the bytes actually present.
+  std::vector<std::uint8_t> blocked;
   std::string row;
   for (int y = 0; y < height; ++y) {
     if (!r.next(row)) r.fail("map has " + std::to_string(y) + " rows, header says " + std::to_string(height), r.number() + 1);
@@ -87,13 +102,13 @@ VoxelGrid readMovingAiMap(const std::string& path) {
       switch (row[static_cast<std::size_t>(x)]) {
         case '.':
         case 'G':
-        case 'S': break;
+        case 'S': blocked.push_back(0); break;
         case '@':
         case 'O':
         case 'T':
-        case 'W': grid.setOccupied({x, y, 0}); break;
+        case 'W': blocked.push_back(1); break;
         default:
-          r.fail("bad map character '" + std::string(1, row[static_cast<std::size_t>(x)]) + "' at column " +
+          r.fail("bad map character '" + excerpt(row.substr(static_cast<std::size_t>(x), 1)) + "' at column " +
                  std::to_string(x));
       }
     }
@@ -101,44 +116,51 @@ VoxelGrid readMovingAiMap(const std::string& path) {
   while (r.next(row)) {
     if (!row.empty()) r.fail("unexpected content after the last map row");
   }
+  VoxelGrid grid(width, height, 1, 1.0);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      if (blocked[static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)]) {
+        grid.setOccupied({x, y, 0});
+      }
+    }
   return grid;
 }
 
-VoxelGrid readMovingAi3dMap(const std::string& path) {
-  LineReader r(path);
+VoxelGrid parseMovingAi3dMap(const std::string& text, const std::string& source) {
+  LineReader r(text, source);
   const std::string header = r.expect("\"voxel X Y Z\"");
   std::istringstream hs(header);
   std::string key;
   long long nx = 0, ny = 0, nz = 0;
   std::string rest;
   if (!(hs >> key >> nx >> ny >> nz) || key != "voxel" || (hs >> rest)) {
-    r.fail("expected \"voxel X Y Z\", got \"" + header + "\"");
+    r.fail("expected \"voxel X Y Z\", got " + quotedLine(header));
   }
-  if (nx <= 0 || ny <= 0 || nz <= 0 || nx > 100000 || ny > 100000 || nz > 100000) r.fail("sizes must be positive");
-  if (static_cast<double>(nx) * ny * nz > 2.0e9) r.fail("grid too large");
+  if (nx <= 0 || ny <= 0 || nz <= 0 || nx > 1000000 || ny > 1000000 || nz > 1000000) {
+    r.fail("sizes must be positive, up to 1000000");
+  }
+  {
+    // A voxel list may be sparse, so the bytes present do not bound the grid: the limits do.
+    const std::string problem = gridLimitProblem(nx, ny, nz);
+    if (!problem.empty()) r.fail(problem);
+  }
   VoxelGrid grid(static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz), 1.0);
   std::string line;
   while (r.next(line)) {
     if (line.empty()) continue;
     std::istringstream ls(line);
     long long x = 0, y = 0, z = 0;
-    if (!(ls >> x >> y >> z) || (ls >> rest)) r.fail("expected \"x y z\", got \"" + line + "\"");
-    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) r.fail("voxel outside the map: \"" + line + "\"");
+    if (!(ls >> x >> y >> z) || (ls >> rest)) r.fail("expected \"x y z\", got " + quotedLine(line));
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) r.fail("voxel outside the map: " + quotedLine(line));
     grid.setOccupied({static_cast<int>(x), static_cast<int>(y), static_cast<int>(z)});
   }
   return grid;
 }
 
-VoxelGrid readMovingAiAnyMap(const std::string& path) {
-  if (endsWith(path, ".3dmap")) return readMovingAi3dMap(path);
-  if (endsWith(path, ".map")) return readMovingAiMap(path);
-  throw InputError(path, "", "unknown map format (expected .map or .3dmap)");
-}
-
-std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
-  LineReader r(path);
+std::vector<MovingAiProblem> parseMovingAiScen(const std::string& text, const std::string& source) {
+  LineReader r(text, source);
   const std::string version = r.expect("\"version 1\"");
-  if (version.rfind("version", 0) != 0) r.fail("expected \"version N\", got \"" + version + "\"");
+  if (version.rfind("version", 0) != 0) r.fail("expected \"version N\", got " + quotedLine(version));
   std::vector<MovingAiProblem> out;
   std::string line;
   while (r.next(line)) {
@@ -146,12 +168,14 @@ std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
     std::istringstream ls(line);
     MovingAiProblem p;
     std::string map;
-    int w = 0, h = 0;
     std::string rest;
-    if (!(ls >> p.bucket >> map >> w >> h >> p.start.x >> p.start.y >> p.goal.x >> p.goal.y >> p.optimal_length) ||
+    if (!(ls >> p.bucket >> map >> p.map_width >> p.map_height >> p.start.x >> p.start.y >> p.goal.x >> p.goal.y >>
+          p.optimal_length) ||
         (ls >> rest)) {
-      r.fail("expected \"bucket map width height sx sy gx gy optimal\", got \"" + line + "\"");
+      r.fail("expected \"bucket map width height sx sy gx gy optimal\", got " + quotedLine(line));
     }
+    const int w = p.map_width;
+    const int h = p.map_height;
     if (w <= 0 || h <= 0) r.fail("map width and height must be positive");
     if (p.start.x < 0 || p.start.y < 0 || p.start.x >= w || p.start.y >= h || p.goal.x < 0 || p.goal.y < 0 ||
         p.goal.x >= w || p.goal.y >= h) {
@@ -159,6 +183,7 @@ std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
     }
     if (!(p.optimal_length >= 0.0)) r.fail("optimal length must be >= 0");
     p.map_name = fileName(map);
+    if (p.map_name.empty() || p.map_name == "." || p.map_name == "..") r.fail("expected a map file name, got " + quotedLine(map));
     p.line = r.number();
     out.push_back(std::move(p));
   }
@@ -166,13 +191,14 @@ std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
   return out;
 }
 
-std::vector<MovingAiProblem> readMovingAi3dScen(const std::string& path) {
-  LineReader r(path);
+std::vector<MovingAiProblem> parseMovingAi3dScen(const std::string& text, const std::string& source) {
+  LineReader r(text, source);
   const std::string version = r.expect("\"version 1\"");
-  if (version.rfind("version", 0) != 0) r.fail("expected \"version N\", got \"" + version + "\"");
+  if (version.rfind("version", 0) != 0) r.fail("expected \"version N\", got " + quotedLine(version));
   std::string map = r.expect("the map file name");
-  if (map.empty() || map.find(' ') != std::string::npos) r.fail("expected the map file name, got \"" + map + "\"");
+  if (map.empty() || map.find(' ') != std::string::npos) r.fail("expected the map file name, got " + quotedLine(map));
   map = fileName(map);
+  if (map.empty() || map == "." || map == "..") r.fail("expected the map file name, got " + quotedLine(map));
   std::vector<MovingAiProblem> out;
   std::string line;
   while (r.next(line)) {
@@ -183,7 +209,7 @@ std::vector<MovingAiProblem> readMovingAi3dScen(const std::string& path) {
     std::string rest;
     if (!(ls >> p.start.x >> p.start.y >> p.start.z >> p.goal.x >> p.goal.y >> p.goal.z >> p.optimal_length >> ratio) ||
         (ls >> rest)) {
-      r.fail("expected \"sx sy sz gx gy gz optimal ratio\", got \"" + line + "\"");
+      r.fail("expected \"sx sy sz gx gy gz optimal ratio\", got " + quotedLine(line));
     }
     if (p.start.x < 0 || p.start.y < 0 || p.start.z < 0 || p.goal.x < 0 || p.goal.y < 0 || p.goal.z < 0) {
       r.fail("negative coordinate");
@@ -197,10 +223,43 @@ std::vector<MovingAiProblem> readMovingAi3dScen(const std::string& path) {
   return out;
 }
 
+VoxelGrid readMovingAiMap(const std::string& path) { return parseMovingAiMap(readInputFile(path), path); }
+VoxelGrid readMovingAi3dMap(const std::string& path) { return parseMovingAi3dMap(readInputFile(path), path); }
+std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
+  return parseMovingAiScen(readInputFile(path), path);
+}
+std::vector<MovingAiProblem> readMovingAi3dScen(const std::string& path) {
+  return parseMovingAi3dScen(readInputFile(path), path);
+}
+
+VoxelGrid readMovingAiAnyMap(const std::string& path) {
+  if (endsWith(path, ".3dmap")) return readMovingAi3dMap(path);
+  if (endsWith(path, ".map")) return readMovingAiMap(path);
+  throw InputError(path, "", "unknown map format (expected .map or .3dmap)");
+}
+
 std::vector<MovingAiProblem> readMovingAiAnyScen(const std::string& path) {
   if (endsWith(path, ".3dscen")) return readMovingAi3dScen(path);
   if (endsWith(path, ".scen")) return readMovingAiScen(path);
   throw InputError(path, "", "unknown scenario format (expected .scen or .3dscen)");
+}
+
+void checkProblemOnMap(const MovingAiProblem& p, const VoxelGrid& map, const std::string& scen_source) {
+  const std::string field = "line " + std::to_string(p.line);
+  if (p.map_width > 0 && (p.map_width != map.nx() || p.map_height != map.ny())) {
+    throw InputError(scen_source, field,
+                     "declares map '" + p.map_name + "' as " + std::to_string(p.map_width) + "x" +
+                         std::to_string(p.map_height) + ", but the map is " + std::to_string(map.nx()) + "x" +
+                         std::to_string(map.ny()));
+  }
+  if (!map.inBounds(p.start) || !map.inBounds(p.goal)) {
+    throw InputError(scen_source, field, "start or goal outside map '" + p.map_name + "'");
+  }
+  if (map.occupied(p.start) || map.occupied(p.goal)) {
+    throw InputError(scen_source, field,
+                     std::string(map.occupied(p.start) ? "start" : "goal") + " inside an obstacle of map '" +
+                         p.map_name + "'");
+  }
 }
 
 std::string formatMovingAiMap(const VoxelGrid& grid) {

@@ -18,9 +18,13 @@ struct MovingAiProblem {
   Cell goal;
   double optimal_length = 0;  ///< optimal path length (8- or 26-connected, no corner cutting)
   int line = 0;               ///< line number in the scenario file
+  int map_width = 0;          ///< 2D: the map width the line declares; 3D: 0 (not declared)
+  int map_height = 0;         ///< 2D: the map height the line declares; 3D: 0
 };
 
-/// A 2D `.map` as a one-layer grid with 1 m cells. Throws InputError naming the file and line.
+/// A 2D `.map` as a one-layer grid with 1 m cells. Throws InputError naming the file and line; the
+/// declared size is checked against the resource limits (core/resource_limits.hpp) and the grid is
+/// only allocated once every row has been read.
 VoxelGrid readMovingAiMap(const std::string& path);
 /// A `.3dmap` (list of blocked voxels) as a grid with 1 m cells.
 VoxelGrid readMovingAi3dMap(const std::string& path);
@@ -33,6 +37,17 @@ std::vector<MovingAiProblem> readMovingAiScen(const std::string& path);
 std::vector<MovingAiProblem> readMovingAi3dScen(const std::string& path);
 /// Either of the two, chosen by the file extension.
 std::vector<MovingAiProblem> readMovingAiAnyScen(const std::string& path);
+
+/// The same readers on text already in memory; `source` names it in errors (the file readers call these).
+VoxelGrid parseMovingAiMap(const std::string& text, const std::string& source);
+VoxelGrid parseMovingAi3dMap(const std::string& text, const std::string& source);
+std::vector<MovingAiProblem> parseMovingAiScen(const std::string& text, const std::string& source);
+std::vector<MovingAiProblem> parseMovingAi3dScen(const std::string& text, const std::string& source);
+
+/// Checks one problem of scenario file `scen_source` against the map it names: a 2D line's declared
+/// width and height must be the map's, start and goal inside the map and free. Throws InputError
+/// naming the scenario file and the line.
+void checkProblemOnMap(const MovingAiProblem& problem, const VoxelGrid& map, const std::string& scen_source);
 
 /// Writes a grid in `.map` form (one layer) or `.3dmap` form; used by tests and by `export`.
 std::string formatMovingAiMap(const VoxelGrid& grid);

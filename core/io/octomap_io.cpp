@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <sstream>
 
 #include <octomap/OcTree.h>
 
 #include "core/error.hpp"
+#include "core/io/input_file.hpp"
 #include "core/output_files.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::core::io {
 
@@ -29,6 +31,7 @@ Header readHeader(std::istream& in, const std::string& path) {
   auto fail = [&](const std::string& problem) { throw InputError(path, "line " + std::to_string(number), problem); };
   ++number;
   if (!std::getline(in, line)) fail("empty file");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line.rfind(kFileHeader, 0) != 0) fail("not an OctoMap binary file (expected \"" + std::string(kFileHeader) + "\")");
   Header h;
   bool have_size = false;
@@ -48,19 +51,19 @@ Header readHeader(std::istream& in, const std::string& path) {
     }
     if (key == "id") {
       ls >> h.id;
-      if (h.id != "OcTree") fail("unsupported tree type \"" + h.id + "\" (expected OcTree)");
+      if (h.id != "OcTree") fail("unsupported tree type \"" + excerpt(h.id) + "\" (expected OcTree)");
     } else if (key == "size") {
       long long n = -1;
-      if (!(ls >> n) || n < 0) fail("bad node count in \"" + line + "\"");
+      if (!(ls >> n) || n < 0) fail("bad node count in \"" + excerpt(line) + "\"");
       h.size = static_cast<std::size_t>(n);
       have_size = true;
     } else if (key == "res") {
       if (!(ls >> h.resolution) || !(h.resolution > 0.0) || !std::isfinite(h.resolution)) {
-        fail("bad resolution in \"" + line + "\"");
+        fail("bad resolution in \"" + excerpt(line) + "\"");
       }
       have_res = true;
     } else {
-      fail("unknown header line \"" + line + "\"");
+      fail("unknown header line \"" + excerpt(line) + "\"");
     }
   }
   throw InputError(path, "line " + std::to_string(number + 1), "file ends before the \"data\" line");
@@ -68,10 +71,25 @@ Header readHeader(std::istream& in, const std::string& path) {
 
 }  // namespace
 
-OctomapGrid readOctomap(const std::string& path, double resolution_m) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file");
+OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, double resolution_m) {
+  const std::string& path = source;
+  if (!(resolution_m >= 0.0) || !std::isfinite(resolution_m)) {
+    throw InputError(source, "resolution", "must be a finite number >= 0");
+  }
+  std::istringstream in(bytes, std::ios::binary);
   const Header header = readHeader(in, path);
+  // Every node with children takes two bytes (its children's states); leaves live in those bits, so
+  // a tree of N nodes needs at least (N - 1) / 4 bytes. A larger count cannot be what follows.
+  const auto data_bytes = static_cast<std::uint64_t>(bytes.size()) - static_cast<std::uint64_t>(in.tellg());
+  if (header.size > 4 * data_bytes + 1) {
+    throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, but only " +
+                                       std::to_string(data_bytes) + " bytes of tree data follow");
+  }
+  // Resolutions this far apart from the leaf size are typing errors, and would overflow the key math.
+  const double res = resolution_m > 0.0 ? resolution_m : header.resolution;
+  if (res < 1e-6 || res > 1e6 || header.resolution < 1e-6 || header.resolution > 1e6) {
+    throw InputError(path, resolution_m > 0.0 ? "resolution" : "res", "resolution must lie in [1e-6, 1e6] m");
+  }
   octomap::OcTree tree(header.resolution);
   if (header.size > 0) {
     tree.readBinaryData(in);
@@ -85,20 +103,25 @@ OctomapGrid readOctomap(const std::string& path, double resolution_m) {
   if (in.get(extra)) throw InputError(path, "data", "unexpected bytes after the tree data");
   if (header.size == 0 || tree.size() == 0) throw InputError(path, "size", "the tree is empty");
 
-  const double res = resolution_m > 0.0 ? resolution_m : header.resolution;
   double min_x, min_y, min_z, max_x, max_y, max_z;
   tree.getMetricMin(min_x, min_y, min_z);
   tree.getMetricMax(max_x, max_y, max_z);
   const Vec3 lo(std::floor(min_x / res + 1e-9) * res, std::floor(min_y / res + 1e-9) * res,
                 std::floor(min_z / res + 1e-9) * res);
   const Vec3 extent = Vec3(max_x, max_y, max_z) - lo;
-  const auto cells = [&](double e) { return std::max(1, static_cast<int>(std::ceil(e / res - 1e-9))); };
-  const int nx = cells(extent.x());
-  const int ny = cells(extent.y());
-  const int nz = cells(extent.z());
-  if (static_cast<double>(nx) * ny * nz > 2.0e9) {
-    throw InputError(path, "res", "a " + std::to_string(res) + " m grid over this map would be too large");
+  // Counts as doubles first: a tiny resolution over a large tree must not overflow an int.
+  const auto cells = [&](double e) { return std::max(1.0, std::ceil(e / res - 1e-9)); };
+  const double fx = cells(extent.x());
+  const double fy = cells(extent.y());
+  const double fz = cells(extent.z());
+  if (!(fx <= 1e6 && fy <= 1e6 && fz <= 1e6)) {
+    throw InputError(path, resolution_m > 0.0 ? "resolution" : "res",
+                     "a " + std::to_string(res) + " m grid over this map would have more than 1e6 cells on an axis");
   }
+  const int nx = static_cast<int>(fx);
+  const int ny = static_cast<int>(fy);
+  const int nz = static_cast<int>(fz);
+  checkGridLimits(nx, ny, nz, path, resolution_m > 0.0 ? "resolution" : "res");
   OctomapGrid out{VoxelGrid(nx, ny, nz, res), lo, header.resolution, header.size};
   for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
     if (!tree.isNodeOccupied(*it)) continue;
@@ -117,6 +140,10 @@ OctomapGrid readOctomap(const std::string& path, double resolution_m) {
         for (int x = x0; x < x1; ++x) out.grid.setOccupied({x, y, z});
   }
   return out;
+}
+
+OctomapGrid readOctomap(const std::string& path, double resolution_m) {
+  return parseOctomap(readInputFile(path), path, resolution_m);
 }
 
 void writeOctomap(const VoxelGrid& grid, const Vec3& min_corner_m, const std::string& path) {

@@ -21,6 +21,8 @@ struct OctomapGrid {
 /// corner snapped down to a multiple of the resolution. `resolution_m` ≤ 0 keeps the file's resolution.
 /// Throws InputError naming the file and the header line or data problem.
 OctomapGrid readOctomap(const std::string& path, double resolution_m = 0.0);
+/// The same on the bytes of a `.bt` already in memory; `source` names them in errors.
+OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, double resolution_m = 0.0);
 
 /// Writes the grid as a `.bt` at the grid's resolution: occupied cells as occupied leaves, free cells
 /// as free leaves (so that the extent survives), pruned. Atomic (temporary file + rename).

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/output_files.hpp"
+#include "core/resource_limits.hpp"
 
 namespace gmaponet::core::io {
 
@@ -14,9 +15,9 @@ json vecJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 json cellJson(const Cell& c) { return json::array({c.x, c.y, c.z}); }
 
 Vec3 vecFrom(const JsonField& f) {
-  const auto v = f.numbers();
-  if (v.size() != 3) f.fail("expected [x, y, z], got " + std::to_string(v.size()) + " numbers");
-  return {v[0], v[1], v[2]};
+  if (f.size() != 3) f.fail("expected [x, y, z], got " + std::to_string(f.size()) + " values");
+  return {f.at(0).numberIn(-kMaxCoordinate_m, kMaxCoordinate_m), f.at(1).numberIn(-kMaxCoordinate_m, kMaxCoordinate_m),
+          f.at(2).numberIn(-kMaxCoordinate_m, kMaxCoordinate_m)};
 }
 
 Cell cellFrom(const JsonField& f, bool allow_2d) {
@@ -155,8 +156,8 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
   }
   const int nz = dims.size() == 3 ? dims[2] : 1;
   const double cell = wf.at("cell_size_m").positive();
-  const double cells_total = static_cast<double>(dims[0]) * dims[1] * nz;
-  if (cells_total > 4.0e9) size.fail("grid of " + std::to_string(cells_total) + " cells is too large");
+  if (cell > kMaxCellSize_m) wf.at("cell_size_m").fail("must be at most " + std::to_string(kMaxCellSize_m) + " m");
+  checkGridLimits(dims[0], dims[1], nz, source, size.path(), wf.has("terrain_m"));
   VoxelGrid grid(dims[0], dims[1], nz, cell);
 
   auto check_cell = [&](const JsonField& f, const Cell& c) {
@@ -190,16 +191,16 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
   if (wf.has("terrain_m")) {
     const JsonField tf = wf.at("terrain_m");
     if (tf.raw().is_number()) {
-      const double h = tf.number();
+      const double h = tf.numberIn(-kMaxCoordinate_m, kMaxCoordinate_m);
       if (h != 0.0) terrain.assign(static_cast<std::size_t>(dims[0]) * dims[1], h);
     } else {
       if (tf.size() != static_cast<std::size_t>(dims[1])) tf.fail("expected " + std::to_string(dims[1]) + " rows");
       for (int y = 0; y < dims[1]; ++y) {
-        const auto row = tf.at(static_cast<std::size_t>(y)).numbers();
-        if (row.size() != static_cast<std::size_t>(dims[0])) {
-          tf.at(static_cast<std::size_t>(y)).fail("expected " + std::to_string(dims[0]) + " heights");
+        const JsonField row = tf.at(static_cast<std::size_t>(y));
+        if (row.size() != static_cast<std::size_t>(dims[0])) row.fail("expected " + std::to_string(dims[0]) + " heights");
+        for (std::size_t x = 0; x < row.size(); ++x) {
+          terrain.push_back(row.at(x).numberIn(-kMaxCoordinate_m, kMaxCoordinate_m));
         }
-        terrain.insert(terrain.end(), row.begin(), row.end());
       }
     }
   }
@@ -214,8 +215,7 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
       const JsonField path = o.at("waypoints_m");
       if (path.size() == 0) path.fail("needs at least one waypoint");
       for (std::size_t k = 0; k < path.size(); ++k) m.waypoints_m.push_back(vecFrom(path.at(k)));
-      m.speed_mps = o.at("speed_mps").number();
-      if (m.speed_mps < 0.0) o.at("speed_mps").fail("must be >= 0");
+      m.speed_mps = o.at("speed_mps").numberIn(0.0, kMaxSpeed_mps);
       const std::string mode = o.stringOr("mode", "ping_pong");
       if (mode == "ping_pong") {
         m.mode = MotionMode::PingPong;
@@ -230,7 +230,7 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
       } else {
         m.half_extent_m = Vec3::Constant(0.45 * cell);
       }
-      m.phase_s = o.numberOr("phase_s", 0.0);
+      m.phase_s = o.has("phase_s") ? o.at("phase_s").numberIn(-kMaxTime_s, kMaxTime_s) : 0.0;
       movers.push_back(std::move(m));
     }
   }
@@ -241,13 +241,14 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
     of.allowOnly({"latitude_deg", "longitude_deg", "altitude_m"});
     origin.latitude_deg = of.at("latitude_deg").number();
     origin.longitude_deg = of.at("longitude_deg").number();
-    origin.altitude_m = of.numberOr("altitude_m", 0.0);
+    origin.altitude_m = of.has("altitude_m") ? of.at("altitude_m").numberIn(-kMaxCoordinate_m, kMaxCoordinate_m) : 0.0;
     if (std::abs(origin.latitude_deg) > 90.0) of.at("latitude_deg").fail("must lie in [-90, 90]");
     if (std::abs(origin.longitude_deg) > 180.0) of.at("longitude_deg").fail("must lie in [-180, 180]");
   }
 
   s.uav = root.has("uav") ? uavFromJson(root.at("uav")) : UavParams{};
   const double step = wf.has("time_step_s") ? wf.at("time_step_s").positive() : defaultTimeStep(s.uav, cell, nz == 1);
+  if (step > kMaxTime_s) wf.at("time_step_s").fail("must be at most " + std::to_string(kMaxTime_s) + " s");
   try {
     s.world = World(std::move(grid), std::move(terrain), std::move(movers), origin, step);
   } catch (const std::invalid_argument& e) {
@@ -263,8 +264,7 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
   };
   check_end("start", s.start);
   check_end("goal", s.goal);
-  s.load_kg = root.numberOr("load_kg", 0.0);
-  if (s.load_kg < 0.0) root.at("load_kg").fail("must be >= 0");
+  s.load_kg = root.has("load_kg") ? root.at("load_kg").numberIn(0.0, kMaxLoad_kg) : 0.0;
   return s;
 }
 

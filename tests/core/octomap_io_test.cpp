@@ -78,7 +78,10 @@ TEST(OctomapIo, MalformedFilesNameTheProblem) {
       {"nores.bt", "# Octomap OcTree binary file\nid OcTree\nsize 3\ndata\n", "line 4"},
       {"badres.bt", "# Octomap OcTree binary file\nid OcTree\nsize 3\nres -1\ndata\n", "line 4"},
       {"type.bt", "# Octomap OcTree binary file\nid ColorOcTree\n", "line 2"},
-      {"truncated.bt", original.substr(0, original.size() / 2), "data"},
+      // Half the bytes cannot hold the declared node count: refused before the tree is read.
+      {"halved.bt", original.substr(0, original.size() / 2), "size"},
+      {"truncated.bt", original.substr(0, original.size() - 10), "data"},
+      {"huge_count.bt", "# Octomap OcTree binary file\nid OcTree\nsize 4000000000\nres 0.1\ndata\nxx", "size"},
       {"trailing.bt", original + "garbage", "data"},
   };
   for (const auto& c : cases) {
