@@ -50,6 +50,8 @@ CvrpInstance parseCvrplib(const std::string& text, const std::string& path) {
         if (key == "NAME") {
           inst.name = value;
         } else if (key == "DIMENSION") {
+          // Sections are sized when they start: a second DIMENSION would disagree with them.
+          if (dimension != 0) fail("DIMENSION given twice");
           try {
             dimension = std::stoi(value);
           } catch (const std::exception&) {
@@ -188,7 +190,11 @@ CvrpSolutionFile parseCvrpSolution(const std::string& text, const std::string& p
       std::istringstream ls(t.substr(colon + 1));
       Route r;
       int c = 0;
-      while (ls >> c) r.push_back(c);
+      while (ls >> c) {
+        // Customers are numbered from 1 (0 is the depot, never listed).
+        if (c < 1) throw InputError(path, "line " + std::to_string(line_no), "customer ids start at 1, got " + std::to_string(c));
+        r.push_back(c);
+      }
       if (!ls.eof()) throw InputError(path, "line " + std::to_string(line_no), "non-integer customer id");
       sol.routes.push_back(std::move(r));
     } else if (t.rfind("Cost", 0) == 0) {

@@ -69,6 +69,39 @@ Header readHeader(std::istream& in, const std::string& path) {
   throw InputError(path, "line " + std::to_string(number + 1), "file ends before the \"data\" line");
 }
 
+// OctoMap's own reader trusts its input: at the end of the stream it keeps expanding the bits it
+// last read (eight children that all "have children", sixteen levels deep: an 8^16-node tree out of a
+// few bytes), and it never limits the depth. So the serialised tree is walked here first, without
+// allocating a node: one record of 2 bytes per node with children, 2 bits per child (00 unknown,
+// 01 occupied leaf, 10 free leaf, 11 has children), pre-order. Returns the node count.
+std::size_t checkTreeData(const std::string& bytes, std::size_t begin, const std::string& path) {
+  constexpr int kMaxDepth = 16;  // octomap::OcTree keys have 16 bits: leaves sit at depth 16 at most
+  std::vector<int> pending{0};   // depths of the nodes whose records are still to come
+  std::size_t pos = begin;
+  std::size_t nodes = 1;
+  while (!pending.empty()) {
+    const int depth = pending.back();
+    pending.pop_back();
+    if (pos + 2 > bytes.size()) {
+      throw InputError(path, "data", "truncated tree data (a node record is missing at byte " + std::to_string(pos) + ")");
+    }
+    const auto bits = static_cast<unsigned>(static_cast<unsigned char>(bytes[pos])) |
+                      (static_cast<unsigned>(static_cast<unsigned char>(bytes[pos + 1])) << 8);
+    pos += 2;
+    for (int child = 0; child < 8; ++child) {
+      const unsigned code = (bits >> (2 * child)) & 3u;
+      if (code == 0) continue;
+      ++nodes;
+      if (code == 3) {
+        if (depth + 1 >= kMaxDepth) throw InputError(path, "data", "tree deeper than 16 levels");
+        pending.push_back(depth + 1);
+      }
+    }
+  }
+  if (pos != bytes.size()) throw InputError(path, "data", "unexpected bytes after the tree data");
+  return nodes;
+}
+
 }  // namespace
 
 OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, double resolution_m) {
@@ -89,6 +122,17 @@ OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, do
   const double res = resolution_m > 0.0 ? resolution_m : header.resolution;
   if (res < 1e-6 || res > 1e6 || header.resolution < 1e-6 || header.resolution > 1e6) {
     throw InputError(path, resolution_m > 0.0 ? "resolution" : "res", "resolution must lie in [1e-6, 1e6] m");
+  }
+  const auto data_begin = static_cast<std::size_t>(in.tellg());
+  const std::size_t nodes = checkTreeData(bytes, data_begin, path);
+  if (nodes != header.size) {
+    throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, data holds " +
+                                       std::to_string(nodes));
+  }
+  // An inner node of octomap::OcTree costs about 100 bytes (node, child array, allocator overhead).
+  if (const std::string problem = memoryLimitProblem(100.0 * static_cast<double>(nodes), "a tree of " + std::to_string(nodes) + " nodes");
+      !problem.empty()) {
+    throw InputError(path, "size", problem);
   }
   octomap::OcTree tree(header.resolution);
   if (header.size > 0) {
