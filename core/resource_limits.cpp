@@ -80,10 +80,11 @@ std::string gridLimitProblem(std::int64_t nx, std::int64_t ny, std::int64_t nz, 
   const ResourceLimits l = resourceLimits();
   // Doubles: the product of three int64 values may overflow any integer type.
   const double cells = static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz);
-  const double bytes = cells * kGridBytesPerCell +
-                       (with_terrain ? static_cast<double>(nx) * static_cast<double>(ny) * kTerrainBytesPerColumn : 0.0);
-  const std::string grid = "a " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz) +
-                           " grid (" + formatCount(cells) + " cells, " + formatBytes(bytes) + " to load)";
+  const double bytes =
+      cells * kGridBytesPerCell +
+      (with_terrain ? static_cast<double>(nx) * static_cast<double>(ny) * kTerrainBytesPerColumn : 0.0);
+  const std::string grid = "a " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz) + " grid (" +
+                           formatCount(cells) + " cells, " + formatBytes(bytes) + " to load)";
   if (cells > static_cast<double>(l.max_grid_cells)) {
     return grid + " is above the limit of " + std::to_string(l.max_grid_cells) +
            " cells (set GMAPONET_MAX_GRID_CELLS to raise it)";

@@ -15,7 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::string source = "command line";
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
-  const auto named = [&](const std::string& /*option*/, auto&& parse) { return fuzz::parseUnderContract(source, parse); };
+  const auto named = [&](const std::string& /*option*/, auto&& parse) {
+    return fuzz::parseUnderContract(source, parse);
+  };
   // The error must also name the option as its field.
   const auto checkField = [&](const std::string& option, auto&& parse) {
     try {
@@ -43,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if ((*dims)[0] > 0 && (*dims)[1] > 0 && (*dims)[2] > 0 &&
             static_cast<double>((*dims)[0]) * (*dims)[1] * (*dims)[2] >
                 static_cast<double>(core::resourceLimits().max_grid_cells)) {
-          fuzz::require(problem.find("GMAPONET_MAX_GRID_CELLS") != std::string::npos, "limit message says how to raise it");
+          fuzz::require(problem.find("GMAPONET_MAX_GRID_CELLS") != std::string::npos,
+                        "limit message says how to raise it");
         }
       }
       break;

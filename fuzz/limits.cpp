@@ -8,7 +8,7 @@
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   gmaponet::core::ResourceLimits limits;
-  limits.max_grid_cells = std::uint64_t{1} << 18;      // 256 Ki cells
+  limits.max_grid_cells = std::uint64_t{1} << 18;     // 256 Ki cells
   limits.max_memory_bytes = std::uint64_t{16} << 20;  // 16 MiB
   gmaponet::core::setResourceLimits(limits);
   return 0;

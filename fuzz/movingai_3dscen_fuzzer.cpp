@@ -15,8 +15,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (!problems) return 0;
   fuzz::require(!problems->empty(), "no problems returned");
   for (const auto& p : *problems) {
-    fuzz::require(p.start.x >= 0 && p.start.y >= 0 && p.start.z >= 0 && p.goal.x >= 0 && p.goal.y >= 0 &&
-                      p.goal.z >= 0,
+    fuzz::require(p.start.x >= 0 && p.start.y >= 0 && p.start.z >= 0 && p.goal.x >= 0 && p.goal.y >= 0 && p.goal.z >= 0,
                   "coordinates >= 0");
     fuzz::require(std::isfinite(p.optimal_length) && p.optimal_length >= 0.0, "optimal cost finite, >= 0");
     fuzz::require(!p.map_name.empty() && p.map_name.find('/') == std::string::npos, "map name is a file name");

@@ -17,9 +17,8 @@ std::string readInputFile(const std::string& path, std::uint64_t bytes_per_byte)
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "is a folder, not a file");
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec) {
-    const std::string problem =
-        memoryLimitProblem(static_cast<double>(size) * static_cast<double>(bytes_per_byte),
-                           "reading this " + formatBytes(static_cast<double>(size)) + " file");
+    const std::string problem = memoryLimitProblem(static_cast<double>(size) * static_cast<double>(bytes_per_byte),
+                                                   "reading this " + formatBytes(static_cast<double>(size)) + " file");
     if (!problem.empty()) throw InputError(path, "", problem);
   }
   std::ostringstream buffer;

@@ -60,7 +60,9 @@ int JsonField::integer() const {
 
 double JsonField::numberIn(double lo, double hi) const {
   const double v = number();
-  if (v < lo || v > hi) fail("must lie in [" + excerpt(nlohmann::json(lo).dump()) + ", " + excerpt(nlohmann::json(hi).dump()) + "], got " + excerpt(value_->dump()));
+  if (v < lo || v > hi)
+    fail("must lie in [" + excerpt(nlohmann::json(lo).dump()) + ", " + excerpt(nlohmann::json(hi).dump()) + "], got " +
+         excerpt(value_->dump()));
   return v;
 }
 
@@ -95,7 +97,9 @@ void JsonField::allowOnly(const std::vector<std::string>& allowed) const {
   }
 }
 
-std::string JsonField::typeName() const { return value_->type_name(); }
+std::string JsonField::typeName() const {
+  return value_->type_name();
+}
 
 namespace {
 
@@ -131,6 +135,8 @@ nlohmann::json parseJson(const std::string& text, const std::string& source) {
   }
 }
 
-nlohmann::json readJsonFile(const std::string& path) { return parseJson(readInputFile(path, kJsonBytesPerTextByte), path); }
+nlohmann::json readJsonFile(const std::string& path) {
+  return parseJson(readInputFile(path, kJsonBytesPerTextByte), path);
+}
 
 }  // namespace gmaponet::core::io

@@ -50,7 +50,9 @@ class LineReader {
   int number_ = 0;
 };
 
-std::string quotedLine(const std::string& line) { return "\"" + excerpt(line) + "\""; }
+std::string quotedLine(const std::string& line) {
+  return "\"" + excerpt(line) + "\"";
+}
 
 // Parses "<key> <int>" exactly.
 int keyedInt(LineReader& r, const std::string& line, const std::string& key) {
@@ -58,12 +60,15 @@ int keyedInt(LineReader& r, const std::string& line, const std::string& key) {
   std::string k;
   long long v = 0;
   std::string rest;
-  if (!(is >> k >> v) || k != key || (is >> rest)) r.fail("expected \"" + key + " <integer>\", got " + quotedLine(line));
+  if (!(is >> k >> v) || k != key || (is >> rest))
+    r.fail("expected \"" + key + " <integer>\", got " + quotedLine(line));
   if (v <= 0 || v > 1000000) r.fail(key + " must be a positive size up to 1000000, got " + std::to_string(v));
   return static_cast<int>(v);
 }
 
-std::string fileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+std::string fileName(const std::string& path) {
+  return std::filesystem::path(path).filename().string();
+}
 
 }  // namespace
 
@@ -94,7 +99,8 @@ VoxelGrid parseMovingAiMap(const std::string& text, const std::string& source) {
   std::vector<std::uint8_t> blocked;
   std::string row;
   for (int y = 0; y < height; ++y) {
-    if (!r.next(row)) r.fail("map has " + std::to_string(y) + " rows, header says " + std::to_string(height), r.number() + 1);
+    if (!r.next(row))
+      r.fail("map has " + std::to_string(y) + " rows, header says " + std::to_string(height), r.number() + 1);
     if (static_cast<int>(row.size()) != width) {
       r.fail("row has " + std::to_string(row.size()) + " characters, header says width " + std::to_string(width));
     }
@@ -102,11 +108,15 @@ VoxelGrid parseMovingAiMap(const std::string& text, const std::string& source) {
       switch (row[static_cast<std::size_t>(x)]) {
         case '.':
         case 'G':
-        case 'S': blocked.push_back(0); break;
+        case 'S':
+          blocked.push_back(0);
+          break;
         case '@':
         case 'O':
         case 'T':
-        case 'W': blocked.push_back(1); break;
+        case 'W':
+          blocked.push_back(1);
+          break;
         default:
           r.fail("bad map character '" + excerpt(row.substr(static_cast<std::size_t>(x), 1)) + "' at column " +
                  std::to_string(x));
@@ -183,7 +193,8 @@ std::vector<MovingAiProblem> parseMovingAiScen(const std::string& text, const st
     }
     if (!(p.optimal_length >= 0.0)) r.fail("optimal length must be >= 0");
     p.map_name = fileName(map);
-    if (p.map_name.empty() || p.map_name == "." || p.map_name == "..") r.fail("expected a map file name, got " + quotedLine(map));
+    if (p.map_name.empty() || p.map_name == "." || p.map_name == "..")
+      r.fail("expected a map file name, got " + quotedLine(map));
     p.line = r.number();
     out.push_back(std::move(p));
   }
@@ -223,8 +234,12 @@ std::vector<MovingAiProblem> parseMovingAi3dScen(const std::string& text, const 
   return out;
 }
 
-VoxelGrid readMovingAiMap(const std::string& path) { return parseMovingAiMap(readInputFile(path), path); }
-VoxelGrid readMovingAi3dMap(const std::string& path) { return parseMovingAi3dMap(readInputFile(path), path); }
+VoxelGrid readMovingAiMap(const std::string& path) {
+  return parseMovingAiMap(readInputFile(path), path);
+}
+VoxelGrid readMovingAi3dMap(const std::string& path) {
+  return parseMovingAi3dMap(readInputFile(path), path);
+}
 std::vector<MovingAiProblem> readMovingAiScen(const std::string& path) {
   return parseMovingAiScen(readInputFile(path), path);
 }
@@ -256,9 +271,9 @@ void checkProblemOnMap(const MovingAiProblem& p, const VoxelGrid& map, const std
     throw InputError(scen_source, field, "start or goal outside map '" + p.map_name + "'");
   }
   if (map.occupied(p.start) || map.occupied(p.goal)) {
-    throw InputError(scen_source, field,
-                     std::string(map.occupied(p.start) ? "start" : "goal") + " inside an obstacle of map '" +
-                         p.map_name + "'");
+    throw InputError(
+        scen_source, field,
+        std::string(map.occupied(p.start) ? "start" : "goal") + " inside an obstacle of map '" + p.map_name + "'");
   }
 }
 

@@ -12,8 +12,8 @@ namespace gmaponet::core::io {
 
 /// One benchmark problem: a start, a goal and the published optimal length (in cells).
 struct MovingAiProblem {
-  int bucket = 0;             ///< 2D: the difficulty bucket; 3D: 0
-  std::string map_name;       ///< file name of the map, without folders ("den312d.map")
+  int bucket = 0;        ///< 2D: the difficulty bucket; 3D: 0
+  std::string map_name;  ///< file name of the map, without folders ("den312d.map")
   Cell start;
   Cell goal;
   double optimal_length = 0;  ///< optimal path length (8- or 26-connected, no corner cutting)

@@ -32,7 +32,8 @@ Header readHeader(std::istream& in, const std::string& path) {
   ++number;
   if (!std::getline(in, line)) fail("empty file");
   if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line.rfind(kFileHeader, 0) != 0) fail("not an OctoMap binary file (expected \"" + std::string(kFileHeader) + "\")");
+  if (line.rfind(kFileHeader, 0) != 0)
+    fail("not an OctoMap binary file (expected \"" + std::string(kFileHeader) + "\")");
   Header h;
   bool have_size = false;
   bool have_res = false;
@@ -82,8 +83,9 @@ std::size_t checkTreeData(const std::string& bytes, std::size_t begin, const std
   while (!pending.empty()) {
     const int depth = pending.back();
     pending.pop_back();
-    if (pos + 2 > bytes.size()) {
-      throw InputError(path, "data", "truncated tree data (a node record is missing at byte " + std::to_string(pos) + ")");
+    if (bytes.size() - pos < 2) {
+      throw InputError(path, "data",
+                       "truncated tree data (a node record is missing at byte " + std::to_string(pos) + ")");
     }
     const auto bits = static_cast<unsigned>(static_cast<unsigned char>(bytes[pos])) |
                       (static_cast<unsigned>(static_cast<unsigned char>(bytes[pos + 1])) << 8);
@@ -113,24 +115,28 @@ OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, do
   const Header header = readHeader(in, path);
   // Every node with children takes two bytes (its children's states); leaves live in those bits, so
   // a tree of N nodes needs at least (N - 1) / 4 bytes. A larger count cannot be what follows.
-  const auto data_bytes = static_cast<std::uint64_t>(bytes.size()) - static_cast<std::uint64_t>(in.tellg());
+  // tellg() is -1 when the "data" line ended the file (no newline): then nothing follows it.
+  const std::streamoff here = in.tellg();
+  const std::size_t data_begin = here < 0 ? bytes.size() : std::min(bytes.size(), static_cast<std::size_t>(here));
+  const auto data_bytes = static_cast<std::uint64_t>(bytes.size() - data_begin);
   if (header.size > 4 * data_bytes + 1) {
-    throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, but only " +
-                                       std::to_string(data_bytes) + " bytes of tree data follow");
+    throw InputError(path, "size",
+                     "header says " + std::to_string(header.size) + " nodes, but only " + std::to_string(data_bytes) +
+                         " bytes of tree data follow");
   }
   // Resolutions this far apart from the leaf size are typing errors, and would overflow the key math.
   const double res = resolution_m > 0.0 ? resolution_m : header.resolution;
   if (res < 1e-6 || res > 1e6 || header.resolution < 1e-6 || header.resolution > 1e6) {
     throw InputError(path, resolution_m > 0.0 ? "resolution" : "res", "resolution must lie in [1e-6, 1e6] m");
   }
-  const auto data_begin = static_cast<std::size_t>(in.tellg());
   const std::size_t nodes = checkTreeData(bytes, data_begin, path);
   if (nodes != header.size) {
-    throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, data holds " +
-                                       std::to_string(nodes));
+    throw InputError(path, "size",
+                     "header says " + std::to_string(header.size) + " nodes, data holds " + std::to_string(nodes));
   }
   // An inner node of octomap::OcTree costs about 100 bytes (node, child array, allocator overhead).
-  if (const std::string problem = memoryLimitProblem(100.0 * static_cast<double>(nodes), "a tree of " + std::to_string(nodes) + " nodes");
+  if (const std::string problem =
+          memoryLimitProblem(100.0 * static_cast<double>(nodes), "a tree of " + std::to_string(nodes) + " nodes");
       !problem.empty()) {
     throw InputError(path, "size", problem);
   }
@@ -139,8 +145,9 @@ OctomapGrid parseOctomap(const std::string& bytes, const std::string& source, do
     tree.readBinaryData(in);
     if (!in) throw InputError(path, "data", "truncated or corrupt tree data");
     if (tree.size() != header.size) {
-      throw InputError(path, "size", "header says " + std::to_string(header.size) + " nodes, data holds " +
-                                         std::to_string(tree.size()));
+      throw InputError(
+          path, "size",
+          "header says " + std::to_string(header.size) + " nodes, data holds " + std::to_string(tree.size()));
     }
   }
   char extra = 0;

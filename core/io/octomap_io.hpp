@@ -10,10 +10,10 @@ namespace gmaponet::core::io {
 
 /// An OctoMap voxelised onto a planning grid.
 struct OctomapGrid {
-  VoxelGrid grid;                         ///< occupancy at the chosen resolution
-  Vec3 min_corner_m = Vec3::Zero();       ///< position of the grid's (0,0,0) corner in the map frame, metres
-  double source_resolution_m = 0.0;       ///< leaf size of the file, metres
-  std::size_t source_nodes = 0;           ///< nodes in the file
+  VoxelGrid grid;                    ///< occupancy at the chosen resolution
+  Vec3 min_corner_m = Vec3::Zero();  ///< position of the grid's (0,0,0) corner in the map frame, metres
+  double source_resolution_m = 0.0;  ///< leaf size of the file, metres
+  std::size_t source_nodes = 0;      ///< nodes in the file
 };
 
 /// Reads a `.bt` file and voxelises it: a planning cell is occupied when any occupied leaf overlaps it

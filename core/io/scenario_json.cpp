@@ -11,8 +11,12 @@ using nlohmann::json;
 
 namespace {
 
-json vecJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
-json cellJson(const Cell& c) { return json::array({c.x, c.y, c.z}); }
+json vecJson(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+json cellJson(const Cell& c) {
+  return json::array({c.x, c.y, c.z});
+}
 
 Vec3 vecFrom(const JsonField& f) {
   if (f.size() != 3) f.fail("expected [x, y, z], got " + std::to_string(f.size()) + " values");
@@ -50,7 +54,9 @@ constexpr UavField kUavFields[] = {
     {"max_accel_mps2", &UavParams::max_accel_mps2},
 };
 
-std::string modeName(MotionMode m) { return m == MotionMode::PingPong ? "ping_pong" : "loop"; }
+std::string modeName(MotionMode m) {
+  return m == MotionMode::PingPong ? "ping_pong" : "loop";
+}
 
 bool belowTerrain(const World& w, const Cell& c) {
   return c.z * w.cellSize() < w.terrainHeight(c.x, c.y);
@@ -146,8 +152,8 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
   Scenario s;
   s.name = root.stringOr("name", "");
   const JsonField wf = root.at("world");
-  wf.allowOnly({"size", "cell_size_m", "origin", "time_step_s", "terrain_m", "obstacles", "obstacle_boxes",
-                "moving_obstacles"});
+  wf.allowOnly(
+      {"size", "cell_size_m", "origin", "time_step_s", "terrain_m", "obstacles", "obstacle_boxes", "moving_obstacles"});
   const JsonField size = wf.at("size");
   const auto dims = size.integers();
   if (dims.size() != 2 && dims.size() != 3) size.fail("expected [nx, ny] or [nx, ny, nz]");
@@ -197,7 +203,8 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
       if (tf.size() != static_cast<std::size_t>(dims[1])) tf.fail("expected " + std::to_string(dims[1]) + " rows");
       for (int y = 0; y < dims[1]; ++y) {
         const JsonField row = tf.at(static_cast<std::size_t>(y));
-        if (row.size() != static_cast<std::size_t>(dims[0])) row.fail("expected " + std::to_string(dims[0]) + " heights");
+        if (row.size() != static_cast<std::size_t>(dims[0]))
+          row.fail("expected " + std::to_string(dims[0]) + " heights");
         for (std::size_t x = 0; x < row.size(); ++x) {
           terrain.push_back(row.at(x).numberIn(-kMaxCoordinate_m, kMaxCoordinate_m));
         }
@@ -268,7 +275,9 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
   return s;
 }
 
-Scenario loadScenario(const std::string& path) { return scenarioFromJson(readJsonFile(path), path); }
+Scenario loadScenario(const std::string& path) {
+  return scenarioFromJson(readJsonFile(path), path);
+}
 
 void saveScenario(const Scenario& scenario, const std::string& path) {
   writeFileAtomic(path, toJson(scenario).dump(1) + "\n");

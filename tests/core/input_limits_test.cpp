@@ -72,7 +72,8 @@ TEST(InputLimits, HugeMapHeaderIsRefusedBeforeAllocating) {
   EXPECT_EQ(m.rfind("big.map: line 3: a 1000000x1000000x1 grid", 0), 0u) << m;
   EXPECT_NE(m.find("GMAPONET_MAX_GRID_CELLS"), std::string::npos) << m;
   // Within the limits but beyond the bytes present: the rows are missing, nothing large is allocated.
-  const std::string m2 = errorOf([] { (void)io::parseMovingAiMap("type octile\nheight 8000\nwidth 8000\nmap\n", "t.map"); });
+  const std::string m2 =
+      errorOf([] { (void)io::parseMovingAiMap("type octile\nheight 8000\nwidth 8000\nmap\n", "t.map"); });
   EXPECT_NE(m2.find("map has 0 rows"), std::string::npos) << m2;
   const std::string m3 = errorOf([] { (void)io::parseMovingAi3dMap("voxel 100000 100000 100000\n", "big.3dmap"); });
   EXPECT_NE(m3.find("big.3dmap: line 1:"), std::string::npos) << m3;
@@ -108,8 +109,8 @@ TEST(InputLimits, OutOfRangeNumbersAreInputErrors) {
   EXPECT_NE(errorOf([] { (void)io::parseJson("[1e999]", "n.json"); }).find("n.json: number out of range"),
             std::string::npos);
   const auto scenario = [](const std::string& world_extra, const std::string& root_extra = "") {
-    return R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10)" + world_extra + R"(}, "start": [0,0], "goal": [3,3])" +
-           root_extra + "}";
+    return R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10)" + world_extra +
+           R"(}, "start": [0,0], "goal": [3,3])" + root_extra + "}";
   };
   struct Case {
     std::string text;
@@ -117,8 +118,7 @@ TEST(InputLimits, OutOfRangeNumbersAreInputErrors) {
   };
   for (const Case& c : {Case{scenario(R"(, "terrain_m": 1e300)"), "world.terrain_m"},
                         Case{scenario("", R"(, "load_kg": 1e300)"), "load_kg"},
-                        Case{scenario(R"(, "time_step_s": 1e300)"), "world.time_step_s"},
-                        Case{scenario(""), ""}}) {
+                        Case{scenario(R"(, "time_step_s": 1e300)"), "world.time_step_s"}, Case{scenario(""), ""}}) {
     const std::string m = errorOf([&] { (void)io::scenarioFromJson(io::parseJson(c.text, "s.json"), "s.json"); });
     if (c.field.empty()) {
       EXPECT_EQ(m, "");
@@ -129,8 +129,9 @@ TEST(InputLimits, OutOfRangeNumbersAreInputErrors) {
   // 2^64 - 1 as a cell coordinate is out of range, not -1.
   const std::string m = errorOf([] {
     (void)io::scenarioFromJson(
-        io::parseJson(R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10}, "start": [18446744073709551615, 0], "goal": [3,3]})",
-                      "s.json"),
+        io::parseJson(
+            R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 10}, "start": [18446744073709551615, 0], "goal": [3,3]})",
+            "s.json"),
         "s.json");
   });
   EXPECT_NE(m.find("start[0]: integer out of range"), std::string::npos) << m;

@@ -29,10 +29,16 @@ constexpr int kTrialsPerClass = 100;
 
 using Rng = std::mt19937_64;
 
-double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-int uniformInt(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+double uniform(Rng& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+int uniformInt(Rng& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
 // A size just above the tolerance: log-uniform in [lo, hi].
-double justAbove(Rng& rng, double lo, double hi) { return std::exp(uniform(rng, std::log(lo), std::log(hi))); }
+double justAbove(Rng& rng, double lo, double hi) {
+  return std::exp(uniform(rng, std::log(lo), std::log(hi)));
+}
 
 UavParams baseVehicle() {
   UavParams u;
@@ -98,15 +104,22 @@ std::vector<Sample> samples(const Trajectory& tr) {
 double boxDistance(const Vec3& p, const Vec3& lo, const Vec3& hi) {
   return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm();
 }
-Vec3 cellLo(const Cell& c) { return Vec3(c.x, c.y, c.z) * kCell; }
-Vec3 cellHi(const Cell& c) { return Vec3(c.x + 1, c.y + 1, c.z + 1) * kCell; }
+Vec3 cellLo(const Cell& c) {
+  return Vec3(c.x, c.y, c.z) * kCell;
+}
+Vec3 cellHi(const Cell& c) {
+  return Vec3(c.x + 1, c.y + 1, c.z + 1) * kCell;
+}
 
 // Closest point of segment [a, b] to a box (the distance is convex along the segment).
 double segmentParamClosestToBox(const Vec3& a, const Vec3& b, const Vec3& lo, const Vec3& hi) {
   double l = 0.0, r = 1.0;
   for (int k = 0; k < 200; ++k) {
     const double m1 = l + (r - l) / 3, m2 = r - (r - l) / 3;
-    if (boxDistance(a + m1 * (b - a), lo, hi) < boxDistance(a + m2 * (b - a), lo, hi)) r = m2; else l = m1;
+    if (boxDistance(a + m1 * (b - a), lo, hi) < boxDistance(a + m2 * (b - a), lo, hi))
+      r = m2;
+    else
+      l = m1;
   }
   return 0.5 * (l + r);
 }
@@ -160,7 +173,8 @@ bool nearbyCell(Rng& rng, const Trajectory& tr, Cell& cell, std::size_t& segment
 }
 
 Injected base(Rng& rng, double load_kg, const UavParams& uav) {
-  Injected in{makeWorld(), uav, randomTrajectory(rng, load_kg), makeWorld(), {}, ViolationKind::Timing, std::string::npos, {}};
+  Injected in{makeWorld(),       uav, randomTrajectory(rng, load_kg), makeWorld(), {}, ViolationKind::Timing,
+              std::string::npos, {}};
   in.faulty = in.control;
   return in;
 }
@@ -293,7 +307,8 @@ const std::vector<std::pair<std::string, Injector>>& injectors() {
          }
          // Lower the ground under that column until its highest sample is ε above the band.
          std::vector<double> terrain(static_cast<std::size_t>(kNx) * kNy, kGround);
-         terrain[static_cast<std::size_t>(cy) * kNx + cx] = high - in.uav.rel_max_altitude_m - justAbove(rng, 1e-5, 1e-2);
+         terrain[static_cast<std::size_t>(cy) * kNx + cx] =
+             high - in.uav.rel_max_altitude_m - justAbove(rng, 1e-5, 1e-2);
          in.world = makeWorld(terrain);
          in.kind = ViolationKind::AltitudeHigh;
          in.segment = seg;
