@@ -24,8 +24,7 @@ void ProceduralSettings::validate() const {
         mover_max_cells_per_step <= 1.0)) {
     fail("mover_*_cells_per_step", "must satisfy 0 < min <= max <= 1");
   }
-  if (!(min_start_goal_fraction >= 0.0 && min_start_goal_fraction <= 0.9))
-    fail("min_start_goal_fraction", "must lie in [0, 0.9]");
+  if (!(min_start_goal_fraction >= 0.0 && min_start_goal_fraction <= 0.9)) fail("min_start_goal_fraction", "must lie in [0, 0.9]");
   if (max_attempts < 1) fail("max_attempts", "must be >= 1");
 }
 
@@ -33,12 +32,8 @@ namespace {
 
 using Rng = std::mt19937_64;
 
-int uniformInt(Rng& rng, int lo, int hi) {
-  return std::uniform_int_distribution<int>(lo, hi)(rng);
-}
-double uniformReal(Rng& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
+int uniformInt(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+double uniformReal(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
 
 void placeObstacles(VoxelGrid& grid, double density, Rng& rng) {
   const auto target = static_cast<std::size_t>(std::llround(density * static_cast<double>(grid.cellCount())));
@@ -74,8 +69,7 @@ void placeObstacles(VoxelGrid& grid, double density, Rng& rng) {
 
 Cell randomFreeCell(const VoxelGrid& grid, Rng& rng) {
   for (int k = 0; k < 10000; ++k) {
-    const Cell c{uniformInt(rng, 0, grid.nx() - 1), uniformInt(rng, 0, grid.ny() - 1),
-                 uniformInt(rng, 0, grid.nz() - 1)};
+    const Cell c{uniformInt(rng, 0, grid.nx() - 1), uniformInt(rng, 0, grid.ny() - 1), uniformInt(rng, 0, grid.nz() - 1)};
     if (!grid.occupied(c)) return c;
   }
   return {-1, -1, -1};
@@ -150,8 +144,8 @@ Scenario generateProcedural(const ProceduralSettings& s) {
     }
     if (static_cast<int>(movers.size()) < s.moving) continue;
     Scenario sc;
-    sc.name = "procedural-" + std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" + std::to_string(s.nz) + "-seed" +
-              std::to_string(s.seed);
+    sc.name = "procedural-" + std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" + std::to_string(s.nz) +
+              "-seed" + std::to_string(s.seed);
     sc.uav = uav;
     sc.world = World(std::move(grid), {}, std::move(movers), GeoOrigin{}, time_step);
     sc.start = start;

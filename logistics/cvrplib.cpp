@@ -24,9 +24,7 @@ std::string trim(const std::string& s) {
 
 }  // namespace
 
-CvrpInstance readCvrplib(const std::string& path) {
-  return parseCvrplib(core::io::readInputFile(path), path);
-}
+CvrpInstance readCvrplib(const std::string& path) { return parseCvrplib(core::io::readInputFile(path), path); }
 
 CvrpInstance parseCvrplib(const std::string& text, const std::string& path) {
   std::istringstream in(text);
@@ -188,16 +186,15 @@ CvrpSolutionFile parseCvrpSolution(const std::string& text, const std::string& p
     if (t.empty()) continue;
     if (t.rfind("Route", 0) == 0) {
       const auto colon = t.find(':');
-      if (colon == std::string::npos)
-        throw InputError(path, "line " + std::to_string(line_no), "expected \"Route #k: …\"");
+      if (colon == std::string::npos) throw InputError(path, "line " + std::to_string(line_no), "expected \"Route #k: …\"");
       std::istringstream ls(t.substr(colon + 1));
       Route r;
       int c = 0;
       while (ls >> c) {
         // Customers are numbered from 1 (0 is the depot, never listed).
-        if (c < 1)
-          throw InputError(path, "line " + std::to_string(line_no),
-                           "customer ids start at 1, got " + std::to_string(c));
+        if (c < 1) {
+          throw InputError(path, "line " + std::to_string(line_no), "customer ids start at 1, got " + std::to_string(c));
+        }
         r.push_back(c);
       }
       if (!ls.eof()) throw InputError(path, "line " + std::to_string(line_no), "non-integer customer id");

@@ -11,9 +11,9 @@ namespace gmaponet::logistics {
 /// A parsed `.vrp` file. Node 0 is the depot (TSPLIB node 1).
 struct CvrpInstance {
   std::string name;
-  std::string edge_weight_type;                   ///< EUC_2D or EXPLICIT
-  std::vector<std::pair<double, double>> coords;  ///< per node when NODE_COORD_SECTION is given
-  VrpProblem problem;                             ///< distances as TSPLIB defines them (EUC_2D: nearest integer)
+  std::string edge_weight_type;                  ///< EUC_2D or EXPLICIT
+  std::vector<std::pair<double, double>> coords; ///< per node when NODE_COORD_SECTION is given
+  VrpProblem problem;                            ///< distances as TSPLIB defines them (EUC_2D: nearest integer)
 };
 
 /// Throws core::InputError naming the file and the line for anything malformed.

@@ -39,9 +39,8 @@ void checkLoads(const DeliveryInstance& d, const std::string& source) {
     return g / core::kGravity - u.empty_mass_kg;
   }();
   if (d.fleet.capacity_kg > thrust_max_load) {
-    throw InputError(
-        source, "fleet.capacity_kg",
-        "exceeds what the UAV can lift at v_min (eq 34): at most " + std::to_string(thrust_max_load) + " kg");
+    throw InputError(source, "fleet.capacity_kg",
+                     "exceeds what the UAV can lift at v_min (eq 34): at most " + std::to_string(thrust_max_load) + " kg");
   }
 }
 
@@ -94,9 +93,7 @@ DeliveryInstance deliveryFromJson(const nlohmann::json& json, const std::string&
   return d;
 }
 
-DeliveryInstance loadDelivery(const std::string& path) {
-  return deliveryFromJson(core::io::readJsonFile(path), path);
-}
+DeliveryInstance loadDelivery(const std::string& path) { return deliveryFromJson(core::io::readJsonFile(path), path); }
 
 nlohmann::json toJson(const DeliveryInstance& d) {
   nlohmann::json customers = nlohmann::json::array();
@@ -154,8 +151,8 @@ DeliveryInstance placeCvrpInstance(const std::string& vrp_path, const core::Scen
   d.depot = snap(inst.coords[0].first, inst.coords[0].second);
   const double scale = placement.fleet.capacity_kg / inst.problem.capacity;
   for (std::size_t i = 1; i < inst.coords.size(); ++i) {
-    d.customers.push_back(
-        {"c" + std::to_string(i), snap(inst.coords[i].first, inst.coords[i].second), inst.problem.demand[i] * scale});
+    d.customers.push_back({"c" + std::to_string(i), snap(inst.coords[i].first, inst.coords[i].second),
+                           inst.problem.demand[i] * scale});
   }
   checkLoads(d, vrp_path);
   return d;

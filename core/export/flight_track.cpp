@@ -47,7 +47,8 @@ FlightTrack makeFlightTrack(const Trajectory& trajectory, const World& world, co
     p.local_m = trajectory.positions_m[i];
     if (track.altitude_from_eq33) {
       // A 2D map says nothing about height: every altitude is outside the band, so eq 33 corrects it.
-      p.local_m.z() = correctAltitude(uav, world.terrainAt(p.local_m), -std::numeric_limits<double>::infinity());
+      p.local_m.z() =
+          correctAltitude(uav, world.terrainAt(p.local_m), -std::numeric_limits<double>::infinity());
     }
     p.geo = frame.toGeo(p.local_m);
     p.speed_mps = trajectory.speeds_mps[std::min(i, n - 2)];
@@ -157,8 +158,6 @@ FlightTrack readTrajectoryJson(const nlohmann::json& json, const std::string& so
   return track;
 }
 
-FlightTrack loadTrajectoryJson(const std::string& path) {
-  return readTrajectoryJson(readJsonFile(path), path);
-}
+FlightTrack loadTrajectoryJson(const std::string& path) { return readTrajectoryJson(readJsonFile(path), path); }
 
 }  // namespace gmaponet::core::io

@@ -62,8 +62,7 @@ TEST_P(OctomapFiles, ReadVoxeliseWriteRead) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, OctomapFiles,
-                         ::testing::Values(std::make_pair("geb079.bt", 0.08),
-                                           std::make_pair("fr_078_tidyup.bt", 0.05)));
+                         ::testing::Values(std::make_pair("geb079.bt", 0.08), std::make_pair("fr_078_tidyup.bt", 0.05)));
 
 TEST(OctomapIo, MalformedFilesNameTheProblem) {
   test::TempDir tmp;
