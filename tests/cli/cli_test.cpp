@@ -180,6 +180,28 @@ TEST_P(CliBadInput, ExitTwoOneMessageNoOutput) {
   EXPECT_FALSE(fs::exists(out)) << b.label;
 }
 
+// 100 000 nested arrays: used to overflow the stack (exit by SIGSEGV, no message).
+const std::string kDeepJson(100000, '[');
+
+// One prefix per message: "command line: --procedural: command line: --procedural: ..." was printed
+// when the generator's settings were judged inside the generator's own error wrapper.
+TEST(CliMessages, ProceduralErrorsNameTheOptionOnce) {
+  test::TempDir tmp;
+  const auto r = runGmaponet("plan --procedural 1x5 --out " + tmp.file("out"), tmp);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err, "gmaponet: error: command line: --procedural: procedural.size must be at least 2x2x1\n");
+}
+
+// A megabyte of input echoed back would make a megabyte-long error line.
+TEST(CliMessages, EchoedInputIsCut) {
+  test::TempDir tmp;
+  const std::string map = tmp.write("m.map", "type octile\n" + std::string(1 << 20, 'x') + "\n");
+  const auto r = runGmaponet("plan --map " + map + " --start 0,0 --goal 1,0 --out " + tmp.file("out"), tmp);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_LT(r.err.size(), 400u + map.size()) << r.err.substr(0, 500);
+  EXPECT_NE(r.err.find("(1048576 bytes)"), std::string::npos) << r.err.substr(0, 500);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
     ::testing::Values(
@@ -242,7 +264,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"procedural_zero", "", "", "plan --procedural 0x5", "--procedural"},
         BadInput{"procedural_negative", "", "", "bench --procedural 8x-8", "--procedural"},
         BadInput{"procedural_trailing", "", "", "plan --procedural 8x8x", "--procedural"},
-        BadInput{"cell_trailing", "", "", "plan --map {data}/movingai/2d/arena.map --start 1,3, --goal 2,3", "--start"}),
+        BadInput{"cell_trailing", "", "", "plan --map {data}/movingai/2d/arena.map --start 1,3, --goal 2,3", "--start"},
+        // Hostile inputs (issue 15): refused with a limit before allocating, bounded, exit 2.
+        BadInput{"map_huge_header", "m.map", "type octile\nheight 1000000\nwidth 1000000\nmap\n.\n",
+                 "plan --map {f} --start 0,0 --goal 1,0", "GMAPONET_MAX_GRID_CELLS"},
+        BadInput{"json_deep", "s.json", kDeepJson.c_str(), "plan --scenario {f}", "nested deeper than 64"},
+        BadInput{"json_number_overflow", "s.json",
+                 R"({"version": 1, "world": {"size": [4, 4], "cell_size_m": 1e999}, "start": [0,0], "goal": [3,3]})",
+                 "plan --scenario {f}", "number out of range"},
+        BadInput{"json_grid_huge", "s.json",
+                 R"({"version": 1, "world": {"size": [100000, 100000, 100], "cell_size_m": 1}, "start": [0,0,0], "goal": [3,3,0]})",
+                 "plan --scenario {f}", "world.size: a 100000x100000x100 grid"},
+        BadInput{"procedural_huge", "", "", "plan --procedural 100000x100000", "GMAPONET_MAX_GRID_CELLS"},
+        BadInput{"scen_size_mismatch", "s.scen", "version 1\n0\tarena.map\t32\t32\t1\t1\t2\t2\t1.41421\n",
+                 "bench --scen {f} --map-dir {data}/movingai/2d", "declares map 'arena.map' as 32x32, but the map is 49x49"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
 
 }  // namespace
