@@ -76,7 +76,8 @@ struct Optimum {
 Optimum optimumFor(const BenchProblem& p, const PlannerOptions& options) {
   const core::Connectivity conn = options.connectivity.value_or(core::defaultConnectivity(p.world->grid()));
   const bool benchmark_rule = conn == core::defaultConnectivity(p.world->grid());
-  if (p.published_optimum_m && benchmark_rule && !p.world->hasMovers()) return {*p.published_optimum_m, "scenario", true};
+  if (p.published_optimum_m && benchmark_rule && !p.world->hasMovers())
+    return {*p.published_optimum_m, "scenario", true};
   baselines::AStarSettings s;
   s.connectivity = conn;
   s.time_aware = true;
@@ -258,8 +259,9 @@ std::string benchCsv(const std::vector<BenchRow>& rows) {
     const bool ratio = r.solved && r.optimal_length_m > 0.0;
     os << r.planner << ',' << r.map << ',' << r.problem << ',' << r.run << ',' << cellText(r.start) << ','
        << cellText(r.goal) << ',' << r.optimal_length_m << ',' << r.optimum_source << ',' << r.status << ','
-       << (r.solved ? 1 : 0) << ',' << (r.valid ? 1 : 0) << ',' << (r.status == "success" ? std::to_string(r.length_m) : "")
-       << ',' << (ratio ? std::to_string(r.length_m / r.optimal_length_m) : "") << ',' << r.time_ms << ','
+       << (r.solved ? 1 : 0) << ',' << (r.valid ? 1 : 0) << ','
+       << (r.status == "success" ? std::to_string(r.length_m) : "") << ','
+       << (ratio ? std::to_string(r.length_m / r.optimal_length_m) : "") << ',' << r.time_ms << ','
        << (r.status == "success" ? std::to_string(r.min_clearance_m) : "") << ',' << optionalText(r.iterations) << ','
        << optionalText(r.tree_size) << ',' << optionalText(r.expansions);
     if (smoothed) {
