@@ -20,6 +20,8 @@ packages=(
   # products ~15x slower than OpenBLAS. The OpenMP build honours torch::set_num_threads.
   libopenblas0-openmp
   python3 python3-matplotlib
+  # The libFuzzer targets of fuzz/ (fuzz/run.sh, scripts/sanitize.sh): clang with its runtime.
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
