@@ -1,10 +1,10 @@
-// `gmaponet experiment`: the paper's comparisons as one command — train every algorithm of a list on
-// the same environment and seed, evaluate each on the same unseen episodes against exact A*, and
-// write the table.
+// `gmaponet experiment`: the paper's tables and figures as a study over seeds (experiments/study*).
+// This file only parses options; the run list, the runs and the aggregation live in experiments/.
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -14,9 +14,9 @@
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
-#include "core/output_files.hpp"
-#include "experiments/evaluate.hpp"
-#include "experiments/training.hpp"
+#include "experiments/study.hpp"
+#include "experiments/study_report.hpp"
+#include "experiments/study_runner.hpp"
 #include "rl/trainer.hpp"
 
 namespace gmaponet::cli {
@@ -24,19 +24,20 @@ namespace gmaponet::cli {
 namespace {
 
 struct ExperimentOptions {
+  std::string presets;
   RlEnvOptions env;
-  std::string algos = "ablation";
-  int episodes = 1500;
-  std::uint64_t seed = 1;
-  int eval_episodes = 200;
-  int episodes_per_update = 16;
+  std::string algos;
+  std::string seeds = "1";
+  std::string observation = "paper";
+  std::string ne;
+  int episodes = 0;
+  int eval_episodes = 20;
+  bool list = false;
   std::string out_dir;
 };
 
-// The named lists, and any comma-separated list of algorithm names.
+// The named algorithm lists of a custom study, and any comma-separated list of names.
 std::vector<std::string> algorithmList(const std::string& text) {
-  // The paper's comparisons: Table 1's ablation, Experiments 1-2's attention variants, Experiment 4's
-  // RL baselines.
   if (text == "ablation") return {"grpo", "gat_grpo", "mha_grpo", "gmaponet"};
   if (text == "attention") return {"self_grpo", "inter_grpo", "pos_grpo", "gat_grpo", "mha_grpo", "gmaponet"};
   if (text == "baselines") return {"gmaponet", "grpo", "ppo", "trpo", "a3c", "dqn"};
@@ -47,18 +48,7 @@ std::vector<std::string> algorithmList(const std::string& text) {
   }
   std::vector<std::string> names;
   std::stringstream ss(text);
-  std::string name;
-  while (std::getline(ss, name, ',')) {
-    try {
-      (void)rl::algorithm(name);
-    } catch (const std::invalid_argument& e) {
-      throw core::InputError("command line", "--algos", e.what());
-    }
-    for (const auto& seen : names) {
-      if (seen == name) throw core::InputError("command line", "--algos", "'" + name + "' is listed twice");
-    }
-    names.push_back(name);
-  }
+  for (std::string name; std::getline(ss, name, ',');) names.push_back(name);
   if (names.empty() || text.back() == ',') {
     throw core::InputError("command line", "--algos",
                            "expected ablation, attention, baselines, all or a list like grpo,gmaponet");
@@ -66,95 +56,83 @@ std::vector<std::string> algorithmList(const std::string& text) {
   return names;
 }
 
-// NCE is an episode number, or "NE" when the run never converged.
-std::string nceText(const nlohmann::json& train) {
-  return train["nce"].is_string() ? train["nce"].get<std::string>() : train["nce"].dump();
+template <typename F>
+auto option(const char* name, F&& parse) -> decltype(parse()) {
+  try {
+    return parse();
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", name, e.what());
+  }
 }
 
-std::string resultsCsv(const std::vector<nlohmann::json>& rows) {
-  std::ostringstream os;
-  os << "algo,encoder,episodes,env_steps,wall_s,nce,ar,train_success_last100,eval_episodes,success_rate,"
-        "collision_rate,spl,mean_steps\n";
-  for (const auto& r : rows) {
-    const auto& t = r["train"];
-    const auto& e = r["eval"];
-    os << r["algo"].get<std::string>() << ',' << t["encoder"].get<std::string>() << ',' << t["episodes"] << ','
-       << t["env_steps"] << ',' << t["wall_s"] << ',' << nceText(t) << ',' << t["ar"] << ','
-       << t["train_success_last100"] << ',' << e["episodes"] << ',' << e["success_rate"] << ',' << e["collision_rate"]
-       << ',' << e["spl"] << ',' << e["mean_steps"] << '\n';
+experiments::StudySpec studySpec(const ExperimentOptions& o) {
+  using core::InputError;
+  experiments::StudySpec spec;
+  spec.seeds = option("--seeds", [&] { return experiments::parseSeedList(o.seeds); });
+  spec.observation = option("--observation", [&] { return rl::parseObservationMode(o.observation); });
+  if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
+  spec.eval_episodes = o.eval_episodes;
+  if (!o.presets.empty()) {
+    if (o.env.given() || !o.algos.empty()) {
+      throw InputError("command line", "--preset", "a preset fixes the environment and algorithms; drop --env/--algos");
+    }
+    if (o.episodes != 0) throw InputError("command line", "--episodes", "with --preset, give the checkpoints as --ne");
+    spec.presets = option("--preset", [&] { return experiments::parsePresetList(o.presets); });
+    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return experiments::parseNeList(o.ne); });
+  } else {
+    if (!o.env.given()) throw InputError("command line", "--preset", "give --preset LIST, or --env and --algos");
+    if (o.algos.empty()) throw InputError("command line", "--algos", "a study without --preset needs --algos");
+    spec.custom_source = o.env.resolve();
+    spec.custom_algorithms = algorithmList(o.algos);
+    if (o.episodes != 0 && !o.ne.empty()) throw InputError("command line", "--episodes", "give --episodes or --ne");
+    if (o.episodes < 0) throw InputError("command line", "--episodes", "must be >= 1");
+    if (o.episodes > 0) spec.ne = {o.episodes};
+    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return experiments::parseNeList(o.ne); });
   }
-  return os.str();
-}
-
-std::string resultsMarkdown(const std::vector<nlohmann::json>& rows, const std::string& env, int eval_episodes) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os << "Trained and evaluated on " << env << "; evaluation: " << eval_episodes
-     << " greedy episodes of the evaluation stream (maps no run trained on, for procedural sources),"
-        " SPL against exact A*.\n\n"
-     << "| algorithm (encoder) | training wall time | NCE | training success, last 100 | eval success | "
-        "collisions | SPL |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& r : rows) {
-    const auto& t = r["train"];
-    const auto& e = r["eval"];
-    os.precision(1);
-    os << "| " << r["algo"].get<std::string>() << " (" << t["encoder"].get<std::string>() << ") | "
-       << t["wall_s"].get<double>() << " s | ";
-    os.precision(0);
-    os << nceText(t) << " | " << 100.0 * t["train_success_last100"].get<double>() << " % | ";
-    os.precision(1);
-    os << 100.0 * e["success_rate"].get<double>() << " % | " << 100.0 * e["collision_rate"].get<double>() << " % | ";
-    os.precision(3);
-    os << e["spl"].get<double>() << " |\n";
+  const std::vector<experiments::RunSpec> runs = option("--algos", [&] { return experiments::expandRuns(spec); });
+  // Every run's settings are checked before the first one trains: bad input costs no training.
+  for (const auto& run : runs) {
+    if (run.isApf()) continue;
+    try {
+      (void)rl::Trainer(run.trainerSettings(), run.source);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", spec.custom_source ? "--env/--algos" : "--preset",
+                       run.algorithm + ": " + e.what());
+    }
   }
-  return os.str();
+  return spec;
 }
 
 int runExperiment(const ExperimentOptions& o) {
-  using core::InputError;
-  if (o.episodes < 1) throw InputError("command line", "--episodes", "must be >= 1");
-  if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
-  const std::vector<std::string> algos = algorithmList(o.algos);
-  const rl::EpisodeSource source = o.env.resolve();
-  // Every run's settings are checked before the first one trains: bad input costs no training.
-  std::vector<rl::TrainerSettings> settings;
-  for (const auto& name : algos) {
-    rl::TrainerSettings s;
-    s.algo = name;
-    s.network.encoder = rl::algorithm(name).encoder;
-    s.seed = o.seed;
-    s.episodes_per_update = o.episodes_per_update;
-    try {
-      s.validate();
-      (void)rl::Trainer(s, source);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("command line", "--env/--algos", name + ": " + e.what());
+  const experiments::StudySpec spec = studySpec(o);
+  const std::vector<experiments::RunSpec> runs = experiments::expandRuns(spec);
+  if (o.list) {
+    for (const auto& r : runs) std::cout << r.id() << '\n';
+    return 0;
+  }
+  if (o.out_dir.empty()) throw core::InputError("command line", "--out", "is required (the study folder)");
+  const std::filesystem::path out(o.out_dir);
+  std::unique_ptr<Progress> progress;
+  std::string current;
+  std::size_t index = 0;
+  const auto show = [&](const experiments::RunSpec& run, int episodes, int total) {
+    if (run.id() != current) {
+      current = run.id();
+      ++index;
+      progress = std::make_unique<Progress>("run " + std::to_string(index) + " " + current);
     }
-    settings.push_back(s);
-  }
-
-  const std::filesystem::path dir(o.out_dir);
-  std::vector<nlohmann::json> rows;
-  for (const auto& s : settings) {
-    rl::Trainer trainer(s, source);
-    Progress progress("train " + s.algo);
-    const nlohmann::json train = experiments::trainToFolder(trainer, o.episodes, dir / s.algo, {},
-                                                            [&] { showTraining(progress, trainer, o.episodes); });
-    Progress eval_progress("eval " + s.algo);
-    const experiments::EvalSummary eval =
-        experiments::evaluatePolicy(trainer.policy(), source, o.eval_episodes, o.seed,
-                                    [&](std::size_t done, std::size_t total) { eval_progress.update(done, total); });
-    rows.push_back({{"algo", s.algo}, {"train", train}, {"eval", experiments::evalJson(eval)}});
-    // Rewritten after every algorithm, so a long experiment shows its finished rows.
-    core::writeFileAtomic(dir / "results.csv", resultsCsv(rows));
-    core::writeFileAtomic(dir / "results.md", resultsMarkdown(rows, source.describe(), o.eval_episodes));
-    std::cerr << s.algo << ": trained " << train["wall_s"].get<double>() << " s, eval success " << eval.success_rate
-              << ", spl " << eval.spl << "\n";
-  }
-  nlohmann::json out = {{"env", source.describe()}, {"seed", o.seed}, {"episodes", o.episodes}};
-  for (const auto& r : rows)
-    out["results"][r["algo"].get<std::string>()] = {{"train", r["train"]}, {"eval", r["eval"]}};
-  std::cout << out.dump() << std::endl;
+    progress->update(static_cast<std::size_t>(episodes), static_cast<std::size_t>(total));
+  };
+  const std::vector<experiments::RunRow> rows = experiments::runStudy(spec, out, show);
+  progress.reset();
+  experiments::writeStudyReport(spec, rows, out);
+  nlohmann::json summary = {{"out", out.string()},
+                            {"runs", runs.size()},
+                            {"executed", index},
+                            {"observation", rl::toString(spec.observation)},
+                            {"seeds", spec.seeds}};
+  for (const auto& c : experiments::evaluateClaims(spec, rows)) summary["claims"][c.claim.id] = toString(c.verdict);
+  std::cout << summary.dump() << std::endl;
   return 0;
 }
 
@@ -164,19 +142,27 @@ CommandFn addExperimentCommand(CLI::App& app) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* cmd = app.add_subcommand(
       "experiment",
-      "Train several algorithms on one environment and seed, evaluate each on the same unseen episodes; "
-      "writes DIR/ALGO/ (as train does), DIR/results.csv and DIR/results.md");
-  o->env.addOptions(*cmd, true);
+      "Regenerate the paper's tables and figures over seeds: --preset table1,table2,table3,fig9,fig10 (or a custom "
+      "--env/--algos study); writes DIR/runs/<run>/, DIR/runs.csv, results.csv, results.md and claims.md. Runs "
+      "already finished in DIR are reused.");
+  cmd->add_option("--preset", o->presets,
+                  "table1 (ablation), table2 (RL algorithms), table3 (FRV/OASR vs APF) on paper-flight-coarse; fig9 "
+                  "/ fig10 (attention variants on paper-2d / paper-3d); a comma-separated list runs several");
+  o->env.addOptions(*cmd, false);
   cmd->add_option(
-         "--algos", o->algos,
-         "ablation (grpo, gat_grpo, mha_grpo, gmaponet), attention (self_grpo, inter_grpo, pos_grpo, gat_grpo, "
-         "mha_grpo, gmaponet), baselines (gmaponet, grpo, ppo, trpo, a3c, dqn), all, or a list a,b,c")
+      "--algos", o->algos,
+      "Custom study: ablation, attention, baselines, all, or a list a,b,c (with --env; add apf for the benchmark)");
+  cmd->add_option("--seeds", o->seeds, "Seeds: 1-10, 3, 1,4,9")->capture_default_str();
+  cmd->add_option("--observation", o->observation,
+                  "paper (only the paper's state, straight-line shaping) or full (ours, with map-derived features)")
       ->capture_default_str();
-  cmd->add_option("--episodes", o->episodes, "Training episodes per algorithm")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of weights, sampling, training and evaluation maps")->capture_default_str();
-  cmd->add_option("--eval-episodes", o->eval_episodes, "Evaluation episodes per algorithm")->capture_default_str();
-  cmd->add_option("--episodes-per-update", o->episodes_per_update, "Episodes per update")->capture_default_str();
-  cmd->add_option("--out", o->out_dir, "Experiment folder")->required();
+  cmd->add_option("--ne", o->ne, "Checkpoints NE of every training run (default 100,300,500)");
+  cmd->add_option("--episodes", o->episodes, "Custom study: training episodes (one checkpoint)");
+  cmd->add_option("--eval-episodes", o->eval_episodes,
+                  "Greedy evaluation episodes per checkpoint (a fixed map: later and later start times)")
+      ->capture_default_str();
+  cmd->add_flag("--list", o->list, "Print the run list (one id per line) and exit");
+  cmd->add_option("--out", o->out_dir, "Study folder (required unless --list)");
   return [o] { return runExperiment(*o); };
 }
 

@@ -7,6 +7,13 @@
 
 namespace gmaponet::experiments {
 
+std::shared_ptr<const rl::EpisodeMap> evaluationMap(const rl::EpisodeMaps& maps, std::uint64_t seed, std::uint64_t k) {
+  const auto map = maps.map(seed, rl::MapStream::Evaluation, k);
+  if (!maps.fixed() || k == 0) return map;
+  return rl::makeEpisodeMap(map->world, map->start, map->goal, map->connectivity,
+                            map->start_time_s + static_cast<double>(k) * map->world->timeStep());
+}
+
 EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& source, int count, std::uint64_t seed,
                            const EvalProgress& progress, const rl::RolloutOptions& rollout) {
   rl::EnvSettings env = policy.config().env;
@@ -21,10 +28,13 @@ EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& so
   double decisions = 0.0;
   double decision_ms = 0.0;
   for (int k = 0; k < count; ++k) {
-    const auto map = maps.map(seed, rl::MapStream::Evaluation, static_cast<std::uint64_t>(k));
+    const auto map = evaluationMap(maps, seed, static_cast<std::uint64_t>(k));
     const rl::PolicyRollout r = policy.rollout(map, rollout);
     EvalEpisode e;
     e.index = static_cast<std::uint64_t>(k);
+    e.start_time_s = map->start_time_s;
+    e.episode_return = r.episode_return;
+    e.task_return = r.task_return;
     e.end = rl::toString(r.end);
     e.success = r.end == rl::StepEvent::Goal;
     e.collision = rl::isCollision(r.end);
@@ -72,11 +82,13 @@ nlohmann::json evalJson(const EvalSummary& s) {
 std::string evalCsv(const EvalSummary& s) {
   std::ostringstream o;
   o.precision(9);
-  o << "episode,end,success,collision,steps,length_m,optimal_length_m,spl_term,decision_ms,shield_overrides\n";
+  o << "episode,end,success,collision,steps,length_m,optimal_length_m,spl_term,decision_ms,shield_overrides,start_time_"
+       "s,"
+       "return,task_return\n";
   for (const auto& e : s.rows) {
     o << e.index << ',' << e.end << ',' << (e.success ? 1 : 0) << ',' << (e.collision ? 1 : 0) << ',' << e.steps << ','
       << e.length_m << ',' << e.optimal_length_m << ',' << e.spl_term << ',' << e.decision_ms << ','
-      << e.shield_overrides << '\n';
+      << e.shield_overrides << ',' << e.start_time_s << ',' << e.episode_return << ',' << e.task_return << '\n';
   }
   return o.str();
 }

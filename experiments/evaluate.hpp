@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,17 +17,20 @@ namespace gmaponet::experiments {
 
 /// One evaluation episode.
 struct EvalEpisode {
-  std::uint64_t index = 0;  ///< episode index in the evaluation map stream
-  std::string end;          ///< rl::StepEvent name: goal, mover_collision, step_limit, …
+  std::uint64_t index = 0;    ///< episode index in the evaluation map stream
+  double start_time_s = 0.0;  ///< world time of its first step (evaluationMap)
+  std::string end;            ///< rl::StepEvent name: goal, mover_collision, step_limit, …
   bool success = false;
   bool collision = false;
   int steps = 0;
   double length_m = 0.0;          ///< the policy's path length (hovering adds none)
   double optimal_length_m = 0.0;  ///< exact A*'s path length (0 when A* found none)
   bool reference_found = false;
-  double spl_term = 0.0;     ///< S · L_opt / max(L, L_opt)
-  double decision_ms = 0.0;  ///< network time of the whole episode
-  int shield_overrides = 0;  ///< moves the safety shield replaced (0 without it)
+  double spl_term = 0.0;        ///< S · L_opt / max(L, L_opt)
+  double episode_return = 0.0;  ///< undiscounted return under the policy's reward
+  double task_return = 0.0;     ///< the same without the shaping term (rl::GridEnv::taskReturn)
+  double decision_ms = 0.0;     ///< network time of the whole episode
+  int shield_overrides = 0;     ///< moves the safety shield replaced (0 without it)
 };
 
 /// Aggregate over the episodes.
@@ -45,11 +49,17 @@ struct EvalSummary {
 
 using EvalProgress = std::function<void(std::size_t done, std::size_t total)>;
 
-/// Runs the greedy policy on episodes 0 … count − 1 of the evaluation stream of `source` (procedural
-/// maps from rl::mapSeed(seed, Evaluation, k), never training maps; a fixed map is the same each time)
-/// and compares each path with exact A* (baselines::AStar, default settings: time-aware with moving
-/// obstacles, hovering priced as one cell, the policy's connectivity). SPL uses geometric lengths.
-/// `rollout` chooses the policy as trained (default) or with the safety shield (rl::RolloutOptions).
+/// Evaluation episode k of a source: procedural sources give map k of the evaluation stream
+/// (rl::mapSeed(seed, Evaluation, k), never a training map), starting at t = 0; a fixed map gives the
+/// map itself starting k time steps later, so that its moving obstacles meet the vehicle at other
+/// phases of their motion (episode 0 is the training episode's timing; without movers every
+/// episode is the same).
+std::shared_ptr<const rl::EpisodeMap> evaluationMap(const rl::EpisodeMaps& maps, std::uint64_t seed, std::uint64_t k);
+
+/// Runs the greedy policy on evaluation episodes 0 … count − 1 of `source` (evaluationMap) and compares each path with
+/// exact A* (baselines::AStar, default settings: time-aware with moving obstacles, hovering priced as one cell, the
+/// policy's connectivity). SPL uses geometric lengths. `rollout` chooses the policy as trained (default) or with the
+/// safety shield (rl::RolloutOptions).
 EvalSummary evaluatePolicy(const rl::Policy& policy, const rl::EpisodeSource& source, int count, std::uint64_t seed,
                            const EvalProgress& progress = {}, const rl::RolloutOptions& rollout = {});
 

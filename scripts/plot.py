@@ -11,6 +11,12 @@
   scripts/plot.py trajectory OUT_DIR --out trajectory.png
       `gmaponet plan --smooth ... --out OUT_DIR`: the coarse path (path.csv) and the smoothed
       trajectory (trajectory.csv) from above, coloured by speed, with altitude and speed over time.
+  scripts/plot.py study STUDY_DIR --table fig9|fig10|table1|table2|table3 --out fig.png [--window 10]
+      `gmaponet experiment --out STUDY_DIR`: for a figure or Table 1/2, the paper's Figure 9-12 panels
+      (success rate, policy loss, average reward: mean over seeds with 95 % Student-t bands; reward
+      violins); Tables 1/2 also write fig-bars.png (Figures 13-14: grouped NCE and AR bars by NE with
+      their intervals, hatched where NCE is a censored lower bound); Table 3 draws Figure 16 (FRV and
+      OASR bars). The paper's numbers are black marks.
 
 Uses /usr/bin/python3 on purpose: the Debian interpreter is the one that sees python3-matplotlib.
 Exit code 2 with one message naming the file and column for a missing file or column.
@@ -142,6 +148,147 @@ def plot_trajectory(args):
     return fig
 
 
+# Two-sided 95 % quantiles of Student's t for 1..30 degrees of freedom (the standard tables); the
+# normal 1.96 beyond. The C++ study computes its intervals with Boost; this is for the bands only.
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145,
+        2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048,
+        2.045, 2.042]
+
+
+def mean_band(series):
+    """Mean over runs per index, with the 95 % Student-t band (runs of unequal length are cut)."""
+    n = len(series)
+    length = min(len(s) for s in series)
+    mean, low, high = [], [], []
+    for i in range(length):
+        values = [s[i] for s in series]
+        m = sum(values) / n
+        half = 0.0
+        if n > 1:
+            sd = (sum((v - m) ** 2 for v in values) / (n - 1)) ** 0.5
+            half = (T975[n - 2] if n - 1 <= len(T975) else 1.96) * sd / n ** 0.5
+        mean.append(m)
+        low.append(m - half)
+        high.append(m + half)
+    return mean, low, high
+
+
+def study_cell(path, row, column):
+    """A results.csv number; '>=x' (a censored mean) reads as x, a censored median '>NE' as NaN."""
+    text = row[column]
+    if text == "" or text.startswith(">") and not text.startswith(">="):
+        return float("nan")
+    try:
+        return float(text[2:] if text.startswith(">=") else text)
+    except ValueError:
+        raise InputError(f"{path}: column '{column}' has a non-number '{text}'")
+
+
+def plot_study(args):
+    results_path = os.path.join(args.study, "results.csv")
+    runs_path = os.path.join(args.study, "runs.csv")
+    results = read_csv(results_path, ["table", "env", "algorithm", "ne", "metric", "mean", "ci_low", "ci_high",
+                                      "not_converged", "paper"])
+    rows = [r for r in results if r["table"] == args.table]
+    if not rows:
+        raise InputError(f"{results_path}: no rows of table '{args.table}'")
+    runs = read_csv(runs_path, ["run_id", "env", "algorithm", "seed", "ne"])
+    env = rows[0]["env"]
+    algorithms = list(dict.fromkeys(r["algorithm"] for r in rows))
+    metrics = list(dict.fromkeys(r["metric"] for r in rows))
+    ne_values = sorted({int(r["ne"]) for r in rows if r["ne"] != "0"})
+    trained = [a for a in algorithms if a != "apf"]
+
+    def episodes(algorithm):
+        """Per run of the algorithm: success, return and policy loss per training episode."""
+        out = []
+        ids = sorted({r["run_id"] for r in runs if r["env"] == env and r["algorithm"] == algorithm})
+        for run_id in ids:
+            path = os.path.join(args.study, "runs", run_id, "episodes.csv")
+            data = read_csv(path, ["episode", "return", "success", "policy_loss"])
+            column = "task_return" if "task_return" in data[0] else "return"
+            out.append(([number(path, d, "success") for d in data], [number(path, d, column) for d in data],
+                        [number(path, d, "policy_loss") for d in data], column))
+        return out
+
+    def bars(ax, metric, title):
+        mine = [r for r in rows if r["metric"] == metric]
+        groups = ne_values if metric not in ("frv", "oasr") else [max(ne_values) if ne_values else 0]
+        width = 0.8 / max(1, len(groups))
+        for k, ne in enumerate(groups):
+            xs, heights, lows, highs, hatch = [], [], [], [], []
+            for i, a in enumerate(algorithms):
+                cell = [r for r in mine if r["algorithm"] == a and (r["ne"] == str(ne) or r["ne"] == "0")]
+                if not cell:
+                    continue
+                c = cell[0]
+                m = study_cell(results_path, c, "mean")
+                lo, hi = study_cell(results_path, c, "ci_low"), study_cell(results_path, c, "ci_high")
+                xs.append(i + (k - (len(groups) - 1) / 2) * width)
+                heights.append(m)
+                lows.append(m - lo if lo == lo else 0.0)
+                highs.append(hi - m if hi == hi else 0.0)
+                hatch.append(int(c["not_converged"] or 0) > 0)
+                if c["paper"]:
+                    ax.plot(xs[-1], float(c["paper"]), "k_", ms=12, mew=2)
+            drawn = ax.bar(xs, heights, width, yerr=[lows, highs], capsize=2, label=f"NE {ne}" if ne else None)
+            for patch, h in zip(drawn, hatch):
+                if h:
+                    patch.set_hatch("//")  # censored runs: the bar is a lower bound
+        ax.set_xticks(range(len(algorithms)))
+        ax.set_xticklabels(algorithms, rotation=30)
+        ax.set(title=title)
+        ax.grid(alpha=0.3, axis="y")
+        if len(groups) > 1:
+            ax.legend(fontsize="small")
+
+    if args.table == "table3":
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+        bars(axes[0], "frv", "FRV (task return, greedy); black: the paper")
+        bars(axes[1], "oasr", "OASR; black: the paper")
+        fig.suptitle(f"{args.table}: {env} (95 % intervals over seeds)")
+        return fig
+    fig, axes = plt.subplots(1, 4, figsize=(20, 4.4))
+    curves = {a: episodes(a) for a in trained}
+    label = "task return" if any(c and c[0][3] == "task_return" for c in curves.values()) else "shaped return"
+    violins, names = [], []
+    for a in trained:
+        if not curves[a]:
+            continue
+        for ax, series in ((axes[0], [rolling_mean(s, args.window) for s, _, _, _ in curves[a]]),
+                           (axes[1], [rolling_mean(loss, args.window) for _, _, loss, _ in curves[a]]),
+                           (axes[2], [[sum(r[:i + 1]) / (i + 1) for i in range(len(r))] for _, r, _, _ in curves[a]])):
+            mean, low, high = mean_band(series)
+            xs = range(1, len(mean) + 1)
+            ax.plot(xs, mean, label=a)
+            ax.fill_between(xs, low, high, alpha=0.2)
+        violins.append([v for _, r, _, _ in curves[a] for v in r])
+        names.append(a)
+    axes[0].set(xlabel="episode", ylabel=f"success rate (rolling {args.window})", ylim=(-0.02, 1.02))
+    axes[1].set(xlabel="episode", ylabel=f"policy loss (rolling {args.window})")
+    axes[2].set(xlabel="episode", ylabel=f"average {label} so far (AR at NE)")
+    if violins:
+        axes[3].violinplot(violins, showmedians=True)
+        axes[3].set_xticks(range(1, len(names) + 1))
+        axes[3].set_xticklabels(names, rotation=30)
+    axes[3].set(ylabel=f"{label} per episode, all runs")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize="small")
+    fig.suptitle(f"{args.table}: {env}, mean over seeds with 95 % Student-t bands")
+    if args.table in ("table1", "table2"):
+        fig2, extra = plt.subplots(1, 2, figsize=(11, 4.2))
+        bars(extra[0], "nce", "NCE by NE (hatched: lower bound, runs censored); black: the paper")
+        bars(extra[1], "ar", "AR by NE; black: the paper")
+        fig2.suptitle(f"{args.table}: {env} (95 % intervals over seeds)")
+        fig2.tight_layout()
+        bars_path = os.path.splitext(args.out)[0] + "-bars.png"
+        fig2.savefig(bars_path + ".tmp.png", dpi=110)
+        os.replace(bars_path + ".tmp.png", bars_path)
+        print(f"wrote {bars_path}")
+    return fig
+
+
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="figure", required=True)
@@ -155,6 +302,11 @@ def main(argv):
     p = sub.add_parser("trajectory", help="coarse path and smoothed trajectory of gmaponet plan")
     p.add_argument("out_dir", metavar="OUT_DIR")
     p.set_defaults(draw=plot_trajectory)
+    p = sub.add_parser("study", help="figures of a gmaponet experiment study")
+    p.add_argument("study", metavar="STUDY_DIR")
+    p.add_argument("--table", required=True, choices=["table1", "table2", "table3", "fig9", "fig10"])
+    p.add_argument("--window", type=int, default=10)
+    p.set_defaults(draw=plot_study)
     for p in sub.choices.values():
         p.add_argument("--out", required=True, metavar="FILE.png")
     args = parser.parse_args(argv)

@@ -80,6 +80,8 @@ gmaponet_test_suite(logistics_tests
 gmaponet_test_suite(experiments_tests
   SOURCES
     experiments/leg_test.cpp
+    experiments/study_stats_test.cpp
+    experiments/study_test.cpp
   LIBS gmaponet::experiments)
 
 gmaponet_test_suite(opt_tests

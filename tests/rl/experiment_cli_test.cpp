@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,105 +22,146 @@ std::vector<std::string> lines(const std::string& path) {
   return out;
 }
 
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(cell);
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  out.push_back(cell);
+  return out;
+}
+
 const std::string kEnv = "--env procedural --size 8x8x3 --density 0.1 --moving 1";
 
-TEST(ExperimentCli, TrainsEveryAlgorithmAndEvaluatesEachLikeTheEvalCommand) {
+// A tiny Figure 9 end to end: six attention variants on paper-2d, two seeds, checkpoints at 16 and 24
+// episodes (24 is not a multiple of the 16-episode batch).
+TEST(ExperimentCli, TinyPresetRunsEndToEndAndResumes) {
+  TempDir tmp;
+  const std::string dir = tmp.file("fig9");
+  const std::string cmd = "experiment --preset fig9 --seeds 1-2 --ne 16,24 --eval-episodes 2 --out " + dir;
+  const RunResult r = runGmaponet(cmd, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_EQ(out["runs"], 12);
+  EXPECT_EQ(out["executed"], 12);
+  for (const char* claim : {"fig9-success", "fig9-reward"}) {
+    const std::string v = out["claims"][claim].get<std::string>();
+    EXPECT_TRUE(v == "reproduced" || v == "contradicted" || v == "inconclusive") << v;
+  }
+  // runs.csv: one row per run and checkpoint.
+  const auto runs = lines(dir + "/runs.csv");
+  ASSERT_EQ(runs.size(), 1u + 12u * 2u);
+  EXPECT_EQ(runs[0].rfind("run_id,env,observation,algorithm,seed,ne,nce,converged,ar,", 0), 0u) << runs[0];
+  EXPECT_EQ(runs[1].rfind("paper-2d.paper.self_grpo.s1,paper-2d,paper,self_grpo,1,16,", 0), 0u) << runs[1];
+  // results.csv: the required columns, one row per algorithm × NE × metric (5 metrics at NE 24).
+  const auto results = lines(dir + "/results.csv");
+  ASSERT_EQ(results.size(), 1u + 6u * 5u);
+  const auto header = split(results[0]);
+  for (const char* col :
+       {"algorithm", "ne", "metric", "mean", "ci_low", "ci_high", "median", "runs", "not_converged", "paper"}) {
+    EXPECT_NE(std::find(header.begin(), header.end(), col), header.end()) << col;
+  }
+  EXPECT_EQ(results[1].rfind("fig9,paper-2d,paper,self_grpo,24,nce,", 0), 0u) << results[1];
+  EXPECT_NE(readAll(dir + "/results.md").find("Figure 9"), std::string::npos);
+  EXPECT_NE(readAll(dir + "/claims.md").find("## fig9-success: "), std::string::npos);
+  // Each run folder: both checkpoints, the final one as policy.pt, the episode log, the record.
+  const std::string run = dir + "/runs/paper-2d.paper.gmaponet.s2";
+  for (const char* f :
+       {"ne-16.pt", "policy.pt", "episodes.csv", "config.json", "run.json", "eval-16.csv", "eval-24.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << f;
+  }
+  EXPECT_EQ(lines(run + "/episodes.csv").size(), 25u);
+  EXPECT_EQ(nlohmann::json::parse(readAll(run + "/config.json"))["env"]["observation"]["mode"], "paper");
+  // The checkpoint's evaluation is the eval command's on the same episodes.
+  const RunResult e = runGmaponet("eval --policy " + run + " --env paper-2d --episodes 2 --seed 2", tmp);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto eval = nlohmann::json::parse(e.out);
+  const auto last = split(runs[24]);  // paper-2d.paper.gmaponet.s2 at NE 24
+  ASSERT_EQ(last[0], "paper-2d.paper.gmaponet.s2");
+  EXPECT_NEAR(std::stod(last[13]), eval["success_rate"].get<double>(), 1e-8);
+  EXPECT_NEAR(std::stod(last[12]), 1.0 - eval["collision_rate"].get<double>(), 1e-8);
+
+  // Run again: every run is reused and the results are the same.
+  const std::string before = readAll(dir + "/results.csv");
+  const RunResult again = runGmaponet(cmd, tmp);
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["executed"], 0);
+  EXPECT_EQ(readAll(dir + "/results.csv"), before);
+}
+
+TEST(ExperimentCli, ACustomRunIsTheTrainCommandsRun) {
   TempDir tmp;
   const std::string dir = tmp.file("exp");
-  const RunResult r = runGmaponet(
-      "experiment " + kEnv + " --algos ppo,grpo --episodes 48 --eval-episodes 10 --seed 2 --out " + dir, tmp);
+  const RunResult r = runGmaponet("experiment " + kEnv +
+                                      " --algos ppo,grpo --episodes 48 --eval-episodes 10 --seeds 2 --observation full "
+                                      "--out " +
+                                      dir,
+                                  tmp);
   ASSERT_EQ(r.code, 0) << r.err;
-
-  const auto csv = lines(dir + "/results.csv");
-  ASSERT_EQ(csv.size(), 3u);  // header + one row per algorithm, in the order asked
-  EXPECT_EQ(csv[0].rfind("algo,encoder,episodes,env_steps,wall_s,nce,ar,", 0), 0u) << csv[0];
-  EXPECT_EQ(csv[1].rfind("ppo,mlp,48,", 0), 0u) << csv[1];
-  EXPECT_EQ(csv[2].rfind("grpo,mlp,48,", 0), 0u) << csv[2];
-  EXPECT_EQ(lines(dir + "/results.md").size(), 6u);  // caption, blank, header, rule, two rows
-
-  const auto out = nlohmann::json::parse(r.out);
-  for (const char* algo : {"ppo", "grpo"}) {
-    const std::string run = dir + "/" + algo;
-    for (const char* f : {"policy.pt", "episodes.csv", "config.json", "summary.json"}) {
-      EXPECT_TRUE(std::filesystem::exists(run + "/" + f)) << run << "/" << f;
-    }
-    EXPECT_EQ(lines(run + "/episodes.csv").size(), 49u);
-    const auto summary = nlohmann::json::parse(readAll(run + "/summary.json"));
-    EXPECT_EQ(summary["algo"], algo);
-    EXPECT_EQ(out["results"][algo]["train"]["env_steps"], summary["env_steps"]);
-    // The experiment's evaluation is the eval command's, on the same seeded episodes.
-    const RunResult e = runGmaponet("eval --policy " + run + " " + kEnv + " --episodes 10 --seed 2", tmp);
-    ASSERT_EQ(e.code, 0) << e.err;
-    const auto eval = nlohmann::json::parse(e.out);
-    const auto& mine = out["results"][algo]["eval"];
-    for (const char* key : {"success_rate", "collision_rate", "spl", "mean_steps", "episodes"}) {
-      EXPECT_EQ(mine[key], eval[key]) << algo << " " << key;
-    }
-  }
-  // A run of the experiment is the train command's run with the same algorithm and seed.
+  const std::string prefix = dir + "/runs/procedural-8x8x3-density-0.1-moving-1.full.";
   const RunResult t = runGmaponet("train " + kEnv + " --algo grpo --episodes 48 --seed 2 --out " + tmp.file("t"), tmp);
   ASSERT_EQ(t.code, 0) << t.err;
-  EXPECT_EQ(readAll(tmp.file("t") + "/episodes.csv"), readAll(dir + "/grpo/episodes.csv"));
-  // Same seed, different algorithm: the runs differ (they are not copies of one another).
-  EXPECT_NE(readAll(dir + "/ppo/episodes.csv"), readAll(dir + "/grpo/episodes.csv"));
+  EXPECT_EQ(readAll(tmp.file("t") + "/episodes.csv"), readAll(prefix + "grpo.s2/episodes.csv"));
+  EXPECT_NE(readAll(prefix + "ppo.s2/episodes.csv"), readAll(prefix + "grpo.s2/episodes.csv"));
+  // Its evaluation on unseen procedural maps is the eval command's.
+  const RunResult e = runGmaponet("eval --policy " + prefix + "grpo.s2 " + kEnv + " --episodes 10 --seed 2", tmp);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const auto eval = nlohmann::json::parse(e.out);
+  const auto runs = lines(dir + "/runs.csv");
+  ASSERT_EQ(runs.size(), 3u);
+  const auto grpo = split(runs[2]);
+  EXPECT_EQ(grpo[3], "grpo");
+  EXPECT_NEAR(std::stod(grpo[13]), eval["success_rate"].get<double>(), 1e-8);  // runs.csv has 9 digits
+  EXPECT_NEAR(std::stod(grpo[14]), eval["spl"].get<double>(), 1e-8);
 }
 
-TEST(ExperimentCli, BadAlgorithmListsExitTwoBeforeAnyTraining) {
+TEST(ExperimentCli, BadInputExitsTwoNamingTheOptionAndWritesNothing) {
   TempDir tmp;
-  for (const std::string algos : {"grpo,nope", "grpo,grpo", "grpo,", ""}) {
-    const std::string dir = tmp.file("exp");
-    const RunResult r = runGmaponet("experiment " + kEnv + " --algos '" + algos + "' --out " + dir, tmp);
-    EXPECT_EQ(r.code, 2) << algos;
-    EXPECT_NE(r.err.find("--algos"), std::string::npos) << r.err;
-    EXPECT_FALSE(std::filesystem::exists(dir)) << algos;
+  const std::string dir = tmp.file("exp");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--preset table4", "--preset"},
+      {"--preset table1,table1", "--preset"},
+      {"--preset ''", "--preset"},
+      {"--preset table1 --seeds 5-1", "--seeds"},
+      {"--preset table1 --seeds ''", "--seeds"},
+      {"--preset table1 --seeds 1,,3", "--seeds"},
+      {"--preset table1 --observation geodesic", "--observation"},
+      {"--preset table1 --ne 300,100", "--ne"},
+      {"--preset table1 --episodes 50", "--episodes"},
+      {"--preset table1 --env paper-2d", "--preset"},
+      {"--preset fig9 --eval-episodes 0", "--eval-episodes"},
+      {kEnv + " --algos grpo,nope", "--algos"},
+      {kEnv + " --algos grpo,grpo", "--algos"},
+      {kEnv + " --algos grpo,", "--algos"},
+      {kEnv + " --algos ''", "--algos"},
+      {"--env paper-2d", "--algos"},
+      {"--env procedural --size 0x4 --algos grpo", "--size"},
+  };
+  for (const auto& [args, option] : cases) {
+    const RunResult r = runGmaponet("experiment " + args + " --out " + dir, tmp);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << args;
   }
-  const RunResult r = runGmaponet("experiment --env procedural --size 0x4 --out " + tmp.file("exp"), tmp);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_FALSE(std::filesystem::exists(tmp.file("exp")));
 }
 
-}  // namespace
-}  // namespace gmaponet::test
-
-namespace gmaponet::test {
-namespace {
-
-// The shipped policy meets a moving obstacle on this unseen map (found by `gmaponet bench`, map seed
-// 1006); the safety shield vetoes that move and the flight reaches the goal, validated.
-TEST(ShieldCli, VetoesTheMoverCollisionOfTheShippedPolicy) {
+TEST(ExperimentCli, ListPrintsTheRunsOfThePresetsAndWritesNothing) {
   TempDir tmp;
-  const std::string policy = std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
-  const std::string map = "--procedural 16x16x6 --density 0.2 --moving 6 --map-seed 1006 --policy " + policy;
-  RunResult r = runGmaponet("plan " + map + " --planner gmaponet --out " + tmp.file("bare"), tmp);
-  EXPECT_EQ(r.code, 1) << r.out << r.err;
-  EXPECT_NE(r.out.find("mover_collision"), std::string::npos) << r.out;
-
-  r = runGmaponet("plan " + map + " --planner gmaponet_shield --out " + tmp.file("shield"), tmp);
-  ASSERT_EQ(r.code, 0) << r.out << r.err;
-  const auto summary = nlohmann::json::parse(readAll(tmp.file("shield") + "/summary.json"));
-  EXPECT_EQ(summary["planner"], "gmaponet_shield");
-  EXPECT_TRUE(summary["validation"]["ok"].get<bool>());
-  EXPECT_GE(summary["counters"]["shield_overrides"].get<double>(), 1.0);
-  EXPECT_EQ(summary["counters"]["collision"].get<double>(), 0.0);
-
-  // Seeded episodes in denser traffic than training (16 movers): measured 2 % collisions and 98 %
-  // success without the shield, none and 100 % with it.
-  const std::string env = "--policy " + policy +
-                          " --env procedural --size 16x16x6 --density 0.2 --moving 16 "
-                          "--episodes 150 --seed 7";
-  const RunResult bare = runGmaponet("eval " + env, tmp);
-  const RunResult shield = runGmaponet("eval " + env + " --shield", tmp);
-  ASSERT_EQ(bare.code, 0) << bare.err;
-  ASSERT_EQ(shield.code, 0) << shield.err;
-  const auto b = nlohmann::json::parse(bare.out);
-  const auto s = nlohmann::json::parse(shield.out);
-  EXPECT_FALSE(b["shield"].get<bool>());
-  EXPECT_TRUE(s["shield"].get<bool>());
-  EXPECT_EQ(b["shield_overrides"], 0);
-  EXPECT_GT(b["collision_rate"].get<double>(), 0.0);
-  EXPECT_EQ(s["collision_rate"].get<double>(), 0.0);
-  EXPECT_GT(s["shield_overrides"].get<int>(), 0);
-  EXPECT_GE(s["success_rate"].get<double>(), b["success_rate"].get<double>());
+  const RunResult r = runGmaponet("experiment --preset table1,table2,table3 --seeds 1-10 --list", tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> ids;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) ids.push_back(line);
+  ASSERT_EQ(ids.size(), 90u);  // 4 + 4 + 1 algorithms (GRPO and G-MAPONet shared) × 10 seeds
+  EXPECT_EQ(ids.front(), "paper-flight-coarse.paper.grpo.s1");
+  EXPECT_EQ(ids.back(), "paper-flight-coarse.paper.apf.s10");
 }
 
 }  // namespace

@@ -31,10 +31,42 @@ t_s,x_m,y_m,z_m,lat_deg,lon_deg,alt_m,speed_mps
 12,100,50,20,32.0009,118.0010,30,11
 CSV
 
+# A study folder as `gmaponet experiment` writes it: two algorithms, two seeds, two checkpoints.
+mkdir -p "$tmp/study/runs"
+echo "run_id,env,observation,algorithm,seed,ne,nce,converged,ar,train_success,pptc,frv,oasr,success,spl,end,env_steps,wall_s" >"$tmp/study/runs.csv"
+for algo in grpo gmaponet; do
+  for seed in 1 2; do
+    id="paper-flight-coarse.paper.$algo.s$seed"
+    mkdir -p "$tmp/study/runs/$id"
+    cp "$tmp/run-a/episodes.csv" "$tmp/study/runs/$id/episodes.csv"
+    for ne in 20 40; do echo "$id,paper-flight-coarse,paper,$algo,$seed,$ne,NE,0,0.5,0.1,1,0.9,1,1,0.9,goal,100,1.5" >>"$tmp/study/runs.csv"; done
+  done
+done
+echo "paper-flight-coarse.paper.apf.s1,paper-flight-coarse,paper,apf,1,0,,,,,1,0.92,1,1,0.95,goal,0,0.01" >>"$tmp/study/runs.csv"
+cat >"$tmp/study/results.csv" <<'CSV'
+table,env,observation,algorithm,ne,metric,mean,ci_low,ci_high,median,runs,not_converged,paper,interval
+table2,paper-flight-coarse,paper,grpo,20,nce,>=20,20,,>20,2,2,100,student-t
+table2,paper-flight-coarse,paper,grpo,20,ar,0.5,0.4,0.6,0.5,2,0,-5.61,student-t
+table2,paper-flight-coarse,paper,gmaponet,20,nce,12,10,14,12,2,0,40,student-t
+table2,paper-flight-coarse,paper,gmaponet,20,ar,0.7,0.6,0.8,0.7,2,0,7.86,student-t
+table2,paper-flight-coarse,paper,grpo,40,nce,>=35,30,,35,2,1,208,student-t
+table2,paper-flight-coarse,paper,grpo,40,ar,0.6,0.5,0.7,0.6,2,0,6.98,student-t
+table2,paper-flight-coarse,paper,gmaponet,40,nce,12,10,14,12,2,0,24,student-t
+table2,paper-flight-coarse,paper,gmaponet,40,ar,0.8,0.7,0.9,0.8,2,0,19.12,student-t
+table3,paper-flight-coarse,paper,grpo,40,frv,0.9,0.85,0.95,0.9,2,0,105.8465,student-t
+table3,paper-flight-coarse,paper,gmaponet,40,frv,0.92,0.9,0.94,0.92,2,0,162.4949,student-t
+table3,paper-flight-coarse,paper,apf,0,frv,0.93,,,0.93,1,0,149.5476,student-t
+table3,paper-flight-coarse,paper,grpo,40,oasr,1,1,1,1,2,0,0.9508,student-t
+table3,paper-flight-coarse,paper,gmaponet,40,oasr,1,1,1,1,2,0,0.9922,student-t
+table3,paper-flight-coarse,paper,apf,0,oasr,1,,,1,1,0,0.9824,student-t
+CSV
+
 /usr/bin/python3 "$plot" training "$tmp/run-a" "$tmp/run-b" --window 5 --out "$tmp/training.png"
+/usr/bin/python3 "$plot" study "$tmp/study" --table table2 --window 5 --out "$tmp/study.png"
+/usr/bin/python3 "$plot" study "$tmp/study" --table table3 --out "$tmp/study3.png"
 /usr/bin/python3 "$plot" bench "$tmp/rows.csv" --out "$tmp/bench.png"
 /usr/bin/python3 "$plot" trajectory "$tmp/flight" --out "$tmp/trajectory.png"
-for f in training bench trajectory; do
+for f in training bench trajectory study study-bars study3; do
   [[ -s "$tmp/$f.png" ]] || { echo "FAIL: $f.png not written"; exit 1; }
   [[ "$(head -c 4 "$tmp/$f.png" | od -An -tx1 | tr -d ' ')" == "89504e47" ]] || { echo "FAIL: $f.png is not a PNG"; exit 1; }
 done
@@ -56,4 +88,8 @@ cut -d, -f1-12 "$tmp/rows.csv" >"$tmp/short.csv"
 expect_bad "missing column 'length_ratio'" bench "$tmp/short.csv"
 sed 's/^5,50/5,fifty/' "$tmp/flight/trajectory.csv" >"$tmp/t.csv" && mkdir -p "$tmp/badflight" && mv "$tmp/t.csv" "$tmp/badflight/trajectory.csv"
 expect_bad "column 'x_m' has a non-number 'fifty'" trajectory "$tmp/badflight"
+expect_bad "no rows of table 'fig9'" study "$tmp/study" --table fig9
+sed 's/^table2,paper-flight-coarse,paper,grpo,20,ar,0.5/table2,paper-flight-coarse,paper,grpo,20,ar,half/' "$tmp/study/results.csv" >"$tmp/r.csv"
+mkdir -p "$tmp/badstudy" && cp -r "$tmp/study/runs" "$tmp/study/runs.csv" "$tmp/badstudy/" && mv "$tmp/r.csv" "$tmp/badstudy/results.csv"
+expect_bad "column 'mean' has a non-number 'half'" study "$tmp/badstudy" --table table2
 echo "plot.py: all figures drawn, bad input rejected"

@@ -1,0 +1,104 @@
+#pragma once
+/// @file Execution of the study's runs (experiments/study.hpp): each run writes its own folder and a
+/// typed record of its checkpoints, so that a study can be resumed, split across processes and
+/// aggregated from the folders alone.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/geometry.hpp"
+#include "core/planner.hpp"
+#include "experiments/study.hpp"
+#include "rl/environment.hpp"
+
+namespace gmaponet::experiments {
+
+/// One row of runs.csv: a training run at one checkpoint NE, or the APF benchmark (ne 0).
+struct RunRow {
+  std::string run_id;
+  std::string env;          ///< rl::EpisodeSource::describe()
+  std::string observation;  ///< full | paper
+  std::string algorithm;
+  std::uint64_t seed = 0;
+  int ne = 0;                   ///< checkpoint (episodes trained); 0 for APF
+  bool trained = true;          ///< false for APF: nce, ar and train_success do not apply
+  std::optional<int> nce;       ///< empty: did not converge within ne episodes (censored at ne)
+  double ar = 0.0;              ///< mean training return over episodes 1..ne
+  double train_success = 0.0;   ///< training success rate over the last min(100, ne) episodes
+  bool pptc = false;            ///< evaluation episode 0 reached the goal
+  double frv = 0.0;             ///< task return (rl::GridEnv::taskReturn) of evaluation episode 0
+  double oasr = 0.0;            ///< evaluation episodes without a collision, fraction
+  double success = 0.0;         ///< evaluation episodes that reached the goal, fraction
+  double spl = 0.0;             ///< SPL against exact A* over the evaluation episodes
+  std::string end;              ///< how evaluation episode 0 ended (rl::StepEvent name)
+  std::uint64_t env_steps = 0;  ///< training steps up to ne
+  double wall_s = 0.0;          ///< training wall time up to ne (APF: planning and scoring)
+
+  /// The metric's value for statistics; NCE of a censored run reads as ne (see censored()). Empty
+  /// where the metric does not apply (NCE and AR of APF).
+  std::optional<double> value(Metric m) const;
+  bool censored() const { return trained && !nce; }
+
+  nlohmann::json toJson() const;
+  /// Throws std::invalid_argument on a malformed record.
+  static RunRow fromJson(const nlohmann::json& j);
+};
+
+/// Header and one line per row.
+std::string runsCsv(const std::vector<RunRow>& rows);
+
+/// Reports progress: the run, episodes trained so far and in total (0 / 0 for APF).
+using RunProgress = std::function<void(const RunSpec& run, int episodes, int total)>;
+
+/// Executes one run into `folder` (created; an unfinished earlier attempt there is replaced):
+/// a training run trains to each checkpoint in turn, saves it (ne-<NE>.pt; the last also as
+/// policy.pt, which eval and plan load), evaluates its greedy policy on spec.eval_episodes
+/// evaluation episodes (evaluationMap; eval-<NE>.csv), and finally writes episodes.csv,
+/// config.json and run.json (the spec and the rows) — run.json last, so that its presence marks a
+/// finished run. APF is scored by scoreApf on the same episodes (eval.csv, run.json).
+std::vector<RunRow> executeRun(const RunSpec& spec, const std::filesystem::path& folder,
+                               const RunProgress& progress = {});
+
+/// The rows of a finished run in `folder` whose run.json holds exactly this spec; empty otherwise.
+/// Throws core::InputError naming the file when run.json exists but cannot be read.
+std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::filesystem::path& folder);
+
+/// The folder of a run inside a study's output folder: out/runs/<id>.
+std::filesystem::path runFolder(const std::filesystem::path& out, const RunSpec& spec);
+
+/// Runs every run of the study that `out` does not already hold finished (in expandRuns order) and
+/// returns all rows, in that order.
+std::vector<RunRow> runStudy(const StudySpec& spec, const std::filesystem::path& out, const RunProgress& progress = {});
+
+/// One APF episode scored in the RL environment.
+struct ApfEpisode {
+  core::PlanStatus status = core::PlanStatus::Failed;  ///< APF's own outcome
+  rl::StepEvent end = rl::StepEvent::None;             ///< the replay's outcome
+  double episode_return = 0.0;                         ///< under the RL reward, shaping included
+  double task_return = 0.0;                            ///< without the shaping term (what FRV reads)
+  int steps = 0;
+  double length_cells = 0.0;
+};
+
+/// APF scored under the RL reward on an RL episode: the planner (default settings, without
+/// line-of-sight pruning so that its trace is kept, seeded with `seed`) plans from the episode's
+/// start at its start time; the trace is read as the sequence of cells it passes (sampled every
+/// 0.05 cell), and flown as grid moves in rl::GridEnv with `env` — from each cell to the farthest
+/// later cell of the sequence that is a neighbour reached by a legal move (A*'s bounding-box rule),
+/// else to the next cell — with the same step costs, shaping, goal and collision rewards, step limit
+/// and moving obstacles advancing one step per move as for the policies. A failed plan is flown as
+/// far as its trace goes (usually not at all), so it earns that partial return and no success.
+ApfEpisode scoreApf(const rl::EpisodeMap& map, const rl::EnvSettings& env, std::uint64_t seed);
+
+/// The grid moves scoreApf flies along a polyline (exposed for tests): cells of `grid` from the
+/// polyline's first point to its last.
+std::vector<core::Cell> gridCellsAlong(const std::vector<core::Vec3>& polyline_m, const core::VoxelGrid& grid,
+                                       core::Connectivity connectivity);
+
+}  // namespace gmaponet::experiments
