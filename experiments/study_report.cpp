@@ -367,6 +367,29 @@ std::string resultsMarkdown(const StudySpec& spec, const std::vector<ResultRow>&
   return o.str();
 }
 
+namespace {
+
+// A claim's measured effect in one cell: the relative difference and its interval for a single
+// comparison, else how its parts came out.
+std::string claimEffect(const ClaimResult& c) {
+  if (c.parts.size() == 1 && c.parts[0].relative) {
+    const ClaimPart& p = c.parts[0];
+    if (p.pairs == 0) return "no runs";
+    std::string text = percent(p.estimate) + " [" + percent(p.ci_low) + ", " + percent(p.ci_high) + "], " +
+                       std::to_string(p.pairs) + " seeds";
+    if (p.censored > 0) text += ", " + std::to_string(p.censored) + " censored";
+    return text;
+  }
+  std::map<Verdict, int> n;
+  for (const ClaimPart& p : c.parts) ++n[p.verdict];
+  return std::to_string(c.parts.size()) +
+         (c.parts.empty() || c.parts[0].relative ? " comparisons: " : " statements: ") +
+         std::to_string(n[Verdict::Reproduced]) + " hold, " + std::to_string(n[Verdict::Contradicted]) +
+         " contradicted, " + std::to_string(n[Verdict::Inconclusive]) + " inconclusive";
+}
+
+}  // namespace
+
 std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>& claims, const PaperReference& paper) {
   std::ostringstream o;
   o << "# The paper's claims: observation `" << rl::toString(spec.observation) << "`, seeds " << seedsText(spec.seeds)
@@ -382,6 +405,10 @@ std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>
   for (const ClaimResult& c : claims) ++count[c.verdict];
   o << "\nSummary: " << count[Verdict::Reproduced] << " reproduced, " << count[Verdict::Contradicted]
     << " contradicted, " << count[Verdict::Inconclusive] << " inconclusive, of " << claims.size() << " claims.\n";
+  o << "\n| claim | verdict | ours: effect [95 % CI] | the paper |\n|---|---|---|---|\n";
+  for (const ClaimResult& c : claims)
+    o << "| " << c.claim.id << " | " << toString(c.verdict) << " | " << claimEffect(c) << " | "
+      << (c.claim.paper_relative ? percent(*c.claim.paper_relative) : "—") << " |\n";
   for (const ClaimResult& c : claims) {
     o << "\n## " << c.claim.id << ": " << toString(c.verdict) << "\n\n"
       << "> " << c.claim.text << " (" << tableTitle(c.claim.table) << "; " << c.claim.where << ")\n\n";

@@ -215,6 +215,14 @@ TEST(StudyReport, AggregatesCensoredNceAsABoundAndJudgesTheClaims) {
   const std::string claims = claimsMarkdown(spec, evaluateClaims(spec, rows));
   EXPECT_NE(claims.find("## nce-vs-ppo: reproduced"), std::string::npos);
   EXPECT_NE(claims.find("the paper: -19.1 %"), std::string::npos) << claims;
+  // The summary table: one row per claim, a single comparison's interval, a multi-part claim's tally.
+  EXPECT_NE(claims.find("| claim | verdict | ours: effect [95 % CI] | the paper |"), std::string::npos);
+  EXPECT_NE(claims.find("| nce-vs-ppo | reproduced | -"), std::string::npos) << claims;
+  EXPECT_NE(claims.find("seeds, 1 censored | -19.1 % |"), std::string::npos) << claims;
+  EXPECT_NE(claims.find("| nce-vs-all-rl | reproduced | 5 comparisons: 5 hold, 0 contradicted, 0 inconclusive | —"),
+            std::string::npos)
+      << claims;
+  EXPECT_NE(claims.find("| pptc-baselines | contradicted | 12 statements: "), std::string::npos) << claims;
 }
 
 TEST(StudyRunner, RunRowsRoundTripThroughJsonAndTheCsvMarksCensoredNce) {

@@ -92,4 +92,27 @@ expect_bad "no rows of table 'fig9'" study "$tmp/study" --table fig9
 sed 's/^table2,paper-flight-coarse,paper,grpo,20,ar,0.5/table2,paper-flight-coarse,paper,grpo,20,ar,half/' "$tmp/study/results.csv" >"$tmp/r.csv"
 mkdir -p "$tmp/badstudy" && cp -r "$tmp/study/runs" "$tmp/study/runs.csv" "$tmp/badstudy/" && mv "$tmp/r.csv" "$tmp/badstudy/results.csv"
 expect_bad "column 'mean' has a non-number 'half'" study "$tmp/badstudy" --table table2
-echo "plot.py: all figures drawn, bad input rejected"
+
+# scripts/study_tables.py: the README's side-by-side tables from the same study folder.
+cat >"$tmp/study/claims.md" <<'MD'
+# The paper's claims
+
+| claim | verdict | ours: effect [95 % CI] | the paper |
+|---|---|---|---|
+| nce-vs-ppo | inconclusive | -10.0 % [-30.0 %, +10.0 %], 2 seeds | -19.1 % |
+MD
+tables="$(dirname "$plot")/study_tables.py"
+/usr/bin/python3 "$tables" "$tmp/study" >"$tmp/tables.md"
+for want in "| algorithm | NE | NCE paper-obs | NCE (paper) | AR paper-obs | AR (paper) |" \
+  "| grpo | 20 | ≥ 20 (2/2 NE) | 100 | 0.50 [0.40, 0.60] | -5.61 |" \
+  "| apf | — | 0.93 | 149.5476 | 1.000 | 0.9824 |" \
+  "| nce-vs-ppo | inconclusive | -10.0 % [-30.0 %, +10.0 %], 2 seeds | -19.1 % |"; do
+  grep -qF -- "$want" "$tmp/tables.md" || { echo "FAIL: study_tables.py output lacks '$want':"; cat "$tmp/tables.md"; exit 1; }
+done
+set +e
+/usr/bin/python3 "$tables" "$tmp/nostudy" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+set -e
+[[ $rc -eq 2 && ! -s "$tmp/out" ]] || { echo "FAIL: study_tables.py on a missing folder: exit $rc"; exit 1; }
+grep -qF "$tmp/nostudy/results.csv: file not found" "$tmp/err" || { echo "FAIL: message '$(cat "$tmp/err")'"; exit 1; }
+echo "plot.py: all figures drawn, bad input rejected; study_tables.py: tables and claims, bad input rejected"
