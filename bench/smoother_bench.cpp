@@ -16,8 +16,10 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/serpentine_problem.hpp"
@@ -30,20 +32,20 @@ namespace {
 using namespace gmaponet;
 using bench::serpentine;
 
+// One benchmark family: a solver and what it changes in the default settings.
 struct Variant {
   std::string solver = "ipopt";
-  opt::HessianMode hessian = opt::HessianMode::Exact;
-  bool all_rows = false;    // moving-obstacle rows from the start instead of lazily
-  double budget_s = 120.0;  // solver time budget
+  double budget_s = 120.0;  // solver time budget (Ipopt: CPU, NLopt: wall)
+  std::function<void(opt::SmootherSettings&)> tune = [](opt::SmootherSettings&) {};
 };
 
 void runSmoother(benchmark::State& state, const Variant& v) {
   const bench::SerpentineProblem p = serpentine(static_cast<int>(state.range(0)));
   opt::SmootherSettings settings;
-  settings.hessian = v.hessian;
-  settings.mover_rows_upfront = v.all_rows;
   settings.max_cpu_time_s = v.budget_s;
-  settings.max_iterations = 100000;
+  settings.max_iterations = 1000000;
+  settings.nlopt_max_evaluations = 1000000;
+  v.tune(settings);
   const auto smoother = opt::makeSmoother(v.solver, settings);
   opt::SmoothResult r;
   for (auto _ : state) {
@@ -58,36 +60,89 @@ void runSmoother(benchmark::State& state, const Variant& v) {
   state.counters["iterations"] = r.iterations;
   state.counters["F_before"] = r.before.total();
   state.counters["F_after"] = r.after.total();
+  state.counters["setup_ms"] = r.setup_ms;
+  state.counters["solve_ms"] = r.solve_ms;
   state.counters["converged"] = r.converged() ? 1.0 : 0.0;
   state.counters["valid"] = r.validation.ok() ? 1.0 : 0.0;
-  state.SetLabel(opt::toString(r.status));
+  // A run that did not converge says why (the solver's own status or AUGLAG_SPARSE's summary).
+  state.SetLabel(opt::toString(r.status) + " " + r.solver + (r.converged() ? "" : " (" + r.solver_status + ")"));
 }
 
-void BM_Ipopt(benchmark::State& state) {
-  runSmoother(state, {});
+auto allRows(std::function<void(opt::SmootherSettings&)> tune = [](opt::SmootherSettings&) {}) {
+  return [tune](opt::SmootherSettings& s) {
+    tune(s);
+    s.mover_rows_upfront = true;
+  };
 }
-void BM_IpoptAllRows(benchmark::State& state) {
-  runSmoother(state, {"ipopt", opt::HessianMode::Exact, true, 120.0});
+
+auto nlopt(const std::string& algorithm, bool precondition = true) {
+  return [algorithm, precondition](opt::SmootherSettings& s) {
+    s.nlopt_algorithm = algorithm;
+    s.nlopt_precondition = precondition;
+  };
 }
-void BM_IpoptLbfgs(benchmark::State& state) {
-  runSmoother(state, {"ipopt", opt::HessianMode::LimitedMemory, false, 60.0});
-}
-void BM_Nlopt(benchmark::State& state) {
-  runSmoother(state, {"nlopt", opt::HessianMode::Exact, false, 60.0});
-}
-void BM_NloptAllRows(benchmark::State& state) {
-  runSmoother(state, {"nlopt", opt::HessianMode::Exact, true, 60.0});
+
+void add(const std::string& name, const Variant& v, const std::vector<int>& sizes, bool once) {
+  auto* b = benchmark::RegisterBenchmark(name.c_str(), [v](benchmark::State& st) { runSmoother(st, v); });
+  for (int n : sizes) b->Arg(n);
+  b->Unit(benchmark::kMillisecond);
+  if (once) b->Iterations(1);  // the slow ones: one run each
 }
 
 }  // namespace
 
-// Default settings: moving-obstacle rows only where a solve ran into an obstacle (none here).
-BENCHMARK(BM_Ipopt)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
-// Every constraint family in the NLP: rows for the patrolling drones before the first solve.
-BENCHMARK(BM_IpoptAllRows)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond);
-// Exact Hessian against Ipopt's L-BFGS approximation (one run each: they are slow).
-BENCHMARK(BM_IpoptLbfgs)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Nlopt)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_NloptAllRows)->Arg(10)->Arg(50)->Arg(100)->Arg(500)->Unit(benchmark::kMillisecond)->Iterations(1);
-
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // --ipopt_option=NAME=VALUE (repeatable): more Ipopt options for every Ipopt variant, to measure
+  // a setting without rebuilding; taken out of argv before the benchmark library sees it.
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const std::string flag = "--ipopt_option=";
+    const std::size_t eq = a.find('=', flag.size());
+    if (a.rfind(flag, 0) == 0 && eq != std::string::npos) {
+      ipopt_options.emplace_back(a.substr(flag.size(), eq - flag.size()), a.substr(eq + 1));
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  const auto ipopt = [&](std::function<void(opt::SmootherSettings&)> tune) {
+    return [tune, ipopt_options](opt::SmootherSettings& s) {
+      s.ipopt_options = ipopt_options;
+      tune(s);
+    };
+  };
+  const auto none = [](opt::SmootherSettings&) {};
+  const std::vector<int> sizes = {10, 50, 100, 500};
+  const std::vector<int> nlopt_sizes = {10, 20, 30, 50, 100, 500};
+  // Default settings: moving-obstacle rows only where a solve ran into an obstacle (none here).
+  add("BM_Ipopt", {"ipopt", 120.0, ipopt(none)}, sizes, false);
+  // Every constraint family in the NLP: rows for the patrolling drones before the first solve.
+  add("BM_IpoptAllRows", {"ipopt", 120.0, ipopt(allRows())}, sizes, false);
+  // Exact Hessian against Ipopt's L-BFGS approximation.
+  add("BM_IpoptLbfgs",
+      {"ipopt", 60.0, ipopt([](opt::SmootherSettings& s) { s.hessian = opt::HessianMode::LimitedMemory; })}, sizes,
+      true);
+  // NLopt's default ("auto": SLSQP on small problems, AUGLAG_SPARSE beyond) and every candidate.
+  add("BM_Nlopt", {"nlopt", 60.0, nlopt("auto")}, nlopt_sizes, true);
+  add("BM_NloptAllRows", {"nlopt", 60.0, allRows(nlopt("auto"))}, nlopt_sizes, true);
+  const std::vector<std::pair<std::string, std::string>> candidates = {{"slsqp", "LD_SLSQP"},
+                                                                       {"mma", "LD_MMA"},
+                                                                       {"ccsaq", "LD_CCSAQ"},
+                                                                       {"auglag", "LD_AUGLAG"},
+                                                                       {"auglag_sparse", "AUGLAG_SPARSE"}};
+  for (const auto& [name, algorithm] : candidates) {
+    add("BM_NloptWith/" + name, {"nlopt", 60.0, nlopt(algorithm)}, nlopt_sizes, true);
+    add("BM_NloptAllRowsWith/" + name, {"nlopt", 60.0, allRows(nlopt(algorithm))}, nlopt_sizes, true);
+  }
+  // AUGLAG_SPARSE without its diagonal preconditioning.
+  add("BM_NloptWith/auglag_sparse_unscaled", {"nlopt", 60.0, nlopt("AUGLAG_SPARSE", false)}, nlopt_sizes, true);
+  add("BM_NloptAllRowsWith/auglag_sparse_unscaled", {"nlopt", 60.0, allRows(nlopt("AUGLAG_SPARSE", false))},
+      nlopt_sizes, true);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,4 +1,5 @@
 add_library(gmaponet_opt
+  augmented_lagrangian.cpp
   corridor.cpp
   ipopt_smoother.cpp
   mover_motion.cpp

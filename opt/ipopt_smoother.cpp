@@ -216,6 +216,33 @@ SmoothStatus statusOf(Ipopt::ApplicationReturnStatus s) {
   }
 }
 
+// One of SmootherSettings::ipopt_options, parsed by the option's registered type; false for an
+// unknown name or a value Ipopt rejects (out of range, not in the option's list).
+bool setOption(Ipopt::IpoptApplication& app, const std::string& name, const std::string& value) {
+  const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = app.RegOptions()->GetOption(name);
+  if (!IsValid(option)) return false;
+  Ipopt::OptionsList& o = *app.Options();
+  std::size_t used = 0;
+  try {
+    switch (option->Type()) {
+      case Ipopt::OT_Number: {
+        const double v = std::stod(value, &used);
+        return used == value.size() && o.SetNumericValue(name, v);
+      }
+      case Ipopt::OT_Integer: {
+        const int v = std::stoi(value, &used);
+        return used == value.size() && o.SetIntegerValue(name, v);
+      }
+      case Ipopt::OT_String:
+        return o.SetStringValue(name, value);
+      default:
+        return false;
+    }
+  } catch (const std::logic_error&) {  // std::stod / std::stoi: not a number, out of range
+    return false;
+  }
+}
+
 }  // namespace
 
 struct IpoptSmoother::Application {
@@ -258,6 +285,12 @@ IpoptSmoother::IpoptSmoother(SmootherSettings settings)
     case DerivativeTest::SecondOrder:
       o.SetStringValue("derivative_test", "second-order");
       break;
+  }
+  for (const auto& [name, value] : settings_.ipopt_options) {
+    if (!setOption(*app_->app, name, value)) {
+      app_->init_error = "Invalid_Option " + name + " = " + value;
+      return;
+    }
   }
   // Initialize from an empty stream: Initialize() would read an ipopt.opt from the working folder.
   std::istringstream no_options;

@@ -23,6 +23,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/geometry.hpp"
@@ -93,7 +94,10 @@ struct SmootherSettings {
   /// tolerance still passes the validator's exact check.
   double limit_margin = 1e-4;
 
-  int max_iterations = 3000;     ///< Ipopt iterations / NLopt evaluations budget
+  int max_iterations = 3000;  ///< Ipopt iterations budget
+  /// NLopt objective evaluations budget (every algorithm; AUGLAG_SPARSE's L-BFGS evaluations are
+  /// cheap, O(nnz) each, and it needs a few hundred to a few thousand).
+  int nlopt_max_evaluations = 100000;
   double max_cpu_time_s = 10.0;  ///< Ipopt: max_cpu_time; NLopt: wall time (it has no CPU clock)
   double tolerance = 1e-6;       ///< Ipopt tol (scaled NLP error)
   /// NLopt relative tolerance on x and f. SLSQP stops on small steps, and the objective is flat along
@@ -105,13 +109,28 @@ struct SmootherSettings {
   /// as many iterations and each is cheaper (no quality-function solves).
   bool adaptive_mu = false;
   DerivativeTest derivative_test = DerivativeTest::None;
+  /// More Ipopt options as (name, value), applied after ours the way an ipopt.opt file would be
+  /// (Ipopt parses the value by the option's type), e.g. {"mu_init", "1e-3"}. An unknown name or a
+  /// bad value makes every solve fail with Ipopt's message in SmoothResult::message.
+  std::vector<std::pair<std::string, std::string>> ipopt_options;
   /// Keep the solver's own log in SmoothResult::solver_log (the library itself never prints).
   bool capture_solver_log = false;
   int solver_log_level = 5;  ///< Ipopt journal level of the captured log (5: one line per iteration)
   /// Keep one IterateRecord per solver iteration in SmoothResult::iterates (convergence plots, the
   /// golden-trace test that proves a refactor leaves the solver's path unchanged).
   bool record_iterates = false;
-  std::string nlopt_algorithm = "LD_SLSQP";  ///< NLopt gradient-based algorithm with constraints
+  /// NLopt smoother: "auto" (SLSQP up to nlopt_slsqp_max_waypoints, AUGLAG_SPARSE beyond),
+  /// "AUGLAG_SPARSE" (our augmented Lagrangian with sparse rows around NLopt's LD_LBFGS,
+  /// opt/augmented_lagrangian.hpp), or an NLopt algorithm name: LD_SLSQP, LD_MMA, LD_CCSAQ
+  /// (equality rows as two inequalities), LD_AUGLAG (NLopt's, dense, with LD_LBFGS inside).
+  std::string nlopt_algorithm = "auto";
+  int nlopt_slsqp_max_waypoints = 20;
+  /// AUGLAG_SPARSE: projected gradient of the Lagrangian (infinity norm) relative to
+  /// max(1, ‖∇f(x_0)‖∞) at which it stops (the order of Ipopt's `tol`); feasibility is
+  /// constraint_tolerance.
+  double nlopt_optimality_tolerance = 1e-6;
+  /// AUGLAG_SPARSE: scale the variables by the Hessian's diagonal before every inner solve.
+  bool nlopt_precondition = true;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -145,9 +164,9 @@ struct IterateRecord {
   double objective = 0.0;             ///< NLP objective (eq 32 plus smoothness), s
   double primal_infeasibility = 0.0;  ///< Ipopt inf_pr; NLopt: largest violation of a row or bound
   double dual_infeasibility = 0.0;    ///< Ipopt inf_du (0 for NLopt)
-  double barrier = 0.0;               ///< Ipopt's barrier parameter mu (0 for NLopt)
-  double step = 0.0;                  ///< Ipopt's primal step length alpha_pr (0 for NLopt)
-  bool restoration = false;           ///< Ipopt's feasibility restoration phase
+  double barrier = 0.0;      ///< Ipopt's barrier parameter mu (AUGLAG_SPARSE: its penalty rho; 0 for NLopt's own)
+  double step = 0.0;         ///< Ipopt's primal step length alpha_pr (0 for NLopt)
+  bool restoration = false;  ///< Ipopt's feasibility restoration phase
 };
 
 /// What a smoother returns (shaped like Ceres' Solver::Summary).

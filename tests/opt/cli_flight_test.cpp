@@ -45,6 +45,35 @@ TEST(CliFlight, PlanSmoothsAndWritesEveryExport) {
   EXPECT_NE(r.out.find("ipopt solved"), std::string::npos) << r.out;
 }
 
+// `--smooth nlopt` on the built-in 3D scenarios (the exact A* path, moving drones in paper-flight):
+// the default NLopt algorithm solves, the validator passes, every export is written, and F (eq 32)
+// is Ipopt's within 1e-3 relative. paper-3d (12 waypoints) goes to SLSQP, paper-flight (132) to the
+// sparse augmented Lagrangian, which is the case SLSQP could not solve in its 10 s budget.
+TEST(CliFlight, NloptSolvesAndValidatesTheBuiltinFlightsWithIpoptsF) {
+  for (const auto& [scenario, algorithm] :
+       {std::pair<std::string, std::string>{"paper-3d", "nlopt:LD_SLSQP"}, {"paper-flight", "nlopt:AUGLAG_SPARSE"}}) {
+    test::TempDir tmp;
+    const std::string base = "plan --builtin " + scenario + " --planner astar --export all --out ";
+    const auto n = runGmaponet(base + tmp.file("n") + " --smooth nlopt", tmp);
+    ASSERT_EQ(n.code, 0) << scenario << ": " << n.out << n.err;
+    const auto i = runGmaponet(base + tmp.file("i") + " --smooth ipopt", tmp);
+    ASSERT_EQ(i.code, 0) << scenario << ": " << i.err;
+    const auto summary = nlohmann::json::parse(test::readAll(tmp.file("n") + "/summary.json"));
+    const auto& sm = summary["smoother"];
+    EXPECT_EQ(sm["solver"], algorithm) << scenario;
+    EXPECT_EQ(sm["status"], "solved") << scenario << ": " << sm["solver_status"];
+    EXPECT_TRUE(sm["validation"]["ok"].get<bool>()) << scenario << ": " << sm["validation"]["brief"];
+    EXPECT_EQ(summary["trajectory"]["source"], "nlopt") << scenario;
+    EXPECT_EQ(summary["files"].size(), 8u) << scenario;
+    EXPECT_TRUE(fs::exists(tmp.file("n") + "/mission.waypoints")) << scenario;
+    const double F = sm["objective"]["F"].get<double>();
+    const double F_ipopt =
+        nlohmann::json::parse(test::readAll(tmp.file("i") + "/summary.json"))["smoother"]["objective"]["F"];
+    EXPECT_NEAR(F, F_ipopt, 1e-3 * F_ipopt) << scenario;
+    EXPECT_LT(F, sm["objective_before"]["F"].get<double>()) << scenario;
+  }
+}
+
 // The README's main command (scripts/run.sh): shipped policy -> Ipopt -> validator -> every export.
 TEST(CliFlight, TheMainCommandFliesThePolicysPathOnPaperFlight) {
   test::TempDir tmp;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <regex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "baselines/astar.hpp"
 #include "core/builtin_scenarios.hpp"
@@ -30,7 +32,7 @@ TEST(IpoptSmoother, StraightFreeCorridorFliesAtTheLargestFeasibleConstantSpeed) 
   ASSERT_EQ(r.status, opt::SmoothStatus::Solved) << r.message;
   EXPECT_TRUE(r.usable()) << r.message;
   const double v = core::maxFeasibleSpeed(s.uav, 0.0);
-  EXPECT_DOUBLE_EQ(v, s.uav.max_speed_mps);  // with no load, eq 35 binds before eq 34
+  EXPECT_DOUBLE_EQ(v, s.uav.max_speed_mps);     // with no load, eq 35 binds before eq 34
   ASSERT_EQ(r.trajectory.segmentCount(), 27u);  // 270 m resampled into 10 m segments
   for (double speed : r.trajectory.speeds_mps) EXPECT_NEAR(speed, v, v * 2e-4);
   for (const Vec3& p : r.trajectory.positions_m) {
@@ -40,6 +42,34 @@ TEST(IpoptSmoother, StraightFreeCorridorFliesAtTheLargestFeasibleConstantSpeed) 
   EXPECT_NEAR(r.after.time_s, 270.0 / v, 0.01);
   EXPECT_NEAR(r.after.energy, 0.0, 1e-12);
   EXPECT_LT(r.after.total(), r.before.total());  // the warm start flies at cruise speed
+}
+
+// SmootherSettings::ipopt_options reach Ipopt (a changed barrier start changes the iteration path,
+// not the answer); an unknown name or a value of the wrong type fails every solve naming it, and a
+// name or value with spaces is a configuration error.
+TEST(IpoptSmoother, ExtraIpoptOptionsAreAppliedAndABadOneFailsTheSolveNamingIt) {
+  const core::Scenario s = test::straightCorridor();
+  opt::SmootherSettings settings;
+  settings.record_iterates = true;
+  const opt::SmoothResult base = opt::IpoptSmoother(settings).smooth(s.world, s.uav, straightQuery(s, 0.0));
+  settings.ipopt_options = {{"mu_init", "1e-4"}};
+  const opt::SmoothResult tuned = opt::IpoptSmoother(settings).smooth(s.world, s.uav, straightQuery(s, 0.0));
+  ASSERT_TRUE(base.usable()) << base.message;
+  ASSERT_TRUE(tuned.usable()) << tuned.message;
+  ASSERT_FALSE(base.iterates.empty());
+  ASSERT_FALSE(tuned.iterates.empty());
+  EXPECT_NEAR(base.iterates.front().barrier, 0.1, 1e-12);  // Ipopt's default mu_init
+  EXPECT_NEAR(tuned.iterates.front().barrier, 1e-4, 1e-12);
+  EXPECT_NEAR(tuned.after.total(), base.after.total(), 1e-5 * base.after.total());
+  for (const auto& bad : std::vector<std::pair<std::string, std::string>>{
+           {"mu_nope", "1"}, {"mu_init", "fast"}, {"mu_strategy", "sideways"}, {"max_iter", "2.5"}}) {
+    settings.ipopt_options = {bad};
+    const opt::SmoothResult r = opt::IpoptSmoother(settings).smooth(s.world, s.uav, straightQuery(s, 0.0));
+    EXPECT_EQ(r.status, opt::SmoothStatus::Failed) << bad.first;
+    EXPECT_NE(r.message.find("Invalid_Option " + bad.first + " = " + bad.second), std::string::npos) << r.message;
+  }
+  settings.ipopt_options = {{"mu init", "1"}};
+  EXPECT_THROW(opt::IpoptSmoother{settings}, std::invalid_argument);
 }
 
 TEST(IpoptSmoother, LoadThatMakesTheThrustBindLowersTheSpeedAsEq34Says) {
@@ -93,7 +123,7 @@ TEST(IpoptSmoother, BadQueriesAreStatusesNotExceptions) {
 
 TEST(IpoptSmoother, PathCloserThanTheSafetyRadiusHasNoCorridor) {
   core::Scenario s = test::straightCorridor(12, 1.0);  // 1 m cells, axis 2.5 m above the ground
-  s.uav.min_clearance_m = 0.0;                          // so that the band is not what fails
+  s.uav.min_clearance_m = 0.0;                         // so that the band is not what fails
   s.world = core::World([] {
     core::VoxelGrid g(12, 5, 5, 1.0);
     g.setOccupied({6, 3, 2});  // a block 1 m beside the axis

@@ -50,15 +50,55 @@ TEST(NloptSmoother, AgreesWithIpoptOnTheSameProblem) {
   }
 }
 
+// The sparse augmented Lagrangian (the default beyond nlopt_slsqp_max_waypoints) on the same NLP as
+// Ipopt, with and without moving-obstacle rows: the same optimum.
+TEST(NloptSmoother, SparseAugmentedLagrangianAgreesWithIpopt) {
+  for (bool with_mover : {false, true}) {
+    const core::Scenario s = test::mixedWorld(with_mover);
+    const opt::SmoothQuery q{test::mixedCoarsePath(), {}, s.load_kg, 0.0};
+    opt::SmootherSettings settings;
+    settings.mover_rows_upfront = with_mover;
+    opt::IpoptSmoother ipopt(settings);
+    settings.nlopt_algorithm = opt::kSparseAugLag;
+    opt::NloptSmoother nlopt(settings);
+    const opt::SmoothResult a = ipopt.smooth(s.world, s.uav, q);
+    const opt::SmoothResult b = nlopt.smooth(s.world, s.uav, q);
+    ASSERT_TRUE(a.usable()) << a.brief() << " " << a.message;
+    ASSERT_TRUE(b.usable()) << b.brief() << " " << b.message << " " << b.solver_status;
+    EXPECT_EQ(b.solver, "nlopt:AUGLAG_SPARSE");
+    EXPECT_EQ(b.status, opt::SmoothStatus::Solved) << b.solver_status;
+    EXPECT_TRUE(b.validation.ok()) << b.validation.brief();
+    EXPECT_NEAR(a.after.total() + a.smoothness_after, b.after.total() + b.smoothness_after,
+                1e-4 * (a.after.total() + a.smoothness_after))
+        << "with_mover " << with_mover;
+    EXPECT_NEAR(a.after.total(), b.after.total(), 1e-3 * a.after.total()) << "with_mover " << with_mover;
+  }
+}
+
+TEST(NloptSmoother, AutoPicksSlsqpForSmallProblemsAndTheSparseMethodBeyond) {
+  opt::SmootherSettings s;
+  s.nlopt_slsqp_max_waypoints = 30;
+  const opt::NloptSmoother smoother(s);
+  EXPECT_EQ(smoother.settings().nlopt_algorithm, opt::kNloptAuto);
+  EXPECT_EQ(smoother.algorithmFor(30), "LD_SLSQP");
+  EXPECT_EQ(smoother.algorithmFor(31), opt::kSparseAugLag);
+  s.nlopt_algorithm = "LD_MMA";
+  EXPECT_EQ(opt::NloptSmoother(s).algorithmFor(500), "LD_MMA");
+}
+
 TEST(NloptSmoother, TooSmallFlightTimeLimitIsInfeasible) {
-  core::Scenario s = test::straightCorridor(16);
-  s.uav.max_flight_time_s = 5.0;
-  opt::NloptSmoother smoother;
-  const auto& g = s.world.grid();
-  const opt::SmoothResult r = smoother.smooth(s.world, s.uav, {{g.center(s.start), g.center(s.goal)}, {}, 0.0, 0.0});
-  EXPECT_EQ(r.status, opt::SmoothStatus::Infeasible) << r.brief() << " " << r.message;
-  EXPECT_FALSE(r.usable());
-  EXPECT_FALSE(r.solver_status.empty());
+  for (const char* algorithm : {"LD_SLSQP", opt::kSparseAugLag}) {
+    core::Scenario s = test::straightCorridor(16);
+    s.uav.max_flight_time_s = 5.0;
+    opt::SmootherSettings settings;
+    settings.nlopt_algorithm = algorithm;
+    opt::NloptSmoother smoother(settings);
+    const auto& g = s.world.grid();
+    const opt::SmoothResult r = smoother.smooth(s.world, s.uav, {{g.center(s.start), g.center(s.goal)}, {}, 0.0, 0.0});
+    EXPECT_EQ(r.status, opt::SmoothStatus::Infeasible) << algorithm << ": " << r.brief() << " " << r.message;
+    EXPECT_FALSE(r.usable());
+    EXPECT_FALSE(r.solver_status.empty());
+  }
 }
 
 TEST(NloptSmoother, UnknownAlgorithmIsAConfigurationError) {
