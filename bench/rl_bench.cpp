@@ -39,8 +39,7 @@ constexpr int kAlgoCount = static_cast<int>(sizeof(kAlgos) / sizeof(kAlgos[0]));
 
 // Arguments: algorithm index, procedural (0/1).
 void BM_TrainThroughput(benchmark::State& state) {
-  rl::TrainerSettings s;
-  s.algo = kAlgos[state.range(0)];
+  const rl::TrainerSettings s = rl::TrainerSettings::preset(kAlgos[state.range(0)]);
   const bool procedural = state.range(1) != 0;
   const int episodes = procedural ? 48 : 96;
   double steps = 0.0;
@@ -52,12 +51,11 @@ void BM_TrainThroughput(benchmark::State& state) {
     seconds += trainer.wallSeconds();
   }
   state.counters["env_steps_per_s"] = steps / seconds;
-  state.SetLabel(std::string(s.algo) + (procedural ? " procedural-32x32x8" : " paper-3d"));
+  state.SetLabel(s.algorithmName() + (procedural ? " procedural-32x32x8" : " paper-3d"));
 }
 
 void BM_DecisionLatency(benchmark::State& state) {
-  rl::TrainerSettings s;
-  s.algo = kAlgos[state.range(0)];
+  const rl::TrainerSettings s = rl::TrainerSettings::preset(kAlgos[state.range(0)]);
   const bool procedural = state.range(1) != 0;
   const rl::Trainer trainer(s, source(procedural));  // untrained weights: same cost per decision
   const rl::Policy policy = trainer.policy();
@@ -71,7 +69,7 @@ void BM_DecisionLatency(benchmark::State& state) {
   }
   state.counters["decision_us"] = 1000.0 * ms / decisions;
   state.counters["decisions"] = decisions;
-  state.SetLabel(std::string(s.algo) + (procedural ? " procedural-32x32x8" : " paper-3d"));
+  state.SetLabel(s.algorithmName() + (procedural ? " procedural-32x32x8" : " paper-3d"));
 }
 
 void args(benchmark::internal::Benchmark* b) {

@@ -43,7 +43,7 @@ std::vector<std::string> algorithmList(const std::string& text) {
   if (text == "baselines") return {"gmaponet", "grpo", "ppo", "trpo", "a3c", "dqn"};
   if (text == "all") {
     std::vector<std::string> names;
-    for (const auto& a : rl::algorithms()) names.push_back(a.name);
+    for (const auto& a : rl::presets()) names.push_back(a.name);
     return names;
   }
   std::vector<std::string> names;

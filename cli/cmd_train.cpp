@@ -21,11 +21,14 @@ namespace {
 struct TrainOptions {
   RlEnvOptions env;
   std::string algo = "gmaponet";
+  std::string method;   // empty: the preset's
+  std::string encoder;  // empty: the preset's
   int episodes = 500;
   std::uint64_t seed = 1;
   std::string out_dir;
   bool resume = false;
   std::string grpo = "paper";
+  bool grpo_given = false;
   std::string policy_step = "adam";
   double lr = 1e-3;
   double value_lr = 1e-3;
@@ -42,24 +45,93 @@ struct TrainOptions {
   int eval_episodes = 20;
 };
 
+// The shared options (learning rates, discount, policy step, group size) into the fields of the
+// chosen method that have them; the others ignore them, as a method without a value net ignores
+// --value-lr.
+void applySharedOptions(const TrainOptions& o, rl::PolicyStep step, rl::TrainerSettings& s) {
+  switch (s.method) {
+    case rl::Method::Grpo:
+      s.grpo.policy_step = step;
+      s.grpo.policy_lr = o.lr;
+      s.grpo.value_lr = o.value_lr;
+      s.grpo.discount = o.discount;
+      break;
+    case rl::Method::GroupGrpo:
+      s.group_grpo.policy_step = step;
+      s.group_grpo.policy_lr = o.lr;
+      s.group_grpo.group_size = o.group_size;
+      break;
+    case rl::Method::Ppo:
+      s.ppo.policy_step = step;
+      s.ppo.policy_lr = o.lr;
+      s.ppo.value_lr = o.value_lr;
+      s.ppo.discount = o.discount;
+      break;
+    case rl::Method::Trpo:
+      s.trpo.value_lr = o.value_lr;
+      s.trpo.discount = o.discount;
+      break;
+    case rl::Method::A3c:
+      s.a3c.policy_step = step;
+      s.a3c.policy_lr = o.lr;
+      s.a3c.value_lr = o.value_lr;
+      s.a3c.discount = o.discount;
+      break;
+    case rl::Method::Dqn:
+      s.dqn.policy_lr = o.lr;
+      s.dqn.discount = o.discount;
+      break;
+  }
+}
+
 rl::TrainerSettings settingsFrom(const TrainOptions& o) {
   using core::InputError;
   rl::TrainerSettings s;
-  s.algo = o.algo;
   try {
-    (void)rl::algorithm(o.algo);
+    s = rl::TrainerSettings::preset(o.algo);
   } catch (const std::invalid_argument& e) {
     throw InputError("command line", "--algo", e.what());
   }
-  try {
-    s.grpo.variant = rl::parseGrpoVariant(o.grpo);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("command line", "--grpo", e.what());
+  if (!o.method.empty()) {
+    try {
+      s.method = rl::parseMethod(o.method);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--method", e.what());
+    }
   }
+  if (!o.encoder.empty()) {
+    try {
+      s.network.encoder = rl::parseEncoderKind(o.encoder);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--encoder", e.what());
+    }
+  }
+  if (o.grpo != "paper" && o.grpo != "group") {
+    throw InputError("command line", "--grpo", "GRPO variant must be paper or group, got '" + o.grpo + "'");
+  }
+  const bool grpo_family = s.method == rl::Method::Grpo || s.method == rl::Method::GroupGrpo;
+  if (o.grpo == "group") {
+    if (!grpo_family) {
+      throw InputError("command line", "--grpo",
+                       "method " + rl::toString(s.method) + " is not GRPO; the group variant does not apply");
+    }
+    s.method = rl::Method::GroupGrpo;
+  } else if (o.grpo_given && s.method == rl::Method::GroupGrpo) {
+    throw InputError("command line", "--grpo", "--grpo paper contradicts --method group_grpo");
+  }
+  rl::PolicyStep step = rl::PolicyStep::Adam;
   try {
-    s.grpo.policy_step = rl::parsePolicyStep(o.policy_step);
+    step = rl::parsePolicyStep(o.policy_step);
   } catch (const std::invalid_argument& e) {
     throw InputError("command line", "--policy-step", e.what());
+  }
+  if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Trpo) {
+    throw InputError("command line", "--policy-step",
+                     "trpo takes its own natural-gradient step; the normalized policy step does not apply");
+  }
+  if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Dqn) {
+    throw InputError("command line", "--policy-step",
+                     "dqn takes Adam steps; the normalized policy step does not apply");
   }
   if (!o.connectivity.empty()) {
     try {
@@ -68,10 +140,7 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
       throw InputError("command line", "--connectivity", e.what());
     }
   }
-  s.grpo.policy_lr = o.lr;
-  s.grpo.value_lr = o.value_lr;
-  s.grpo.discount = o.discount;
-  s.grpo.group_size = o.group_size;
+  applySharedOptions(o, step, s);
   s.episodes_per_update = o.episodes_per_update;
   s.seed = o.seed;
   s.env.observation.radius_xy = o.window;
@@ -83,7 +152,6 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
   }
   s.env.max_steps = o.max_steps;
   s.env.hover = !o.no_hover;
-  s.network.encoder = rl::algorithm(o.algo).encoder;
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {
@@ -141,13 +209,19 @@ CommandFn addTrainCommand(CLI::App& app) {
                   "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "
                   "inter_grpo, pos_grpo; or a baseline with the MLP encoder: ppo, trpo, a3c, dqn")
       ->capture_default_str();
+  cmd->add_option("--method", o->method,
+                  "Override the algorithm's training method: grpo, group_grpo, ppo, trpo, a3c or dqn");
+  cmd->add_option("--encoder", o->encoder,
+                  "Override the algorithm's encoder: mlp, gat, mha, gat_mha, self, inter or pos");
   cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling and training maps")->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Policy folder")->required();
-  cmd->add_flag("--resume", o->resume, "Continue from DIR/policy.pt (its settings; --env/--algo are ignored)");
+  cmd->add_flag("--resume", o->resume,
+                "Continue from DIR/policy.pt (its settings; --env/--algo/--method/--encoder are ignored)");
   cmd->add_option("--grpo", o->grpo, "paper (Algorithm 1: value net, GAE, rollback) or group (canonical GRPO)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->grpo_given = true; });
   cmd->add_option("--policy-step", o->policy_step, "adam, or normalized (the paper's eq 11)")->capture_default_str();
   cmd->add_option("--lr", o->lr, "Policy learning rate")->capture_default_str();
   cmd->add_option("--value-lr", o->value_lr, "Value-network learning rate")->capture_default_str();

@@ -160,7 +160,7 @@ void StudySpec::validate() const {
   if (custom_source && custom_algorithms.empty()) throw std::invalid_argument("algorithms: the list is empty");
   std::set<std::string> seen;
   for (const auto& a : custom_algorithms) {
-    if (a != kApf) (void)rl::algorithm(a);
+    if (a != kApf) (void)rl::preset(a);
     if (!seen.insert(a).second) throw std::invalid_argument("algorithms: '" + a + "' is listed twice");
   }
   std::set<Preset> seen_presets;
@@ -183,9 +183,7 @@ rl::EnvSettings studyEnvSettings(rl::ObservationMode mode) {
 
 rl::TrainerSettings RunSpec::trainerSettings() const {
   if (isApf()) throw std::logic_error("the APF benchmark has no trainer");
-  rl::TrainerSettings s;
-  s.algo = algorithm;
-  s.network.encoder = rl::algorithm(algorithm).encoder;
+  rl::TrainerSettings s = rl::TrainerSettings::preset(algorithm);
   s.seed = seed;
   s.env = studyEnvSettings(observation);
   return s;

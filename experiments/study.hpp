@@ -75,7 +75,7 @@ struct StudySpec {
 struct RunSpec {
   rl::EpisodeSource source;
   rl::ObservationMode observation = rl::ObservationMode::Paper;
-  std::string algorithm;         ///< a name of rl::algorithms(), or kApf
+  std::string algorithm;         ///< a name of rl::presets(), or kApf
   std::uint64_t seed = 1;        ///< training and evaluation seed (APF: its random walks)
   std::vector<int> checkpoints;  ///< NE values, ascending; training runs to the last (empty for APF)
   int eval_episodes = 20;

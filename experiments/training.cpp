@@ -58,9 +58,10 @@ nlohmann::json trainToFolder(rl::Trainer& trainer, int total_episodes, const std
   summary["rollout_s"] = trainer.rolloutSeconds();
   summary["update_s"] = trainer.updateSeconds();
   summary["train_success_last100"] = rl::recentSuccessRate(records, 100);
-  summary["algo"] = trainer.settings().algo;
+  summary["algo"] = trainer.settings().algorithmName();
+  summary["method"] = rl::toString(trainer.settings().method);
   summary["encoder"] = rl::toString(trainer.settings().network.encoder);
-  summary["grpo"] = rl::toString(trainer.settings().grpo.variant);
+  summary["grpo"] = trainer.settings().method == rl::Method::GroupGrpo ? "group" : "paper";
   summary["env"] = trainer.source().describe();
   summary["seed"] = trainer.settings().seed;
   summary["resumed_from_episode"] = already;

@@ -1,6 +1,6 @@
 #include "rl/policy.hpp"
 
-#include <chrono>
+#include <random>
 #include <stdexcept>
 
 #include <torch/utils.h>
@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "rl/policy_model.hpp"
+#include "rl/rollout.hpp"
 
 namespace gmaponet::rl {
 
@@ -21,12 +22,6 @@ std::string readString(torch::serialize::InputArchive& archive, const std::strin
   c10::IValue v;
   if (!archive.try_read(key, v) || !v.isString()) throw std::runtime_error("missing entry '" + key + "'");
   return v.toStringRef();
-}
-
-std::vector<int> greedyActions(const torch::Tensor& logits) {
-  const torch::Tensor best = logits.argmax(1).contiguous();
-  const auto* p = best.data_ptr<std::int64_t>();
-  return std::vector<int>(p, p + best.size(0));
 }
 
 ObservationBatch::ObservationBatch(const WindowSpec& window, int rows)
@@ -95,40 +90,19 @@ std::int64_t Policy::parameterCount() const {
 }
 
 PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map, const RolloutOptions& options) const {
-  torch::NoGradGuard no_grad;
-  GridEnv env(model_->config.env, *model_->window);
-  env.reset(std::move(map));
-  ObservationBatch batch(*model_->window, 1);
+  const RolloutCollector collector(*model_, model_->config.env);
+  std::mt19937_64 unused;  // the greedy rules draw nothing
+  const EpisodeData d =
+      collector.collect({std::move(map)}, options.shield ? shieldRule() : greedyRule(), unused, Recording::Outcome)[0];
   PolicyRollout out;
-  double ms = 0.0;
-  while (!env.done()) {
-    env.observe(batch.row(0));
-    const auto t0 = std::chrono::steady_clock::now();
-    const torch::Tensor logits = model_->net->forward(batch.nodes(1), batch.valid(1), batch.global(1), batch.mask(1));
-    int action = greedyActions(logits)[0];
-    ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (options.shield && env.actionHitsMover(action)) {
-      const ObservationView view = batch.row(0);
-      const auto l = logits.accessor<float, 2>();
-      int best = -1;
-      for (int a = 0; a < model_->window->actionCount(); ++a) {
-        if (!view.action_mask[a] || env.actionHitsMover(a)) continue;
-        if (best < 0 || l[0][a] > l[0][best]) best = a;
-      }
-      if (best >= 0) {
-        action = best;
-        ++out.shield_overrides;
-      }
-    }
-    env.step(action);
-  }
-  out.end = env.lastEvent();
-  out.cells = env.path();
-  out.length_cells = env.lengthCells();
-  out.steps = env.steps();
-  out.episode_return = env.episodeReturn();
-  out.task_return = env.taskReturn();
-  out.decision_ms = ms;
+  out.end = d.end;
+  out.cells = d.cells;
+  out.length_cells = d.length_cells;
+  out.steps = d.steps;
+  out.episode_return = d.episode_return;
+  out.task_return = d.task_return;
+  out.decision_ms = d.decision_ms;
+  out.shield_overrides = d.overrides;
   return out;
 }
 

@@ -32,32 +32,6 @@ EncoderKind parseEncoderKind(const std::string& text) {
   throw std::invalid_argument("encoder must be mlp, gat, mha, gat_mha, self, inter or pos, got '" + text + "'");
 }
 
-const std::vector<AlgoInfo>& algorithms() {
-  static const std::vector<AlgoInfo> table = {
-      {"gmaponet", EncoderKind::GatMha},
-      {"grpo", EncoderKind::Mlp},
-      {"gat_grpo", EncoderKind::Gat},
-      {"mha_grpo", EncoderKind::Mha},
-      {"self_grpo", EncoderKind::Self},
-      {"inter_grpo", EncoderKind::Inter},
-      {"pos_grpo", EncoderKind::Pos},
-      {"ppo", EncoderKind::Mlp, Method::Ppo},
-      {"trpo", EncoderKind::Mlp, Method::Trpo},
-      {"a3c", EncoderKind::Mlp, Method::A3c},
-      {"dqn", EncoderKind::Mlp, Method::Dqn},
-  };
-  return table;
-}
-
-const AlgoInfo& algorithm(const std::string& name) {
-  std::string names;
-  for (const auto& a : algorithms()) {
-    if (a.name == name) return a;
-    names += (names.empty() ? "" : ", ") + a.name;
-  }
-  throw std::invalid_argument("unknown algorithm '" + name + "' (choose one of " + names + ")");
-}
-
 void NetworkSettings::validate() const {
   if (embedding < 4 || embedding > 1024) throw std::invalid_argument("network.embedding must lie in [4, 1024]");
   if (heads < 1 || embedding % heads != 0)

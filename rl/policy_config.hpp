@@ -1,5 +1,5 @@
 #pragma once
-/// @file The architecture of a policy and the algorithm names of the paper, without torch types.
+/// @file The architecture of a policy and what it was trained under, without torch types.
 
 #include <string>
 #include <vector>
@@ -29,34 +29,6 @@ std::string toString(EncoderKind kind);
 /// otherwise.
 EncoderKind parseEncoderKind(const std::string& text);
 
-/// How an algorithm trains (rl/trainer.hpp).
-enum class Method {
-  Grpo,  ///< the paper's GRPO (Algorithm 1) or canonical group GRPO
-  /// PPO (Schulman et al. 2017): the same GAE and clipped ratio as GRPO, but no KL rollback and the
-  /// value net regressed on λ-returns instead of TD(0) targets.
-  Ppo,
-  /// TRPO (Schulman et al. 2015): natural-gradient step by conjugate gradient on Fisher-vector
-  /// products, scaled to a KL bound, with a backtracking line search.
-  Trpo,
-  /// A3C's loss (Mnih et al. 2016): advantage actor-critic on n-step returns, with synchronous
-  /// (A2C-style) updates over the lockstep episodes.
-  A3c,
-  /// DQN (Mnih et al. 2015): Q-network with replay, target network, ε-greedy, Huber loss; the
-  /// policy network's per-action outputs are the Q-values.
-  Dqn,
-};
-
-/// The paper's algorithms (Section 4): GRPO with one encoder each (Experiments 1–3) and the RL
-/// baselines of Experiment 4, which use the MLP encoder so that they see the same observation.
-struct AlgoInfo {
-  std::string name;  ///< "gmaponet", "grpo", "gat_grpo", "mha_grpo", "self_grpo", ..., "dqn"
-  EncoderKind encoder;
-  Method method = Method::Grpo;
-};
-const std::vector<AlgoInfo>& algorithms();
-/// Throws std::invalid_argument listing the names for an unknown one.
-const AlgoInfo& algorithm(const std::string& name);
-
 /// Network sizes (paper defaults: embedding 64, 4 heads, Sections 3.2.3 and 4.1).
 struct NetworkSettings {
   EncoderKind encoder = EncoderKind::GatMha;
@@ -71,7 +43,7 @@ struct NetworkSettings {
 /// Everything needed to rebuild a policy for inference: the network, the observation and the
 /// environment rules it was trained under.
 struct PolicyConfig {
-  std::string algo = "gmaponet";
+  std::string algo = "gmaponet";  ///< the algorithm's name (rl/algorithms/registry.hpp), a label
   NetworkSettings network;
   EnvSettings env;
   core::Connectivity connectivity = core::Connectivity::TwentySix;

@@ -35,9 +35,6 @@ inline constexpr const char* kValueOptimKey = "value_optim";
 /// Reads a string entry; throws std::runtime_error when it is missing or not a string.
 std::string readString(torch::serialize::InputArchive& archive, const std::string& key);
 
-/// The greedy (argmax over unmasked logits) action of every row of a logits tensor [B, A].
-std::vector<int> greedyActions(const torch::Tensor& logits);
-
 /// Tensors over a batch of observations, filled row by row by GridEnv::observe.
 struct ObservationBatch {
   ObservationBatch(const WindowSpec& window, int rows);

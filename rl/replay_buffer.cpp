@@ -1,6 +1,7 @@
 #include "rl/replay_buffer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace gmaponet::rl {
@@ -35,6 +36,43 @@ void ReplayBuffer::push(const float* observation, const std::uint8_t* mask, int 
   next_ = (next_ + 1) % capacity_;
   size_ = std::min(size_ + 1, capacity_);
   ++pushed_;
+}
+
+void ReplayBuffer::continueAfter(std::uint64_t pushed_before) {
+  if (pushed_ != 0) throw std::logic_error("replay: continueAfter needs an empty buffer");
+  pushed_ = pushed_before;
+  next_ = static_cast<int>(pushed_before % static_cast<std::uint64_t>(capacity_));
+}
+
+namespace {
+
+// FNV-1a over 64-bit words (and the trailing bytes), fast enough for a full replay.
+std::uint64_t mix(std::uint64_t h, const void* data, std::size_t bytes) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::size_t k = 0;
+  for (; k + 8 <= bytes; k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p + k, 8);
+    h = (h ^ w) * 0x100000001b3ULL;
+  }
+  for (; k < bytes; ++k) h = (h ^ p[k]) * 0x100000001b3ULL;
+  return h;
+}
+
+}  // namespace
+
+std::uint64_t ReplayBuffer::fingerprint() const {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  const auto n = static_cast<std::size_t>(size_);
+  const auto w = static_cast<std::size_t>(width_) * sizeof(float);
+  const auto a = static_cast<std::size_t>(action_count_);
+  h = mix(h, obs_.data(), n * w);
+  h = mix(h, next_obs_.data(), n * w);
+  h = mix(h, mask_.data(), n * a);
+  h = mix(h, next_mask_.data(), n * a);
+  h = mix(h, actions_.data(), n * sizeof(int));
+  h = mix(h, rewards_.data(), n * sizeof(float));
+  return mix(h, done_.data(), n);
 }
 
 std::vector<int> ReplayBuffer::sample(int count, std::mt19937_64& rng) const {

@@ -24,6 +24,14 @@ class ReplayBuffer {
   int capacity() const { return capacity_; }
   /// Transitions pushed since construction (including overwritten ones).
   std::uint64_t pushed() const { return pushed_; }
+  /// Makes an empty buffer continue a ring that had seen `pushed_before` transitions: the next push
+  /// counts as transition number `pushed_before` and lands in its slot (pushed_before mod capacity),
+  /// so pushing a run's last size() transitions again rebuilds its ring exactly. Throws
+  /// std::logic_error on a buffer that is not empty.
+  void continueAfter(std::uint64_t pushed_before);
+  /// 64-bit FNV-1a hash of every stored transition, slot by slot (a checkpoint's integrity check).
+  std::uint64_t fingerprint() const;
+
   /// `count` slots drawn uniformly with replacement from the stored transitions (size() > 0).
   std::vector<int> sample(int count, std::mt19937_64& rng) const;
 

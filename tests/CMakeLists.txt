@@ -49,10 +49,12 @@ gmaponet_test_suite(baselines_tests
 
 gmaponet_test_suite(rl_tests
   SOURCES
+    rl/advantages_test.cpp
     rl/baselines_test.cpp
     rl/environment_test.cpp
     rl/networks_test.cpp
     rl/observation_test.cpp
+    rl/rollout_test.cpp
     rl/trainer_test.cpp
   LIBS gmaponet::rl torch)
 

@@ -45,8 +45,7 @@ void expectLearns(const TrainerSettings& s, const LearningBar& bar) {
 }
 
 TrainerSettings settingsFor(const std::string& algo, std::uint64_t seed) {
-  TrainerSettings s;
-  s.algo = algo;
+  TrainerSettings s = TrainerSettings::preset(algo);
   s.seed = seed;
   return s;
 }
@@ -111,6 +110,29 @@ TEST(ReplayBuffer, KeepsTheNewestTransitionsAndSamplesReproducibly) {
   const std::vector<int> sa = replay.sample(50, a);
   EXPECT_EQ(sa, replay.sample(50, b));
   for (int slot : sa) EXPECT_TRUE(slot >= 0 && slot < 3);
+
+  // The last 3 of the 5 transitions pushed again after continueAfter(2) rebuild the same ring.
+  ReplayBuffer rebuilt(3, 2, 2);
+  rebuilt.continueAfter(2);
+  for (int k = 2; k < 5; ++k) {
+    const float obs[2] = {static_cast<float>(k), -1.0F};
+    const float next[2] = {static_cast<float>(k + 1), -1.0F};
+    rebuilt.push(obs, mask, k % 2, 0.5F * k, next, mask, k == 4);
+  }
+  EXPECT_EQ(rebuilt.pushed(), 5u);
+  EXPECT_EQ(rebuilt.size(), 3);
+  for (int slot = 0; slot < 3; ++slot) EXPECT_EQ(rebuilt.observation(slot)[0], replay.observation(slot)[0]);
+  EXPECT_EQ(rebuilt.fingerprint(), replay.fingerprint());
+  EXPECT_THROW(rebuilt.continueAfter(0), std::logic_error);
+  // One reward differs: so does the fingerprint.
+  ReplayBuffer other(3, 2, 2);
+  other.continueAfter(2);
+  for (int k = 2; k < 5; ++k) {
+    const float obs[2] = {static_cast<float>(k), -1.0F};
+    const float next[2] = {static_cast<float>(k + 1), -1.0F};
+    other.push(obs, mask, k % 2, k == 3 ? 9.0F : 0.5F * k, next, mask, k == 4);
+  }
+  EXPECT_NE(other.fingerprint(), replay.fingerprint());
 }
 
 void expectSameGreedyRollouts(const Policy& x, const Policy& y, const Trainer& t, bool same) {
@@ -156,36 +178,48 @@ TEST(Baselines, DqnTrainingIsDeterministic) {
   }
 }
 
-TEST(Baselines, DqnCheckpointLoadsAsAGreedyPolicyButCannotBeResumed) {
+// The checkpoint holds the target network, Adam and the replay as the actions that rebuild it. A
+// replay of 300 transitions wraps several times within the run, so the rebuild must place the
+// surviving transitions of partly overwritten episodes in their ring slots.
+TEST(Baselines, DqnCheckpointLoadsAsAGreedyPolicyAndResumesExactly) {
   test::TempDir tmp;
   TrainerSettings s = settingsFor("dqn", 1);
   s.dqn.warmup = 100;
-  Trainer trainer(s, procedural3d());
-  trainer.train(32);
-  trainer.save(tmp.path() / kPolicyFile);
-  const Policy loaded = Policy::load(tmp.path());
-  EXPECT_EQ(loaded.config().algo, "dqn");
-  expectSameGreedyRollouts(loaded, trainer.policy(), trainer, true);
-  try {
-    (void)Trainer::resume(tmp.path() / kPolicyFile);
-    ADD_FAILURE() << "a dqn run resumed";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("replay buffer"), std::string::npos) << e.what();
+  s.dqn.replay_capacity = 300;
+  s.dqn.target_sync = 7;
+  s.episodes_per_update = 8;
+  Trainer straight(s, procedural3d());
+  straight.train(48);
+  ASSERT_GT(straight.envSteps(), 3u * 300u) << "the replay should wrap";
+  {
+    Trainer first(s, procedural3d());
+    first.train(24);
+    first.save(tmp.path() / kPolicyFile);
+    const Policy loaded = Policy::load(tmp.path());
+    EXPECT_EQ(loaded.config().algo, "dqn");
+    expectSameGreedyRollouts(loaded, first.policy(), first, true);
   }
+  Trainer resumed = Trainer::resume(tmp.path() / kPolicyFile);
+  resumed.train(48);
+  ASSERT_EQ(resumed.records().size(), 48u);
+  EXPECT_EQ(episodesCsv(resumed.records()), episodesCsv(straight.records()));
+  EXPECT_EQ(resumed.gradientSteps(), straight.gradientSteps());
+  const std::vector<TensorBytes> a = resumed.parameterBytes();
+  const std::vector<TensorBytes> b = straight.parameterBytes();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].bytes == b[k].bytes) << a[k].name;
 }
 
+// Each method checks its own settings, naming the field. Combinations that used to be rejected here
+// (TRPO or DQN with the normalized step, A3C with the group variant) cannot be expressed in the
+// per-method settings any more; the command line rejects them (TrainCli.BadInputExitsWithCode2AndWritesNothing).
 TEST(Baselines, SettingsAreValidatedByName) {
   TrainerSettings s = settingsFor("trpo", 1);
   s.trpo.max_kl = 0.0;
   EXPECT_THROW(s.validate(), std::invalid_argument);
-  s = settingsFor("trpo", 1);
-  s.grpo.policy_step = PolicyStep::Normalized;
-  EXPECT_THROW(s.validate(), std::invalid_argument);
   s = settingsFor("a3c", 1);
-  s.grpo.policy_step = PolicyStep::Normalized;
+  s.a3c.policy_step = PolicyStep::Normalized;
   EXPECT_NO_THROW(s.validate());  // the eq 11 step applies to A3C's actor loss as to GRPO's
-  s.grpo.variant = GrpoVariant::Group;
-  EXPECT_THROW(s.validate(), std::invalid_argument);
   s = settingsFor("dqn", 1);
   s.dqn.warmup = s.dqn.replay_capacity + 1;
   try {
@@ -194,6 +228,16 @@ TEST(Baselines, SettingsAreValidatedByName) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("dqn.warmup"), std::string::npos);
   }
+  // Only the chosen method's settings are read, and checked.
+  s = settingsFor("ppo", 1);
+  s.trpo.max_kl = 0.0;
+  EXPECT_NO_THROW(s.validate());
+  s.ppo.clip = 1.5;
+  EXPECT_NE(test::validationMessage(s).find("ppo.clip"), std::string::npos) << test::validationMessage(s);
+  s = settingsFor("gmaponet", 1);
+  s.method = Method::GroupGrpo;
+  s.group_grpo.group_size = s.episodes_per_update + 1;
+  EXPECT_NE(test::validationMessage(s).find("group_size"), std::string::npos) << test::validationMessage(s);
 }
 
 }  // namespace

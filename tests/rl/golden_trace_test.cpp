@@ -124,8 +124,7 @@ struct Variant {
 constexpr int kEpisodes = 20;
 
 TrainerSettings base(const std::string& algo) {
-  TrainerSettings s;
-  s.algo = algo;
+  TrainerSettings s = TrainerSettings::preset(algo);
   s.seed = 11;
   s.episodes_per_update = 8;
   return s;
@@ -144,8 +143,8 @@ std::vector<Variant> variants() {
   dqn.dqn.epsilon_decay_episodes = 16;
   v.push_back({"dqn", dqn});
   TrainerSettings group = base("gmaponet");
-  group.grpo.variant = GrpoVariant::Group;
-  group.grpo.group_size = 4;
+  group.method = Method::GroupGrpo;
+  group.group_grpo.group_size = 4;
   v.push_back({"gmaponet_group", group});
   TrainerSettings normalized = base("gmaponet");
   normalized.grpo.policy_step = PolicyStep::Normalized;

@@ -2,6 +2,7 @@
 
 #include <torch/torch.h>
 
+#include "rl/algorithms/registry.hpp"
 #include "rl/networks.hpp"
 #include "rl/observation.hpp"
 
@@ -185,10 +186,10 @@ TEST(EncoderKind, NamesRoundTripAndTheAttentionVariantsAreTrainable) {
     EXPECT_EQ(parseEncoderKind(toString(k)), k);
   }
   EXPECT_THROW(parseEncoderKind("cross"), std::invalid_argument);
-  EXPECT_EQ(algorithm("self_grpo").encoder, EncoderKind::Self);
-  EXPECT_EQ(algorithm("inter_grpo").encoder, EncoderKind::Inter);
-  EXPECT_EQ(algorithm("pos_grpo").encoder, EncoderKind::Pos);
-  for (const char* name : {"ppo", "trpo", "a3c", "dqn"}) EXPECT_EQ(algorithm(name).encoder, EncoderKind::Mlp) << name;
+  EXPECT_EQ(preset("self_grpo").encoder, EncoderKind::Self);
+  EXPECT_EQ(preset("inter_grpo").encoder, EncoderKind::Inter);
+  EXPECT_EQ(preset("pos_grpo").encoder, EncoderKind::Pos);
+  for (const char* name : {"ppo", "trpo", "a3c", "dqn"}) EXPECT_EQ(preset(name).encoder, EncoderKind::Mlp) << name;
   PolicyConfig c;
   c.algo = "pos_grpo";
   c.network.encoder = EncoderKind::Pos;

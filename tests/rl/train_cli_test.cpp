@@ -61,7 +61,7 @@ TEST(TrainCli, WritesCheckpointEpisodesAndSummaryAndResumeContinuesTheCount) {
   EXPECT_TRUE(std::filesystem::exists(tmp.file("plan") + "/summary.json"));
 }
 
-TEST(TrainCli, DqnPolicyServesEvalAndPlanButItsRunCannotBeResumed) {
+TEST(TrainCli, DqnPolicyServesEvalAndPlanAndItsRunResumes) {
   TempDir tmp;
   const std::string dir = tmp.file("dqn");
   RunResult r = runGmaponet("train --env paper-2d --algo dqn --episodes 48 --seed 2 --out " + dir, tmp);
@@ -74,9 +74,55 @@ TEST(TrainCli, DqnPolicyServesEvalAndPlanButItsRunCannotBeResumed) {
   r = runGmaponet("plan --builtin paper-2d --planner gmaponet --policy " + dir + " --out " + tmp.file("plan"), tmp);
   EXPECT_TRUE(r.code == 0 || r.code == 1) << r.err;
   r = runGmaponet("train --resume --episodes 64 --out " + dir, tmp);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("replay buffer"), std::string::npos) << r.err;
-  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 48);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(csvRows(dir + "/episodes.csv"), 64);
+  // The same 64 episodes as one uninterrupted run.
+  const std::string straight = tmp.file("dqn64");
+  r = runGmaponet("train --env paper-2d --algo dqn --episodes 64 --seed 2 --out " + straight, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(readAll(dir + "/episodes.csv"), readAll(straight + "/episodes.csv"));
+}
+
+TEST(TrainCli, MethodAndEncoderAreIndependentChoices) {
+  TempDir tmp;
+  const std::string dir = tmp.file("ppo-gat");
+  RunResult r = runGmaponet(
+      "train --env paper-2d --algo grpo --method ppo --encoder gat --episodes 16 --seed 1 --eval-episodes 1 --out " +
+          dir,
+      tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto config = nlohmann::json::parse(readAll(dir + "/config.json"));
+  EXPECT_EQ(config["algo"], "ppo_gat");
+  EXPECT_EQ(config["network"]["encoder"], "gat");
+  const auto summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
+  EXPECT_EQ(summary["method"], "ppo");
+  EXPECT_EQ(summary["encoder"], "gat");
+  // A preset chosen through its parts keeps the preset's name, and trains exactly as the preset.
+  const std::string parts = tmp.file("parts");
+  const std::string named = tmp.file("named");
+  ASSERT_EQ(
+      runGmaponet("train --env paper-2d --method grpo --encoder gat_mha --episodes 16 --eval-episodes 1 --out " + parts,
+                  tmp)
+          .code,
+      0);
+  ASSERT_EQ(
+      runGmaponet("train --env paper-2d --algo gmaponet --episodes 16 --eval-episodes 1 --out " + named, tmp).code, 0);
+  EXPECT_EQ(nlohmann::json::parse(readAll(parts + "/config.json"))["algo"], "gmaponet");
+  EXPECT_EQ(readAll(parts + "/episodes.csv"), readAll(named + "/episodes.csv"));
+  // --grpo group is the group_grpo method.
+  const std::string group = tmp.file("group");
+  const std::string method = tmp.file("method");
+  ASSERT_EQ(
+      runGmaponet("train --env paper-2d --algo grpo --grpo group --episodes 16 --eval-episodes 1 --out " + group, tmp)
+          .code,
+      0);
+  ASSERT_EQ(
+      runGmaponet(
+          "train --env paper-2d --algo grpo --method group_grpo --episodes 16 --eval-episodes 1 --out " + method, tmp)
+          .code,
+      0);
+  EXPECT_EQ(readAll(group + "/episodes.csv"), readAll(method + "/episodes.csv"));
+  EXPECT_EQ(nlohmann::json::parse(readAll(group + "/summary.json"))["grpo"], "group");
 }
 
 TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
@@ -86,6 +132,15 @@ TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
   EXPECT_EQ(runGmaponet("train --env procedural --size 8x8x0 --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env paper-2d --algo sarsa --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --env paper-2d --algo trpo --grpo group --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --algo a3c --grpo group --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(
+      runGmaponet("train --env paper-2d --algo trpo --policy-step normalized --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --algo dqn --policy-step normalized --episodes 5 --out " + dir, tmp).code,
+            2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --method sarsa --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --encoder cnn --episodes 5 --out " + dir, tmp).code, 2);
+  EXPECT_EQ(runGmaponet("train --env paper-2d --method group_grpo --grpo paper --episodes 5 --out " + dir, tmp).code,
+            2);
   EXPECT_EQ(runGmaponet("train --env paper-3d --connectivity 8 --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_EQ(runGmaponet("train --resume --episodes 5 --out " + dir, tmp).code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir));

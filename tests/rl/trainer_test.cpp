@@ -24,8 +24,7 @@ using rltest::successRate;
 // Thresholds measured on paper-2d (7 × 7, 160 episodes): the first 32 episodes succeed 0–6 % of the
 // time for seeds 1–3 and both encoders, the last 32 succeed 100 %; NCE 57–74.
 void expectLearns(const std::string& algo, std::uint64_t seed) {
-  TrainerSettings s;
-  s.algo = algo;
+  TrainerSettings s = TrainerSettings::preset(algo);
   s.seed = seed;
   Trainer trainer(s, builtin("paper-2d"));
   trainer.train(160);
@@ -46,7 +45,9 @@ TEST(Trainer, PlainGrpoLearnsThePaper2dMap) {
 TEST(Trainer, GmaponetLearnsThePaper2dMap) {
   expectLearns("gmaponet", 2);
 }
-TEST(Trainer, PpoBaselineLearnsThePaper2dMap) { expectLearns("ppo", 1); }
+TEST(Trainer, PpoBaselineLearnsThePaper2dMap) {
+  expectLearns("ppo", 1);
+}
 
 // Measured as above for seeds 1–3: first 32 episodes 0–6 %, last 32 100 %, NCE 56–73.
 TEST(Trainer, SelfAttentionGrpoLearnsThePaper2dMap) {
@@ -60,10 +61,9 @@ TEST(Trainer, PositionalAttentionGrpoLearnsThePaper2dMap) {
 }
 
 TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
-  TrainerSettings s;
-  s.algo = "gat_grpo";
-  s.grpo.variant = GrpoVariant::Group;
-  s.grpo.group_size = 4;
+  TrainerSettings s = TrainerSettings::preset("gat_grpo");
+  s.method = Method::GroupGrpo;
+  s.group_grpo.group_size = 4;
   s.episodes_per_update = 8;
   Trainer trainer(s, procedural3d());
   std::vector<int> steps;
@@ -80,8 +80,7 @@ TEST(Trainer, GroupGrpoRunsGroupsFromTheSameStart) {
 
 TEST(Trainer, SavedPolicyLoadsWithIdenticalGreedyActions) {
   test::TempDir tmp;
-  TrainerSettings s;
-  s.algo = "gmaponet";
+  TrainerSettings s = TrainerSettings::preset("gmaponet");
   Trainer trainer(s, procedural3d());
   trainer.train(16);
   const auto file = tmp.path() / kPolicyFile;
@@ -104,8 +103,7 @@ TEST(Trainer, SavedPolicyLoadsWithIdenticalGreedyActions) {
 
 void expectResumeMatchesAnUninterruptedRun(const std::string& algo) {
   test::TempDir tmp;
-  TrainerSettings s;
-  s.algo = algo;
+  TrainerSettings s = TrainerSettings::preset(algo);
   s.episodes_per_update = 8;
   Trainer straight(s, procedural3d());
   straight.train(24);
@@ -149,8 +147,7 @@ TEST(Trainer, ResumedA3cRunMatchesAnUninterruptedRun) {
 }
 
 TEST(PolicyPlanner, ReturnsATimedWaypointPathOrNoPath) {
-  TrainerSettings s;
-  s.algo = "grpo";
+  TrainerSettings s = TrainerSettings::preset("grpo");
   Trainer trainer(s, builtin("paper-2d"));
   trainer.train(160);
   PolicyPlanner planner(trainer.policy());

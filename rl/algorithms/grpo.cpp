@@ -1,0 +1,82 @@
+#include "rl/algorithms/grpo.hpp"
+
+#include "rl/advantages.hpp"
+#include "rl/algorithms/algorithm.hpp"
+#include "rl/policy_model.hpp"
+#include "rl/policy_step.hpp"
+#include "rl/value_function.hpp"
+
+namespace gmaponet::rl {
+
+void GrpoSettings::validate() const {
+  const char* o = "grpo";
+  require(discount > 0.0 && discount <= 1.0, o, "discount", "must lie in (0, 1]");
+  require(gae_lambda >= 0.0 && gae_lambda <= 1.0, o, "gae_lambda", "must lie in [0, 1]");
+  require(clip > 0.0 && clip < 1.0, o, "clip", "must lie in (0, 1)");
+  require(policy_lr > 0.0 && policy_lr < 10.0, o, "policy_lr", "must lie in (0, 10)");
+  require(value_lr > 0.0 && value_lr < 10.0, o, "value_lr", "must lie in (0, 10)");
+  require(norm_constant > 0.0, o, "norm_constant", "must be > 0");
+  require(kl_threshold >= 0.0, o, "kl_threshold", "must be >= 0");
+  require(rollback > 0.0 && rollback <= 1.0, o, "rollback", "must lie in (0, 1]");
+  require(policy_epochs >= 1, o, "policy_epochs", "must be >= 1");
+  require(value_epochs >= 1, o, "value_epochs", "must be >= 1");
+  require(minibatch >= 1, o, "minibatch", "must be >= 1");
+  require(entropy_coef >= 0.0, o, "entropy_coef", "must be >= 0");
+}
+
+namespace {
+
+/// Algorithm 1. episodes.csv: policy_loss the mean clipped-surrogate loss (with the entropy
+/// bonus), value_loss the value net's MSE, kl the last KL(π_old ‖ π_new) measured, rollback eq 12.
+class Grpo final : public Algorithm {
+ public:
+  Grpo(const GrpoSettings& s, AlgorithmContext ctx)
+      : s_(s),
+        ctx_(std::move(ctx)),
+        value_(ctx_.model->config.network, *ctx_.model->window, s.value_lr),
+        step_(ctx_.model->net, s.policy_step, s.policy_lr, s.norm_constant) {}
+
+  double discount() const override { return s_.discount; }
+
+  UpdateStats update(std::vector<EpisodeData>& episodes) override {
+    const Batch b = makeBatch(episodes, *ctx_.model->window);
+    const BatchAdvantages g = gaeOverBatch(episodes, b, value_.values(b), s_.discount, s_.gae_lambda, s_.norm_constant,
+                                           ValueTargets::TdZero);  // eqs 5–7, 13
+    ClippedUpdateSettings u;
+    u.clip = s_.clip;
+    u.epochs = s_.policy_epochs;
+    u.minibatch = s_.minibatch;
+    u.kl_threshold = s_.kl_threshold;
+    u.rollback = s_.rollback;
+    u.entropy_coef = s_.entropy_coef;
+    UpdateStats st = clippedRatioUpdate(ctx_.model->net, step_, b, g.advantages, u, *ctx_.rng);  // eqs 8–12
+    st.value_loss = value_.fit(b, g.targets, s_.value_epochs, s_.minibatch, *ctx_.rng);          // eqs 14–15
+    return st;
+  }
+
+  void save(torch::serialize::OutputArchive& archive) const override {
+    value_.save(archive);
+    step_.save(archive);
+  }
+  void load(torch::serialize::InputArchive& archive) override {
+    value_.load(archive);
+    step_.load(archive);
+  }
+  void appendParameterBytes(std::vector<TensorBytes>& out) const override {
+    appendModuleBytes("value/", value_.module(), out);
+  }
+
+ private:
+  GrpoSettings s_;
+  AlgorithmContext ctx_;
+  ValueFunction value_;
+  PolicyOptimizer step_;
+};
+
+}  // namespace
+
+std::unique_ptr<Algorithm> makeGrpo(const GrpoSettings& settings, const AlgorithmContext& context) {
+  return std::make_unique<Grpo>(settings, context);
+}
+
+}  // namespace gmaponet::rl
