@@ -1,6 +1,7 @@
 #include "rl/metrics.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -9,10 +10,12 @@ namespace gmaponet::rl {
 std::string episodesCsv(const std::vector<EpisodeRecord>& records) {
   std::ostringstream s;
   s.precision(9);
-  s << "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback\n";
+  s << "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback,task_return\n";
   for (const auto& r : records) {
     s << r.episode << ',' << r.episode_return << ',' << (r.success ? 1 : 0) << ',' << (r.collision ? 1 : 0) << ','
-      << r.steps << ',' << r.policy_loss << ',' << r.value_loss << ',' << r.kl << ',' << (r.rollback ? 1 : 0) << '\n';
+      << r.steps << ',' << r.policy_loss << ',' << r.value_loss << ',' << r.kl << ',' << (r.rollback ? 1 : 0) << ',';
+    if (!std::isnan(r.task_return)) s << r.task_return;
+    s << '\n';
   }
   return s.str();
 }
@@ -20,8 +23,8 @@ std::string episodesCsv(const std::vector<EpisodeRecord>& records) {
 nlohmann::json toJson(const std::vector<EpisodeRecord>& records) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& r : records) {
-    a.push_back(
-        {r.episode, r.episode_return, r.success, r.collision, r.steps, r.policy_loss, r.value_loss, r.kl, r.rollback});
+    a.push_back({r.episode, r.episode_return, r.success, r.collision, r.steps, r.policy_loss, r.value_loss, r.kl,
+                 r.rollback, std::isnan(r.task_return) ? nlohmann::json(nullptr) : nlohmann::json(r.task_return)});
   }
   return a;
 }
@@ -40,6 +43,8 @@ std::vector<EpisodeRecord> recordsFromJson(const nlohmann::json& j) {
       r.value_loss = e.at(6).get<double>();
       r.kl = e.at(7).get<double>();
       r.rollback = e.at(8).get<bool>();
+      // Records written before the task return was kept have 9 entries.
+      r.task_return = e.size() > 9 && !e.at(9).is_null() ? e.at(9).get<double>() : std::nan("");
       out.push_back(r);
     }
   } catch (const nlohmann::json::exception& ex) {

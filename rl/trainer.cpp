@@ -160,6 +160,8 @@ struct Trainer::Impl {
   std::unique_ptr<Algorithm> algorithm;
   std::mt19937_64 rng;
   std::vector<EpisodeRecord> records;
+  int trained = 0;          // episodes the updates have learned from: where the next batch starts
+  UpdateStats last_update;  // of the latest update (the loss columns of the episodes collected after it)
   std::uint64_t env_steps = 0;
   double wall_s = 0.0;
   double collect_s = 0.0;  // this process only (not checkpointed)
@@ -200,39 +202,61 @@ Trainer& Trainer::operator=(Trainer&&) noexcept = default;
 
 void Trainer::train(int total_episodes, const UpdateCallback& after_update) {
   Impl& m = *impl_;
+  const int batch = m.settings.episodes_per_update;
   while (static_cast<int>(m.records.size()) < total_episodes) {
     const auto t0 = std::chrono::steady_clock::now();
     const int done = static_cast<int>(m.records.size());
-    const int count = std::min(m.settings.episodes_per_update, total_episodes - done);
-    std::vector<std::uint64_t> map_index(static_cast<std::size_t>(count));
+    // Every batch has `batch` episodes and starts where the updates so far end (m.trained). A call
+    // that stops inside a batch records the batch's first episodes, makes no update and rewinds the
+    // generator to the batch's start; the next call (or a resumed run) collects the same batch again
+    // and records on from there. So train(n) is a prefix of train(n') for every n < n'.
+    const int first = m.trained;
+    const int end = std::min(first + batch, total_episodes);
+    const bool complete = end == first + batch;
+    const std::mt19937_64 rng_at_start = m.rng;
+    std::vector<std::uint64_t> map_index(static_cast<std::size_t>(batch));
     std::vector<std::shared_ptr<const EpisodeMap>> batch_maps;
-    for (int i = 0; i < count; ++i) {
-      map_index[static_cast<std::size_t>(i)] = static_cast<std::uint64_t>(done + m.algorithm->mapSlot(i));
+    for (int i = 0; i < batch; ++i) {
+      map_index[static_cast<std::size_t>(i)] = static_cast<std::uint64_t>(first + m.algorithm->mapSlot(i));
       batch_maps.push_back(m.maps->map(m.settings.seed, MapStream::Training, map_index[static_cast<std::size_t>(i)]));
     }
     std::vector<EpisodeData> data =
-        m.collector->collect(batch_maps, m.algorithm->actionRule(done), m.rng, Recording::Training);
-    for (int i = 0; i < count; ++i) {
+        m.collector->collect(batch_maps, m.algorithm->actionRule(first), m.rng, Recording::Training);
+    for (int i = 0; i < batch; ++i)
       data[static_cast<std::size_t>(i)].map_index = map_index[static_cast<std::size_t>(i)];
-      m.env_steps += static_cast<std::uint64_t>(data[static_cast<std::size_t>(i)].steps);
+    for (int e = first; e < done; ++e) {
+      const EpisodeData& d = data[static_cast<std::size_t>(e - first)];
+      const EpisodeRecord& r = m.records[static_cast<std::size_t>(e)];
+      if (d.steps != r.steps || d.episode_return != r.episode_return) {
+        throw std::logic_error("Trainer: episode " + std::to_string(e + 1) +
+                               " collected again differs from its record (the collection is not deterministic)");
+      }
     }
+    const UpdateStats before = m.last_update;  // the loss columns: the update that made the policy run
     const auto t1 = std::chrono::steady_clock::now();
-    const UpdateStats st = m.algorithm->update(data);
+    if (complete) {
+      m.last_update = m.algorithm->update(data);
+      m.trained = first + batch;
+    } else {
+      m.rng = rng_at_start;
+    }
     m.collect_s += std::chrono::duration<double>(t1 - t0).count();
     m.update_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     std::vector<EpisodeRecord> fresh;
-    for (int i = 0; i < count; ++i) {
-      const EpisodeData& d = data[static_cast<std::size_t>(i)];
+    for (int e = done; e < end; ++e) {
+      const EpisodeData& d = data[static_cast<std::size_t>(e - first)];
+      m.env_steps += static_cast<std::uint64_t>(d.steps);
       EpisodeRecord r;
-      r.episode = done + i + 1;
+      r.episode = e + 1;
       r.episode_return = d.episode_return;
+      r.task_return = d.task_return;
       r.success = d.end == StepEvent::Goal;
       r.collision = isCollision(d.end);
       r.steps = d.steps;
-      r.policy_loss = st.policy_loss;
-      r.value_loss = st.value_loss;
-      r.kl = st.kl;
-      r.rollback = st.rollback;
+      r.policy_loss = before.policy_loss;
+      r.value_loss = before.value_loss;
+      r.kl = before.kl;
+      r.rollback = before.rollback;
       fresh.push_back(r);
     }
     m.records.insert(m.records.end(), fresh.begin(), fresh.end());
@@ -255,6 +279,12 @@ void Trainer::save(const std::filesystem::path& file) const {
   const nlohmann::json state = {{"settings", settingsJson(m.settings, m.model->config)},
                                 {"source", m.source.toJson()},
                                 {"env_steps", m.env_steps},
+                                {"trained", m.trained},
+                                {"last_update",
+                                 {{"policy_loss", m.last_update.policy_loss},
+                                  {"value_loss", m.last_update.value_loss},
+                                  {"kl", m.last_update.kl},
+                                  {"rollback", m.last_update.rollback}}},
                                 {"wall_s", m.wall_s},
                                 {"rng", rng_state.str()},
                                 {"records", toJson(m.records)}};
@@ -285,6 +315,24 @@ Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
     std::istringstream rng_state(state.at("rng").get<std::string>());
     rng_state >> impl->rng;
     impl->records = recordsFromJson(state.at("records"));
+    if (state.contains("trained")) {
+      impl->trained = state.at("trained").get<int>();
+      const nlohmann::json& u = state.at("last_update");
+      impl->last_update.policy_loss = u.at("policy_loss").get<double>();
+      impl->last_update.value_loss = u.at("value_loss").get<double>();
+      impl->last_update.kl = u.at("kl").get<double>();
+      impl->last_update.rollback = u.at("rollback").get<bool>();
+    } else if (!impl->records.empty()) {
+      // Written before batches were kept whole: every recorded episode had been trained on, and the
+      // last record carries the stats of the last update.
+      impl->trained = static_cast<int>(impl->records.size());
+      const EpisodeRecord& r = impl->records.back();
+      impl->last_update = {r.policy_loss, r.value_loss, r.kl, r.rollback};
+    }
+    if (impl->trained < 0 || impl->trained > static_cast<int>(impl->records.size()) ||
+        static_cast<int>(impl->records.size()) - impl->trained >= impl->settings.episodes_per_update) {
+      throw std::runtime_error("trainer.trained does not fit the records");
+    }
     return Trainer(std::move(impl));
   } catch (const core::InputError&) {
     throw;

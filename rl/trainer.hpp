@@ -73,9 +73,15 @@ class Trainer {
   /// could be resumed.
   static Trainer resume(const std::filesystem::path& checkpoint);
 
-  /// Called after every update with the episodes it trained on.
+  /// Called after every batch with the episodes it recorded.
   using UpdateCallback = std::function<void(const std::vector<EpisodeRecord>& new_records)>;
-  /// Trains until `total_episodes` episodes have been run (counting those before a resume).
+  /// Trains until `total_episodes` episodes have been recorded (counting those before a resume).
+  /// Batches are always whole (TrainerSettings::episodes_per_update episodes, one update each):
+  /// when `total_episodes` ends inside a batch, its first episodes are recorded and its update
+  /// waits until a later call (or a resumed run) has collected the same batch again. So train(n) is
+  /// exactly the first n episodes of train(n') for n < n' — records byte for byte — and
+  /// train(n); train(n') (or train(n), save, resume, train(n')) ends where train(n') does, weights
+  /// included. A run of n episodes has made floor(n / episodes_per_update) updates.
   void train(int total_episodes, const UpdateCallback& after_update = {});
 
   /// Writes the checkpoint atomically: the policy, the method's own state (optimisers, value or

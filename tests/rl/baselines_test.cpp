@@ -77,6 +77,11 @@ TEST(Baselines, TrpoStepsRespectTheirKlBound) {
   for (const auto& r : trainer.records()) {
     EXPECT_LE(r.kl, s.trpo.max_kl) << "episode " << r.episode;
     EXPECT_GE(r.kl, 0.0);
+    // A record carries the update before its batch: the first batch ran the initial policy.
+    if (r.episode <= s.episodes_per_update) {
+      EXPECT_EQ(r.kl, 0.0) << "episode " << r.episode;
+      continue;
+    }
     if (!r.rollback) {
       ++accepted;
       EXPECT_GT(r.kl, 0.0) << "an accepted step moves the policy";

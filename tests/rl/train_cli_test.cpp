@@ -33,13 +33,21 @@ TEST(TrainCli, WritesCheckpointEpisodesAndSummaryAndResumeContinuesTheCount) {
   }
   EXPECT_EQ(summary["episodes"], 20);
 
+  const std::string first20 = readAll(dir + "/episodes.csv");
   r = runGmaponet("train --resume --episodes 36 --out " + dir, tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(csvRows(dir + "/episodes.csv"), 36);
+  // Prefix consistency: 20 episodes (not a multiple of the 16 per update) resumed to 36 are the
+  // 36-episode run, and the 20-episode run's rows are its first 20, byte for byte.
+  const std::string straight = tmp.file("p2d-36");
+  ASSERT_EQ(runGmaponet("train --env paper-2d --algo grpo --episodes 36 --seed 3 --out " + straight, tmp).code, 0);
+  const std::string rows36 = readAll(straight + "/episodes.csv");
+  EXPECT_EQ(readAll(dir + "/episodes.csv"), rows36);
+  EXPECT_EQ(rows36.substr(0, first20.size()), first20);
   std::ifstream in(dir + "/episodes.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback");
+  EXPECT_EQ(line, "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback,task_return");
   for (int k = 1; k <= 36; ++k) {
     ASSERT_TRUE(std::getline(in, line));
     EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(k));

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
+
 #include "core/builtin_scenarios.hpp"
 #include "core/error.hpp"
 #include "rl/episode_source.hpp"
@@ -123,6 +125,87 @@ void expectResumeMatchesAnUninterruptedRun(const std::string& algo) {
   }
   EXPECT_EQ(resumed.envSteps(), straight.envSteps());
   EXPECT_THROW(Trainer::resume(tmp.path() / "nope.pt"), core::InputError);
+}
+
+// Prefix consistency: train(n) records the first n episodes of train(n') byte for byte, also when n
+// ends inside a batch, and continuing it — in the same trainer, or through a checkpoint written
+// inside a batch — ends where the uninterrupted run does, weights included.
+void expectShorterRunsArePrefixes(TrainerSettings s) {
+  test::TempDir tmp;
+  s.episodes_per_update = 8;
+  Trainer straight(s, procedural3d());
+  straight.train(28);
+  const std::string all = episodesCsv(straight.records());
+  Trainer part(s, procedural3d());
+  part.train(13);  // one update, episodes 9–13 of the second batch recorded
+  ASSERT_EQ(part.records().size(), 13u);
+  const std::string first13 = episodesCsv(part.records());
+  EXPECT_EQ(all.substr(0, first13.size()), first13);
+  part.train(21);
+  part.save(tmp.path() / kPolicyFile);
+  Trainer resumed = Trainer::resume(tmp.path() / kPolicyFile);
+  EXPECT_EQ(resumed.episodes(), 21);
+  resumed.train(28);
+  EXPECT_EQ(episodesCsv(resumed.records()), all);
+  EXPECT_EQ(resumed.envSteps(), straight.envSteps());
+  const std::vector<TensorBytes> a = resumed.parameterBytes();
+  const std::vector<TensorBytes> b = straight.parameterBytes();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].bytes == b[k].bytes) << a[k].name;
+}
+
+TEST(Trainer, ShorterRunsArePrefixesOfLongerOnes) {
+  expectShorterRunsArePrefixes(TrainerSettings::preset("gmaponet"));
+}
+TEST(Trainer, ShorterGroupGrpoRunsArePrefixesOfLongerOnes) {
+  TrainerSettings s = TrainerSettings::preset("grpo");
+  s.method = Method::GroupGrpo;
+  s.group_grpo.group_size = 4;
+  expectShorterRunsArePrefixes(s);
+}
+TEST(Trainer, ShorterDqnRunsArePrefixesOfLongerOnes) {
+  TrainerSettings s = TrainerSettings::preset("dqn");
+  s.dqn.warmup = 50;
+  s.dqn.epsilon_decay_episodes = 16;
+  expectShorterRunsArePrefixes(s);
+}
+
+// The loss columns of an episode are those of the update before it was collected (0 before the
+// first), and every record carries the task return (the return without the shaping term).
+TEST(Trainer, RecordsCarryThePrecedingUpdateAndTheTaskReturn) {
+  TrainerSettings s = TrainerSettings::preset("grpo");
+  s.episodes_per_update = 4;
+  Trainer trainer(s, procedural3d());
+  trainer.train(12);
+  const auto& r = trainer.records();
+  for (int e = 0; e < 4; ++e) {
+    EXPECT_EQ(r[e].policy_loss, 0.0);
+    EXPECT_EQ(r[e].value_loss, 0.0);
+  }
+  for (int batch = 1; batch < 3; ++batch) {
+    EXPECT_NE(r[4 * batch].value_loss, 0.0) << "batch " << batch;
+    for (int e = 4 * batch + 1; e < 4 * batch + 4; ++e) {
+      EXPECT_EQ(r[e].policy_loss, r[4 * batch].policy_loss);
+      EXPECT_EQ(r[e].value_loss, r[4 * batch].value_loss);
+    }
+  }
+  EXPECT_NE(r[4].value_loss, r[8].value_loss);
+  bool differs = false;
+  for (const EpisodeRecord& rec : r) {
+    EXPECT_TRUE(std::isfinite(rec.task_return));
+    differs = differs || rec.task_return != rec.episode_return;
+  }
+  EXPECT_TRUE(differs) << "the shaping term never changed a return";
+  EXPECT_EQ(episodesCsv(recordsFromJson(toJson(r))), episodesCsv(r));
+  // Records of a checkpoint written before the task return was kept: an empty last field.
+  const std::vector<EpisodeRecord> old =
+      recordsFromJson(nlohmann::json::parse("[[1, 0.5, true, false, 3, 0.25, 0.125, 0.0, false]]"));
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_TRUE(std::isnan(old[0].task_return));
+  EXPECT_EQ(episodesCsv(old),
+            "episode,return,success,collision,steps,policy_loss,value_loss,kl,rollback,task_return\n"
+            "1,0.5,1,0,3,0.25,0.125,0,0,\n");
+  EXPECT_EQ(episodesCsv(recordsFromJson(toJson(old))), episodesCsv(old));
 }
 
 // New encoder kinds and algorithms leave the shipped checkpoint (trained before they existed) loadable.
