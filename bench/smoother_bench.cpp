@@ -12,10 +12,15 @@
 // mover_rows, iterations (Ipopt, all rounds) or objective evaluations (NLopt), F_before / F_after (eq 32, seconds: the
 // coarse path at cruise speed, the result), converged, valid (1 when the validator accepted the result); the label is
 // the status.
+//
+// Flags taken before the benchmark library's: --ipopt_option=NAME=VALUE (repeatable) adds an Ipopt
+// option to every Ipopt variant; --ipopt_log prints each Ipopt variant's log of its last run to stderr
+// (with --ipopt_option=print_timing_statistics=yes, Ipopt's own time breakdown).
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
@@ -66,6 +71,8 @@ void runSmoother(benchmark::State& state, const Variant& v) {
   state.counters["valid"] = r.validation.ok() ? 1.0 : 0.0;
   // A run that did not converge says why (the solver's own status or AUGLAG_SPARSE's summary).
   state.SetLabel(opt::toString(r.status) + " " + r.solver + (r.converged() ? "" : " (" + r.solver_status + ")"));
+  if (settings.capture_solver_log)
+    std::fprintf(stderr, "=== %d waypoints\n%s", static_cast<int>(state.range(0)), r.solver_log.c_str());
 }
 
 auto allRows(std::function<void(opt::SmootherSettings&)> tune = [](opt::SmootherSettings&) {}) {
@@ -95,6 +102,9 @@ int main(int argc, char** argv) {
   // --ipopt_option=NAME=VALUE (repeatable): more Ipopt options for every Ipopt variant, to measure
   // a setting without rebuilding; taken out of argv before the benchmark library sees it.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
+  // --ipopt_log: the last run's Ipopt log of every Ipopt variant on stderr (with
+  // --ipopt_option=print_timing_statistics=yes, Ipopt's own time breakdown).
+  bool ipopt_log = false;
   int kept = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -102,14 +112,17 @@ int main(int argc, char** argv) {
     const std::size_t eq = a.find('=', flag.size());
     if (a.rfind(flag, 0) == 0 && eq != std::string::npos) {
       ipopt_options.emplace_back(a.substr(flag.size(), eq - flag.size()), a.substr(eq + 1));
+    } else if (a == "--ipopt_log") {
+      ipopt_log = true;
     } else {
       argv[kept++] = argv[i];
     }
   }
   argc = kept;
   const auto ipopt = [&](std::function<void(opt::SmootherSettings&)> tune) {
-    return [tune, ipopt_options](opt::SmootherSettings& s) {
+    return [tune, ipopt_options, ipopt_log](opt::SmootherSettings& s) {
       s.ipopt_options = ipopt_options;
+      s.capture_solver_log = ipopt_log;
       tune(s);
     };
   };
@@ -118,6 +131,18 @@ int main(int argc, char** argv) {
   const std::vector<int> nlopt_sizes = {10, 20, 30, 50, 100, 500};
   // Default settings: moving-obstacle rows only where a solve ran into an obstacle (none here).
   add("BM_Ipopt", {"ipopt", 120.0, ipopt(none)}, sizes, false);
+  // Issue 12 item 3, before and after in one run: the default before it (the coarse path as the
+  // start, Ipopt's own starting options, one refinement step per solve at least), and each lever on
+  // its own — the relaxed start with its starting options, and min_refinement_steps 0.
+  const auto coarse = [](opt::SmootherSettings& s) { s.warm_start = opt::WarmStart::Coarse; };
+  const auto refine_once = [](opt::SmootherSettings& s) { s.ipopt_options.emplace_back("min_refinement_steps", "1"); };
+  add("BM_IpoptBefore", {"ipopt", 120.0, ipopt([coarse, refine_once](opt::SmootherSettings& s) {
+                           coarse(s);
+                           refine_once(s);
+                         })},
+      sizes, false);
+  add("BM_IpoptCoarseStart", {"ipopt", 120.0, ipopt(coarse)}, sizes, false);
+  add("BM_IpoptRefineOnce", {"ipopt", 120.0, ipopt(refine_once)}, sizes, false);
   // Every constraint family in the NLP: rows for the patrolling drones before the first solve.
   add("BM_IpoptAllRows", {"ipopt", 120.0, ipopt(allRows())}, sizes, false);
   // Exact Hessian against Ipopt's L-BFGS approximation.

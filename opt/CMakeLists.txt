@@ -16,6 +16,7 @@ add_library(gmaponet_opt
   terms/turn.cpp
   trajectory_nlp.cpp
   variable_layout.cpp
+  warm_start.cpp
 )
 add_library(gmaponet::opt ALIAS gmaponet_opt)
 target_link_libraries(gmaponet_opt

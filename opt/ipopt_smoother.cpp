@@ -250,6 +250,15 @@ struct IpoptSmoother::Application {
   std::string log;
   bool ready = false;
   std::string init_error;
+  /// Starting-point options set per solve: their value from a relaxed start, Ipopt's default from
+  /// any other, and whether ipopt_options set them (then they are left alone).
+  struct StartOption {
+    std::string name;
+    double relaxed = 0.0;
+    double ipopt_default = 0.0;
+    bool user = false;
+  };
+  std::vector<StartOption> start_options;
 };
 
 IpoptSmoother::IpoptSmoother(SmootherSettings settings)
@@ -273,6 +282,10 @@ IpoptSmoother::IpoptSmoother(SmootherSettings settings)
   // MUMPS allocates its workspace on every factorization; Ipopt's default of 1000 % of the estimate
   // costs page faults worth ~20 % of a small solve. Ipopt enlarges it by itself when MUMPS needs more.
   o.SetIntegerValue("mumps_mem_percent", 10);
+  // Iterative refinement only when the residual asks for it (Ipopt still checks it after every
+  // solve): Ipopt's default of at least one refinement step costs a MUMPS back-solve, which at
+  // these sizes is dominated by MUMPS's per-call overhead (measured in the README).
+  o.SetIntegerValue("min_refinement_steps", 0);
   o.SetStringValue("mu_strategy", settings_.adaptive_mu ? "adaptive" : "monotone");
   o.SetStringValue("hessian_approximation", settings_.hessian == HessianMode::Exact ? "exact" : "limited-memory");
   switch (settings_.derivative_test) {
@@ -291,6 +304,19 @@ IpoptSmoother::IpoptSmoother(SmootherSettings settings)
       app_->init_error = "Invalid_Option " + name + " = " + value;
       return;
     }
+  }
+  // From a relaxed start (opt/warm_start.hpp): a small barrier parameter and bound push, so that
+  // Ipopt does not first move away to the central path at mu = 0.1, and no least-squares estimate of
+  // the constraint multipliers (the NLP has only inequality rows then, and the start is close to an
+  // optimum where the turn rows are mostly inactive): it costs a factorisation of its own.
+  const std::pair<const char*, double> relaxed_values[] = {{"mu_init", settings_.relaxed_mu_init},
+                                                           {"bound_push", settings_.relaxed_bound_push},
+                                                           {"bound_frac", settings_.relaxed_bound_push},
+                                                           {"constr_mult_init_max", 0.0}};
+  for (const auto& [name, relaxed] : relaxed_values) {
+    Application::StartOption so{name, relaxed, app_->app->RegOptions()->GetOption(name)->DefaultNumber(), false};
+    for (const auto& user : settings_.ipopt_options) so.user = so.user || user.first == name;
+    app_->start_options.push_back(so);
   }
   // Initialize from an empty stream: Initialize() would read an ipopt.opt from the working folder.
   std::istringstream no_options;
@@ -318,6 +344,9 @@ SmoothResult IpoptSmoother::smooth(const core::World& world, const core::UavPara
     Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
         new TrajectoryTnlp(nlp, settings_.record_iterates ? &result.iterates : nullptr, result.rounds);
     const std::lock_guard<std::mutex> lock(ipoptMutex());
+    for (const Application::StartOption& so : app_->start_options) {
+      if (!so.user) app_->app->Options()->SetNumericValue(so.name, nlp.relaxedStart() ? so.relaxed : so.ipopt_default);
+    }
     app_->log.clear();
     const auto t_solve = std::chrono::steady_clock::now();
     const Ipopt::ApplicationReturnStatus status =

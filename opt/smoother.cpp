@@ -53,6 +53,12 @@ void SmootherSettings::validate() const {
   require(max_mover_rounds >= 1 && max_mover_rounds <= 20, "max_mover_rounds", "must lie in [1, 20]");
   require(mover_row_neighbours >= 0 && mover_row_neighbours <= 1000, "mover_row_neighbours", "must lie in [0, 1000]");
   require(limit_margin >= 0.0 && limit_margin < 0.1, "limit_margin", "must lie in [0, 0.1)");
+  require(warm_start_max_iterations >= 0 && warm_start_max_iterations <= 1000, "warm_start_max_iterations",
+          "must lie in [0, 1000]");
+  require(warm_start_tolerance_cells > 0.0 && std::isfinite(warm_start_tolerance_cells), "warm_start_tolerance_cells",
+          "must be > 0");
+  require(relaxed_mu_init > 0.0 && relaxed_mu_init < 1.0, "relaxed_mu_init", "must lie in (0, 1)");
+  require(relaxed_bound_push > 0.0 && relaxed_bound_push < 0.5, "relaxed_bound_push", "must lie in (0, 0.5)");
   require(max_iterations > 0, "max_iterations", "must be > 0");
   require(nlopt_max_evaluations > 0, "nlopt_max_evaluations", "must be > 0");
   require(max_cpu_time_s > 0.0 && std::isfinite(max_cpu_time_s), "max_cpu_time_s", "must be > 0");

@@ -58,6 +58,12 @@ enum class HessianMode {
   LimitedMemory,  ///< Ipopt's L-BFGS approximation
 };
 
+/// Where the NLP's positions start (opt/warm_start.hpp).
+enum class WarmStart {
+  Coarse,   ///< the resampled coarse path
+  Relaxed,  ///< the resampled path relaxed in its corridor on the convex part of the objective
+};
+
 /// Ipopt's derivative checker (finite differences at the starting point).
 enum class DerivativeTest { None, FirstOrder, SecondOrder };
 
@@ -93,6 +99,21 @@ struct SmootherSettings {
   /// Every limit is tightened by this fraction inside the NLP, so that a solution within the solver's
   /// tolerance still passes the validator's exact check.
   double limit_margin = 1e-4;
+
+  /// Warm start of the positions where the NLP has no moving-obstacle rows (with rows the planner's
+  /// timing is kept, and later rounds start from the last result). Relaxed: projected Newton steps
+  /// (opt/warm_start.hpp) until no coordinate moves more than `warm_start_tolerance_cells` cells
+  /// (measured: 6 steps at 10 waypoints, 13 at 50, 18 at 500); a relaxation that has not converged
+  /// after `warm_start_max_iterations` steps is dropped for the coarse path.
+  WarmStart warm_start = WarmStart::Relaxed;
+  int warm_start_max_iterations = 50;
+  double warm_start_tolerance_cells = 1e-3;
+  /// Ipopt's mu_init, and bound_push = bound_frac, when a solve starts from the relaxed path. Ipopt's
+  /// defaults (0.1 and 0.01, kept for every other solve) first move a start to the central path of
+  /// the barrier problem at μ = 0.1, far from the optimum, which wastes a close start (measured in
+  /// the README). Values in ipopt_options override these.
+  double relaxed_mu_init = 1e-5;
+  double relaxed_bound_push = 1e-6;
 
   int max_iterations = 3000;  ///< Ipopt iterations budget
   /// NLopt objective evaluations budget (every algorithm; AUGLAG_SPARSE's L-BFGS evaluations are

@@ -21,6 +21,7 @@
 #include "opt/terms/smoothness.hpp"
 #include "opt/terms/time_link.hpp"
 #include "opt/terms/turn.hpp"
+#include "opt/warm_start.hpp"
 
 namespace gmaponet::opt {
 
@@ -42,7 +43,9 @@ struct TermSlots {
   int row = -1;                               // constraint row, −1 for objective terms
   std::array<int, kMaxTermLocals> gidx{};     // global variable per local (−1: fixed)
   std::array<int, kMaxTermLocals> jac_pos{};  // Jacobian nonzero per local (−1: none)
-  std::vector<int> hess_pos;                  // nloc × nloc, lower pairs (a ≥ b) used, −1 = none
+  // Hessian nonzeros the term touches: (a · nloc + b, nonzero) for its structural pairs a ≥ b, in
+  // the order a, then b (so that the sums are formed in the same order as a full nloc × nloc scan).
+  std::vector<std::pair<int, int>> hess_pos;
 };
 
 // The terms of one family and their slots.
@@ -171,11 +174,7 @@ void blockHessian(const TermBlock<Term>& b, const Gather& gather, const double* 
     const int nloc = t.vars.localCount();
     std::fill(h.begin(), h.begin() + nloc * nloc, 0.0);
     t.evaluate(gather(t.vars, x), nullptr, h.data());
-    for (int a = 0; a < nloc; ++a)
-      for (int c = 0; c <= a; ++c) {
-        const int pos = b.slots[k].hess_pos[static_cast<std::size_t>(a * nloc + c)];
-        if (pos >= 0) values[pos] += f * h[static_cast<std::size_t>(a * nloc + c)];
-      }
+    for (const auto& [local, pos] : b.slots[k].hess_pos) values[pos] += f * h[static_cast<std::size_t>(local)];
   }
 }
 
@@ -476,7 +475,7 @@ class NlpBuilder {
         s.jac_pos[static_cast<std::size_t>(a)] = it->second;
       }
     }
-    s.hess_pos.assign(static_cast<std::size_t>(nloc * nloc), -1);
+    s.hess_pos.clear();
     for (int a = 0; a < nloc; ++a) {
       for (int b = 0; b <= a; ++b) {
         const int ga = s.gidx[static_cast<std::size_t>(a)];
@@ -489,7 +488,7 @@ class NlpBuilder {
           nlp_.hess_rows_.push_back(std::max(ga, gb));
           nlp_.hess_cols_.push_back(std::min(ga, gb));
         }
-        s.hess_pos[static_cast<std::size_t>(a * nloc + b)] = it->second;
+        s.hess_pos.emplace_back(a * nloc + b, it->second);
       }
     }
     return s;
@@ -771,6 +770,17 @@ NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav
   }
 
   out.smoothness_before = P.smoothness(P.x0_.data());
+  // Without moving-obstacle rows the optimal speeds are the start's v_hi and the positions start
+  // from the corridor-relaxed path (opt/warm_start.hpp) — if the relaxation converged: a half-way
+  // point with a small barrier parameter was measured to cost Ipopt more iterations than the coarse
+  // path with its defaults.
+  if (!timed && !round.warm && settings.warm_start == WarmStart::Relaxed && settings.warm_start_max_iterations > 0) {
+    std::vector<double> x = P.x0_;
+    if (relaxStart(P, x, settings.warm_start_max_iterations, settings.warm_start_tolerance_cells * cs).converged) {
+      P.x0_ = std::move(x);
+      P.relaxed_start_ = true;
+    }
+  }
   out.nlp = std::move(nlp);
   out.status = SmoothStatus::Solved;
   return out;

@@ -86,6 +86,9 @@ class TrajectoryNlp {
   core::Trajectory trajectory(const double* x) const;
   /// True when some arrival times are variables (moving-obstacle rows exist).
   bool timed() const { return layout_.timed(); }
+  /// True when the start point is the relaxed path (SmootherSettings::warm_start), close to the
+  /// optimum: a solver may start with a small barrier parameter.
+  bool relaxedStart() const { return relaxed_start_; }
   /// "turn limit at waypoint 12", "clearance from moving obstacle 1 on segment 40 (s = 0.25)", …
   std::string describeRow(int row) const;
 
@@ -111,6 +114,7 @@ class TrajectoryNlp {
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<int> hess_rows_, hess_cols_;
   std::size_t mover_rows_ = 0;
+  bool relaxed_start_ = false;
 };
 
 /// Moving-obstacle rows of a later round and the trajectory it starts from.

@@ -93,6 +93,7 @@ gmaponet_test_suite(opt_tests
     opt/ipopt_smoother_test.cpp
     opt/nlopt_smoother_test.cpp
     opt/nlp_terms_test.cpp
+    opt/warm_start_test.cpp
   LIBS gmaponet::opt gmaponet::baselines)
 
 if(TARGET gmaponet)

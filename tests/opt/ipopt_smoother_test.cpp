@@ -58,9 +58,15 @@ TEST(IpoptSmoother, ExtraIpoptOptionsAreAppliedAndABadOneFailsTheSolveNamingIt) 
   ASSERT_TRUE(tuned.usable()) << tuned.message;
   ASSERT_FALSE(base.iterates.empty());
   ASSERT_FALSE(tuned.iterates.empty());
-  EXPECT_NEAR(base.iterates.front().barrier, 0.1, 1e-12);  // Ipopt's default mu_init
-  EXPECT_NEAR(tuned.iterates.front().barrier, 1e-4, 1e-12);
+  EXPECT_NEAR(base.iterates.front().barrier, settings.relaxed_mu_init, 1e-15);  // ours from a relaxed start
+  EXPECT_NEAR(tuned.iterates.front().barrier, 1e-4, 1e-12);                     // the option wins over ours
   EXPECT_NEAR(tuned.after.total(), base.after.total(), 1e-5 * base.after.total());
+  settings.ipopt_options.clear();
+  settings.warm_start = opt::WarmStart::Coarse;
+  const opt::SmoothResult coarse = opt::IpoptSmoother(settings).smooth(s.world, s.uav, straightQuery(s, 0.0));
+  ASSERT_TRUE(coarse.usable()) << coarse.message;
+  EXPECT_NEAR(coarse.iterates.front().barrier, 0.1, 1e-12);  // Ipopt's default mu_init from any other start
+  EXPECT_NEAR(coarse.after.total(), base.after.total(), 1e-5 * base.after.total());
   for (const auto& bad : std::vector<std::pair<std::string, std::string>>{
            {"mu_nope", "1"}, {"mu_init", "fast"}, {"mu_strategy", "sideways"}, {"max_iter", "2.5"}}) {
     settings.ipopt_options = {bad};
