@@ -32,7 +32,7 @@ Preset parsePreset(const std::string& text);
 /// A metric of the study (DESIGN.md definitions).
 enum class Metric {
   Nce,      ///< first episode from which the 10-episode rolling success stays >= 0.9, censored at NE
-  Ar,       ///< mean training return over episodes 1..NE
+  Ar,       ///< mean training task return (without the shaping term) over episodes 1..NE
   Pptc,     ///< the greedy policy of the NE checkpoint reaches the goal without collision (episode 0)
   Frv,      ///< return of that greedy episode
   Oasr,     ///< fraction of the evaluation episodes without a collision

@@ -22,15 +22,29 @@ namespace {
 
 constexpr const char* kRunFile = "run.json";
 
+// The version of what a unit's rows mean. A run.json of another version (or none: the records
+// before version 2, whose AR was the shaped return and whose training was not prefix-consistent)
+// is not reused; the unit runs again. Bump it whenever a change alters the rows a unit writes.
+constexpr int kRunRecordVersion = 2;
+
 std::string checkpointName(int ne) {
   return "ne-" + std::to_string(ne) + ".pt";
+}
+
+// Mean task return (the return without the shaping term) of training records.
+double averageTaskReturn(const std::vector<rl::EpisodeRecord>& records) {
+  if (records.empty()) return 0.0;
+  double s = 0.0;
+  for (const rl::EpisodeRecord& r : records) s += r.task_return;
+  return s / static_cast<double>(records.size());
 }
 
 // The metrics of a training run's first `ne` records (the checkpoint is a prefix of the run).
 void writeTrainingMetrics(const std::vector<rl::EpisodeRecord>& all, int ne, RunRow& row) {
   const std::vector<rl::EpisodeRecord> prefix(all.begin(), all.begin() + ne);
   row.nce = rl::convergenceEpisode(prefix);
-  row.ar = rl::averageReturn(prefix);
+  row.ar = averageTaskReturn(prefix);
+  row.ar_shaped = rl::averageReturn(prefix);
   row.train_success = rl::recentSuccessRate(prefix, 100);
 }
 
@@ -39,6 +53,7 @@ void writeEvaluation(const EvalSummary& eval, RunRow& row) {
   row.pptc = first.success;
   row.frv = first.task_return;
   row.end = first.end;
+  row.eval_episodes = static_cast<int>(eval.rows.size());
   row.oasr = 1.0 - eval.collision_rate;
   row.success = eval.success_rate;
   row.spl = eval.spl;
@@ -55,7 +70,7 @@ RunRow baseRow(const RunSpec& spec) {
 }
 
 nlohmann::json runRecord(const RunSpec& spec, const std::vector<RunRow>& rows) {
-  nlohmann::json j = {{"spec", spec.toJson()}, {"rows", nlohmann::json::array()}};
+  nlohmann::json j = {{"version", kRunRecordVersion}, {"spec", spec.toJson()}, {"rows", nlohmann::json::array()}};
   for (const RunRow& r : rows) j["rows"].push_back(r.toJson());
   return j;
 }
@@ -121,6 +136,7 @@ std::vector<RunRow> executeApf(const RunSpec& spec, const std::filesystem::path&
         << (success ? 1 : 0) << ',' << (collision ? 1 : 0) << ',' << e.steps << ',' << length_m << ','
         << (ref ? ref.length_m : 0.0) << ',' << spl_term << ',' << e.episode_return << ',' << e.task_return << '\n';
   }
+  row.eval_episodes = spec.eval_episodes;
   row.success = static_cast<double>(successes) / spec.eval_episodes;
   row.oasr = 1.0 - static_cast<double>(collisions) / spec.eval_episodes;
   row.spl = spl / spec.eval_episodes;
@@ -163,9 +179,11 @@ nlohmann::json RunRow::toJson() const {
           {"trained", trained},
           {"nce", nce ? nlohmann::json(*nce) : nlohmann::json(nullptr)},
           {"ar", ar},
+          {"ar_shaped", ar_shaped},
           {"train_success", train_success},
           {"pptc", pptc},
           {"frv", frv},
+          {"eval_episodes", eval_episodes},
           {"oasr", oasr},
           {"success", success},
           {"spl", spl},
@@ -186,9 +204,11 @@ RunRow RunRow::fromJson(const nlohmann::json& j) {
     r.trained = j.at("trained").get<bool>();
     if (!j.at("nce").is_null()) r.nce = j.at("nce").get<int>();
     r.ar = j.at("ar").get<double>();
+    r.ar_shaped = j.at("ar_shaped").get<double>();
     r.train_success = j.at("train_success").get<double>();
     r.pptc = j.at("pptc").get<bool>();
     r.frv = j.at("frv").get<double>();
+    r.eval_episodes = j.at("eval_episodes").get<int>();
     r.oasr = j.at("oasr").get<double>();
     r.success = j.at("success").get<double>();
     r.spl = j.at("spl").get<double>();
@@ -204,19 +224,19 @@ RunRow RunRow::fromJson(const nlohmann::json& j) {
 std::string runsCsv(const std::vector<RunRow>& rows) {
   std::ostringstream o;
   o.precision(9);
-  o << "run_id,env,observation,algorithm,seed,ne,nce,converged,ar,train_success,pptc,frv,oasr,success,spl,end,"
-       "env_steps,wall_s\n";
+  o << "run_id,env,observation,algorithm,seed,ne,nce,converged,ar,ar_shaped,train_success,pptc,frv,eval_episodes,"
+       "oasr,success,spl,end,env_steps,wall_s\n";
   for (const RunRow& r : rows) {
     o << r.run_id << ',' << r.env << ',' << r.observation << ',' << r.algorithm << ',' << r.seed << ',' << r.ne << ',';
     // A run that never converged has no NCE: "NE" (censored at ne), never a number it did not reach.
     if (r.trained) {
       o << (r.nce ? std::to_string(*r.nce) : std::string("NE")) << ',' << (r.nce ? 1 : 0) << ',' << r.ar << ','
-        << r.train_success << ',';
+        << r.ar_shaped << ',' << r.train_success << ',';
     } else {
-      o << ",,,,";
+      o << ",,,,,";
     }
-    o << (r.pptc ? 1 : 0) << ',' << r.frv << ',' << r.oasr << ',' << r.success << ',' << r.spl << ',' << r.end << ','
-      << r.env_steps << ',' << r.wall_s << '\n';
+    o << (r.pptc ? 1 : 0) << ',' << r.frv << ',' << r.eval_episodes << ',' << r.oasr << ',' << r.success << ',' << r.spl
+      << ',' << r.end << ',' << r.env_steps << ',' << r.wall_s << '\n';
   }
   return o.str();
 }
@@ -240,6 +260,7 @@ std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::files
   std::ifstream in(file);
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.contains("version") || j.at("version") != kRunRecordVersion) return std::nullopt;
     if (j.at("spec") != spec.toJson()) return std::nullopt;
     std::vector<RunRow> rows;
     for (const auto& r : j.at("rows")) rows.push_back(RunRow::fromJson(r));

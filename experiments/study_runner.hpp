@@ -26,13 +26,17 @@ struct RunRow {
   std::string observation;  ///< full | paper
   std::string algorithm;
   std::uint64_t seed = 0;
-  int ne = 0;                   ///< checkpoint (episodes trained); 0 for APF
-  bool trained = true;          ///< false for APF: nce, ar and train_success do not apply
-  std::optional<int> nce;       ///< empty: did not converge within ne episodes (censored at ne)
-  double ar = 0.0;              ///< mean training return over episodes 1..ne
+  int ne = 0;              ///< checkpoint (episodes trained); 0 for APF
+  bool trained = true;     ///< false for APF: nce, ar and train_success do not apply
+  std::optional<int> nce;  ///< empty: did not converge within ne episodes (censored at ne)
+  /// AR: mean training task return over episodes 1..ne (EpisodeRecord::task_return: step costs,
+  /// collision penalty and goal reward, without the potential-based shaping term).
+  double ar = 0.0;
+  double ar_shaped = 0.0;       ///< mean training return over episodes 1..ne with the shaping term
   double train_success = 0.0;   ///< training success rate over the last min(100, ne) episodes
   bool pptc = false;            ///< evaluation episode 0 reached the goal
   double frv = 0.0;             ///< task return (rl::GridEnv::taskReturn) of evaluation episode 0
+  int eval_episodes = 0;        ///< evaluation episodes behind oasr, success and spl
   double oasr = 0.0;            ///< evaluation episodes without a collision, fraction
   double success = 0.0;         ///< evaluation episodes that reached the goal, fraction
   double spl = 0.0;             ///< SPL against exact A* over the evaluation episodes
@@ -65,7 +69,9 @@ using RunProgress = std::function<void(const RunSpec& run, int episodes, int tot
 std::vector<RunRow> executeRun(const RunSpec& spec, const std::filesystem::path& folder,
                                const RunProgress& progress = {});
 
-/// The rows of a finished run in `folder` whose run.json holds exactly this spec; empty otherwise.
+/// The rows of a finished run in `folder` whose run.json holds exactly this spec and the current
+/// record version (bumped when a code change alters what a unit's rows mean, so that a study
+/// folder written by older code is run again rather than mixed in); empty otherwise.
 /// Throws core::InputError naming the file when run.json exists but cannot be read.
 std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::filesystem::path& folder);
 
