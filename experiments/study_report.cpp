@@ -216,6 +216,18 @@ ClaimPart completion(const StudySpec& spec, const TableSpec& table, const std::v
 
 }  // namespace
 
+std::string toString(IntervalKind k) {
+  switch (k) {
+    case IntervalKind::StudentT:
+      return "student-t";
+    case IntervalKind::ClopperPearson:
+      return "clopper-pearson";
+    case IntervalKind::WilsonDesignEffect:
+      return "wilson-deff";
+  }
+  return "?";
+}
+
 std::vector<ResultRow> aggregateResults(const StudySpec& spec, const std::vector<RunRow>& runs) {
   const PaperReference& paper = paperReference();
   std::vector<ResultRow> out;
@@ -257,6 +269,20 @@ std::vector<ResultRow> aggregateResults(const StudySpec& spec, const std::vector
             r.mean = p.rate;
             r.ci_low = p.ci_low;
             r.ci_high = p.ci_high;
+          } else if (m == Metric::Oasr || m == Metric::Success) {
+            // A fraction of evaluation episodes: Wilson over the pooled episodes at the effective
+            // sample size of the spread between seeds (never outside [0, 1], unlike Student t).
+            std::vector<int> k;
+            std::vector<int> n;
+            for (const RunRow* run : cell) {
+              n.push_back(run->eval_episodes);
+              k.push_back(static_cast<int>(std::lround(*run->value(m) * run->eval_episodes)));
+            }
+            const PooledProportion p = pooledProportion(k, n);
+            r.interval = IntervalKind::WilsonDesignEffect;
+            r.mean = p.interval.rate;
+            r.ci_low = p.interval.ci_low;
+            r.ci_high = p.interval.ci_high;
           } else {
             const MeanInterval mi = meanInterval(values);
             r.mean = mi.mean;
@@ -317,8 +343,7 @@ std::string resultsCsv(const std::vector<ResultRow>& rows) {
     o << r.table << ',' << r.env << ',' << r.observation << ',' << r.algorithm << ',' << r.ne << ','
       << toString(r.metric) << ',' << (r.meanIsLowerBound() ? ">=" : "") << num(r.mean) << ',' << num(r.ci_low) << ','
       << num(r.ci_high) << ',' << (r.median ? num(*r.median) : ">" + std::to_string(r.ne)) << ',' << r.runs << ','
-      << r.not_converged << ',' << (r.paper ? num(*r.paper) : "") << ','
-      << (r.interval == IntervalKind::StudentT ? "student-t" : "clopper-pearson") << '\n';
+      << r.not_converged << ',' << (r.paper ? num(*r.paper) : "") << ',' << toString(r.interval) << '\n';
   }
   return o.str();
 }
@@ -328,7 +353,10 @@ std::string resultsMarkdown(const StudySpec& spec, const std::vector<ResultRow>&
   o << "# Results: observation `" << rl::toString(spec.observation) << "`, seeds " << seedsText(spec.seeds) << " ("
     << spec.seeds.size() << " runs per cell), NE " << neList(spec.ne) << "\n\n"
     << "Ours: mean [95 % confidence interval over seeds, Student t], except PPTC: runs whose greedy policy of the "
-       "NE checkpoint reached the goal [exact Clopper-Pearson 95 % interval]. NCE is censored at NE: a run that "
+       "NE checkpoint reached the goal [exact Clopper-Pearson 95 % interval], and OASR and success: the fraction of "
+       "all evaluation episodes [Wilson 95 % interval at the effective sample size of the spread between seeds, "
+       "Student-t critical value; inside [0, 1]]. AR is the mean training task return (without the shaping "
+       "term). NCE is censored at NE: a run that "
        "never converged counts as \"NE\", so with such runs the mean is a lower bound (≥, with the count of "
        "runs that did not converge) and the median is \"> NE\" when they are half or more. The paper's numbers "
        "(one run each) are from "

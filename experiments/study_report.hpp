@@ -18,7 +18,12 @@ namespace gmaponet::experiments {
 enum class IntervalKind {
   StudentT,        ///< mean ± t · s / √n over the runs
   ClopperPearson,  ///< exact binomial interval of a proportion (PPTC, one 0/1 outcome per run)
+  /// Wilson's interval of a proportion over the evaluation episodes of all runs (OASR, success) at
+  /// the effective sample size of the between-seed spread (study_stats.hpp pooledProportion).
+  WilsonDesignEffect,
 };
+/// "student-t", "clopper-pearson", "wilson-deff": the interval column of results.csv.
+std::string toString(IntervalKind k);
 
 /// One row of results.csv: a metric of an algorithm at an NE of a table, over the study's seeds.
 struct ResultRow {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
 namespace gmaponet::experiments {
@@ -102,6 +103,66 @@ Proportion clopperPearson(int successes, int trials, double level) {
           ? 1.0
           : boost::math::quantile(boost::math::beta_distribution<>(successes + 1, trials - successes), 1 - alpha / 2);
   return p;
+}
+
+Proportion wilsonScore(double rate, double trials, double z) {
+  if (!(rate >= 0.0 && rate <= 1.0) || !(trials > 0.0) || !(z > 0.0)) {
+    throw std::invalid_argument("a Wilson interval needs a rate in [0, 1], trials > 0 and z > 0");
+  }
+  Proportion p;
+  p.rate = rate;
+  const double z2n = z * z / trials;
+  const double centre = (rate + 0.5 * z2n) / (1.0 + z2n);
+  const double half = z / (1.0 + z2n) * std::sqrt(rate * (1.0 - rate) / trials + 0.25 * z2n / trials);
+  p.ci_low = std::max(0.0, centre - half);  // exact bounds; max/min only absorb rounding
+  p.ci_high = std::min(1.0, centre + half);
+  return p;
+}
+
+Proportion wilson(int successes, int trials, double level) {
+  checkLevel(level);
+  if (trials < 1 || successes < 0 || successes > trials) {
+    throw std::invalid_argument("a proportion needs 0 <= successes <= trials and trials >= 1");
+  }
+  const double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * level);
+  Proportion p = wilsonScore(static_cast<double>(successes) / trials, trials, z);
+  p.successes = successes;
+  p.trials = trials;
+  return p;
+}
+
+PooledProportion pooledProportion(const std::vector<int>& successes, const std::vector<int>& trials, double level) {
+  checkLevel(level);
+  if (successes.empty() || successes.size() != trials.size()) {
+    throw std::invalid_argument("a pooled proportion needs one success count and one trial count per run");
+  }
+  PooledProportion out;
+  out.runs = static_cast<int>(successes.size());
+  for (std::size_t i = 0; i < successes.size(); ++i) {
+    if (trials[i] < 1 || successes[i] < 0 || successes[i] > trials[i]) {
+      throw std::invalid_argument("a proportion needs 0 <= successes <= trials and trials >= 1");
+    }
+    out.successes += successes[i];
+    out.trials += trials[i];
+  }
+  const double n = out.trials;
+  const double rate = out.successes / n;
+  out.effective_n = n;
+  double z = boost::math::quantile(boost::math::normal(), 0.5 + 0.5 * level);
+  if (out.runs >= 2) {
+    double ss = 0.0;
+    for (std::size_t i = 0; i < successes.size(); ++i) {
+      const double d = successes[i] - rate * trials[i];
+      ss += d * d;
+    }
+    const double v = out.runs / (out.runs - 1.0) * ss / (n * n);
+    if (v > 0.0) out.effective_n = std::min(n, rate * (1.0 - rate) / v);
+    z = studentTQuantile(level, out.runs - 1);
+  }
+  out.interval = wilsonScore(rate, out.effective_n, z);
+  out.interval.successes = out.successes;
+  out.interval.trials = out.trials;
+  return out;
 }
 
 std::string toString(Verdict v) {

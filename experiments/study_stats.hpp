@@ -1,6 +1,7 @@
 #pragma once
 /// @file Statistics of the paper study: means with Student-t confidence intervals over seeds,
-/// medians, NCE censored at NE, exact binomial intervals, paired comparisons and claim verdicts.
+/// medians, NCE censored at NE, exact binomial and Wilson intervals of proportions (pooled over the
+/// episodes of several runs), paired comparisons and claim verdicts.
 /// Pure functions over numbers; no I/O.
 
 #include <optional>
@@ -56,6 +57,34 @@ struct Proportion {
 };
 /// Throws std::invalid_argument unless 0 ≤ k ≤ n and n ≥ 1.
 Proportion clopperPearson(int successes, int trials, double level = 0.95);
+
+/// The Wilson score interval of a proportion `rate` observed over `trials` (which may be an
+/// effective, non-integer count) with critical value `z`: (p + z²/2n ± z·√(p(1 − p)/n + z²/4n²)) /
+/// (1 + z²/n). It lies in [0, 1] for every rate in [0, 1]. Throws std::invalid_argument unless
+/// 0 ≤ rate ≤ 1, trials > 0 and z > 0.
+Proportion wilsonScore(double rate, double trials, double z);
+/// Wilson's interval of k successes in n independent trials at the normal critical value.
+Proportion wilson(int successes, int trials, double level = 0.95);
+
+/// A proportion over episodes that come in runs (clusters): every run (seed) evaluates its own
+/// policy on its own episodes, so episodes of one run are not independent and the runs are the
+/// replicates. The rate is pooled over all episodes (Σk / Σn); the interval is Wilson's at the
+/// effective sample size n_eff = min(Σn, p(1 − p) / v), v the between-run (ratio-estimator) variance
+/// of the pooled rate, v = R/(R − 1) · Σ(k_i − p n_i)² / (Σn)² over R runs — Kish's design effect,
+/// never below 1 — with the critical value of Student t on R − 1 degrees of freedom (Korn and
+/// Graubard 1998, Survey Methodology 24(2)). One run, or runs that agree with a rate of 0 or 1, give
+/// Wilson over the episodes (normal critical value for one run). The interval stays in [0, 1].
+struct PooledProportion {
+  int runs = 0;
+  int successes = 0;         ///< Σk
+  int trials = 0;            ///< Σn
+  double effective_n = 0.0;  ///< n_eff ≤ trials
+  Proportion interval;       ///< rate = Σk / Σn and its interval
+};
+/// `successes[i]` of `trials[i]` in run i. Throws std::invalid_argument on an empty sample,
+/// mismatched sizes, or a run without 0 ≤ k ≤ n, n ≥ 1.
+PooledProportion pooledProportion(const std::vector<int>& successes, const std::vector<int>& trials,
+                                  double level = 0.95);
 
 /// What a comparison says about a claim.
 enum class Verdict {

@@ -5,8 +5,10 @@
 
 Reads results.csv of each study folder (written by `gmaponet experiment`, experiments/study_report.hpp)
 and prints one markdown table per table/figure of the paper: for every algorithm and NE, each metric
-as ours in each folder's observation mode (mean [95 % interval over seeds]; NCE with censored runs as
-a lower bound "≥ x (k/n NE)"; PPTC as completed runs / runs) and then the paper's value. The folders'
+as ours in each folder's observation mode (mean [95 % interval over seeds, the method results.csv's
+`interval` column names: Student t; for OASR and success the episodes' pooled rate with a Wilson
+interval at the seeds' design effect]; NCE with censored runs as a lower bound "≥ x (k/n NE)"; PPTC as
+completed runs / runs) and then the paper's value. The folders'
 claims.md summary tables follow. Only the Python standard library.
 """
 import csv

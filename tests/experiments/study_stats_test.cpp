@@ -76,6 +76,59 @@ TEST(StudyStats, ClopperPearsonMatchesPublishedValues) {
   EXPECT_THROW(clopperPearson(3, 2), std::invalid_argument);
 }
 
+TEST(StudyStats, WilsonMatchesPublishedValues) {
+  // Wilson score intervals at z = 1.96 (Newcombe 1998, Statistics in Medicine 17, method 3):
+  // 8 of 10: [0.4902, 0.9433]; 0 of 10: [0, 0.2775]; 10 of 10: [0.7225, 1].
+  const Proportion p = wilson(8, 10);
+  EXPECT_DOUBLE_EQ(p.rate, 0.8);
+  EXPECT_NEAR(p.ci_low, 0.4902, 1e-4);
+  EXPECT_NEAR(p.ci_high, 0.9433, 1e-4);
+  EXPECT_DOUBLE_EQ(wilson(0, 10).ci_low, 0.0);
+  EXPECT_NEAR(wilson(0, 10).ci_high, 0.2775, 1e-4);
+  EXPECT_NEAR(wilson(10, 10).ci_low, 0.7225, 1e-4);
+  EXPECT_DOUBLE_EQ(wilson(10, 10).ci_high, 1.0);
+  EXPECT_THROW(wilson(11, 10), std::invalid_argument);
+  EXPECT_THROW(wilsonScore(0.5, 0.0, 1.96), std::invalid_argument);
+}
+
+TEST(StudyStats, PooledProportionWidensWithTheSpreadBetweenSeedsAndStaysInTheUnitInterval) {
+  const double t3 = 3.182446305284263;  // Student t, 3 degrees of freedom, 95 %
+  // Seeds that all-or-nothing disagree: 20/20, 0/20, 20/20, 0/20. Pooled rate 1/2; the between-seed
+  // variance 4/3 · 4 · 10² / 80² = 1/12 leaves n_eff = (1/4) / (1/12) = 3 of the 80 episodes.
+  const PooledProportion split = pooledProportion({20, 0, 20, 0}, {20, 20, 20, 20});
+  EXPECT_EQ(split.trials, 80);
+  EXPECT_DOUBLE_EQ(split.interval.rate, 0.5);
+  EXPECT_NEAR(split.effective_n, 3.0, 1e-12);
+  EXPECT_NEAR(split.interval.ci_low, wilsonScore(0.5, 3.0, t3).ci_low, 1e-12);
+  EXPECT_NEAR(split.interval.ci_low, 0.060830, 1e-6);  // by hand: (0.5 + t²/6 ∓ t·√(1/12 + t²/36)) / (1 + t²/3)
+  EXPECT_NEAR(split.interval.ci_high, 0.939170, 1e-6);
+  // Wilson over the 80 episodes as if independent would claim [0.39, 0.61].
+  EXPECT_GT(wilson(40, 80).ci_low, 0.39);
+
+  // Near 1: 20/20, 20/20, 20/20, 10/20. Student t over the four rates gives 0.875 ± 0.398, past 1;
+  // pooled: Σ(k − p n)² = 3 · 2.5² + 7.5² = 75, v = 4/3 · 75 / 6400, n_eff = 0.875 · 0.125 / v = 7.
+  const PooledProportion high = pooledProportion({20, 20, 20, 10}, {20, 20, 20, 20});
+  EXPECT_GT(meanInterval({1.0, 1.0, 1.0, 0.5}).ci_high, 1.0);
+  EXPECT_NEAR(high.effective_n, 7.0, 1e-9);
+  EXPECT_NEAR(high.interval.ci_low, 0.315850, 1e-6);
+  EXPECT_NEAR(high.interval.ci_high, 0.990666, 1e-6);
+
+  // Seeds that agree add no spread: n_eff is every episode (the design effect is never below 1),
+  // at Student t's critical value; one seed is Wilson over its episodes.
+  const PooledProportion same = pooledProportion({20, 20, 20, 20}, {20, 20, 20, 20});
+  EXPECT_DOUBLE_EQ(same.effective_n, 80.0);
+  EXPECT_DOUBLE_EQ(same.interval.ci_high, 1.0);
+  EXPECT_NEAR(same.interval.ci_low, wilsonScore(1.0, 80.0, t3).ci_low, 1e-12);
+  const PooledProportion one = pooledProportion({8}, {10});
+  EXPECT_NEAR(one.interval.ci_low, wilson(8, 10).ci_low, 1e-12);
+  EXPECT_NEAR(one.interval.ci_high, wilson(8, 10).ci_high, 1e-12);
+  // Binomial-looking spread (10/20 and 12/20 and 8/20): n_eff capped at the 60 episodes.
+  EXPECT_DOUBLE_EQ(pooledProportion({10, 12, 8}, {20, 20, 20}).effective_n, 60.0);
+  EXPECT_THROW(pooledProportion({}, {}), std::invalid_argument);
+  EXPECT_THROW(pooledProportion({3}, {2}), std::invalid_argument);
+  EXPECT_THROW(pooledProportion({1, 2}, {2}), std::invalid_argument);
+}
+
 TEST(StudyStats, PairedVerdictsOnAClearWinAClearLossAndAnOverlap) {
   const std::vector<double> fast = {10, 12, 11, 13, 9};
   const std::vector<double> slow = {50, 52, 48, 51, 49};

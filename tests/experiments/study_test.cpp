@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include "experiments/study_report.hpp"
 #include "experiments/study_runner.hpp"
 #include "rl/episode_source.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet::experiments {
 namespace {
@@ -225,6 +228,115 @@ TEST(StudyReport, AggregatesCensoredNceAsABoundAndJudgesTheClaims) {
   EXPECT_NE(claims.find("| pptc-baselines | contradicted | 12 statements: "), std::string::npos) << claims;
 }
 
+TEST(StudyReport, ProportionsOverEpisodesGetWilsonIntervalsInsideTheUnitInterval) {
+  // Table 3 over seeds 1-4: G-MAPONet avoids every collision on three seeds and half on the fourth
+  // (20 evaluation episodes each); APF on every seed.
+  StudySpec spec;
+  spec.presets = {Preset::Table3};
+  spec.seeds = parseSeedList("1-4");
+  std::vector<RunRow> rows;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    for (const std::string algo : {"gmaponet", kApf}) {
+      RunRow r;
+      r.env = "paper-flight-coarse";
+      r.observation = "paper";
+      r.algorithm = algo;
+      r.trained = algo != kApf;
+      r.seed = seed;
+      r.ne = r.trained ? 500 : 0;
+      r.eval_episodes = 20;
+      r.oasr = algo == kApf ? 0.75 : (seed == 4 ? 0.5 : 1.0);
+      r.frv = 0.1 * static_cast<double>(seed);
+      rows.push_back(r);
+    }
+  }
+  const auto results = aggregateResults(spec, rows);
+  const auto cell = [&](const std::string& algo, Metric m) {
+    return *std::find_if(results.begin(), results.end(),
+                         [&](const ResultRow& r) { return r.algorithm == algo && r.metric == m; });
+  };
+  const ResultRow oasr = cell("gmaponet", Metric::Oasr);
+  EXPECT_EQ(oasr.interval, IntervalKind::WilsonDesignEffect);
+  EXPECT_DOUBLE_EQ(oasr.mean, 70.0 / 80.0);
+  // pooledProportion({20, 20, 20, 10}, 20 each): n_eff 7 (study_stats_test); Student t would give 1.27.
+  EXPECT_NEAR(oasr.ci_low, 0.315850, 1e-6);
+  EXPECT_NEAR(oasr.ci_high, 0.990666, 1e-6);
+  const ResultRow apf = cell(kApf, Metric::Oasr);
+  EXPECT_DOUBLE_EQ(apf.mean, 0.75);
+  EXPECT_GE(apf.ci_low, 0.0);
+  EXPECT_LE(apf.ci_high, 1.0);
+  EXPECT_EQ(cell("gmaponet", Metric::Frv).interval, IntervalKind::StudentT);  // a return, not a proportion
+  const std::string csv = resultsCsv(results);
+  EXPECT_NE(csv.find("table3,paper-flight-coarse,paper,gmaponet,500,oasr,0.875,0.31585"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",wilson-deff\n"), std::string::npos) << csv;
+  EXPECT_NE(resultsMarkdown(spec, results).find("Wilson 95 % interval"), std::string::npos);
+}
+
+TEST(StudyRunner, StagedCheckpointsAreTheSeparateRuns) {
+  // One unit trained to 20, evaluated, then on to 37 (neither a multiple of the 16-episode batch)
+  // gives, at each checkpoint, exactly the rows, records and evaluation of a unit trained to that
+  // NE alone (issue 9 item 3: NE 100 and 300 are read from checkpoints of the 500-episode run).
+  RunSpec staged;
+  staged.source.builtin = "paper-2d";
+  staged.observation = rl::ObservationMode::Paper;
+  staged.algorithm = "gmaponet";
+  staged.seed = 3;
+  staged.checkpoints = {20, 37};
+  staged.eval_episodes = 2;
+  RunSpec short_run = staged;
+  short_run.checkpoints = {20};
+  RunSpec long_run = staged;
+  long_run.checkpoints = {37};
+  const test::TempDir dir;
+  const auto rows = executeRun(staged, dir.path() / "staged");
+  const auto short_rows = executeRun(short_run, dir.path() / "short");
+  const auto long_rows = executeRun(long_run, dir.path() / "long");
+  ASSERT_EQ(rows.size(), 2u);
+  ASSERT_EQ(short_rows.size(), 1u);
+  ASSERT_EQ(long_rows.size(), 1u);
+  const auto same = [](RunRow a, RunRow b) {
+    a.wall_s = b.wall_s = 0.0;  // the only field that is measured, not computed
+    EXPECT_EQ(a.toJson(), b.toJson());
+  };
+  same(rows[0], short_rows[0]);
+  same(rows[1], long_rows[0]);
+  EXPECT_EQ(rows[1].env_steps, long_rows[0].env_steps);
+  const std::string staged_episodes = test::readAll((dir.path() / "staged" / "episodes.csv").string());
+  const std::string short_episodes = test::readAll((dir.path() / "short" / "episodes.csv").string());
+  EXPECT_EQ(staged_episodes, test::readAll((dir.path() / "long" / "episodes.csv").string()));
+  EXPECT_EQ(staged_episodes.substr(0, short_episodes.size()), short_episodes);
+  // The greedy evaluations agree but for the measured decision time.
+  const auto evalWithoutTiming = [](const std::filesystem::path& file) {
+    std::istringstream in(test::readAll(file.string()));
+    std::string line;
+    std::string out;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    std::stringstream hs(line);
+    for (std::string f; std::getline(hs, f, ',');) header.push_back(f);
+    while (std::getline(in, line)) {
+      std::stringstream ls(line);
+      std::size_t k = 0;
+      for (std::string f; std::getline(ls, f, ','); ++k)
+        if (k >= header.size() || header[k] != "decision_ms") out += f + ",";
+      out += "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(evalWithoutTiming(dir.path() / "staged" / "eval-20.csv"),
+            evalWithoutTiming(dir.path() / "short" / "eval-20.csv"));
+  EXPECT_EQ(evalWithoutTiming(dir.path() / "staged" / "eval-37.csv"),
+            evalWithoutTiming(dir.path() / "long" / "eval-37.csv"));
+  // A finished unit is reused; a record of another version (older code) is not.
+  ASSERT_TRUE(loadRun(staged, dir.path() / "staged").has_value());
+  EXPECT_FALSE(loadRun(short_run, dir.path() / "staged").has_value());  // another spec
+  const auto record = dir.path() / "short" / "run.json";
+  nlohmann::json j = nlohmann::json::parse(test::readAll(record.string()));
+  j.erase("version");
+  std::ofstream(record) << j.dump();
+  EXPECT_FALSE(loadRun(short_run, dir.path() / "short").has_value());
+}
+
 TEST(StudyRunner, RunRowsRoundTripThroughJsonAndTheCsvMarksCensoredNce) {
   RunRow r;
   r.run_id = "paper-2d.paper.grpo.s1";
@@ -234,6 +346,8 @@ TEST(StudyRunner, RunRowsRoundTripThroughJsonAndTheCsvMarksCensoredNce) {
   r.seed = 1;
   r.ne = 100;
   r.ar = 0.25;
+  r.ar_shaped = 1.5;
+  r.eval_episodes = 20;
   r.end = "step_limit";
   const RunRow back = RunRow::fromJson(r.toJson());
   EXPECT_EQ(back.toJson(), r.toJson());
