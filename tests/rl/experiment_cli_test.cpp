@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ std::vector<std::string> split(const std::string& line) {
   }
   out.push_back(cell);
   return out;
+}
+
+// The field `name` of a CSV row, by the header's column names.
+double field(const std::string& header, const std::string& row, const std::string& name) {
+  const auto names = split(header);
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::runtime_error("no column " + name + " in " + header);
+  return std::stod(split(row).at(static_cast<std::size_t>(it - names.begin())));
 }
 
 const std::string kEnv = "--env procedural --size 8x8x3 --density 0.1 --moving 1";
@@ -84,8 +93,14 @@ TEST(ExperimentCli, TinyPresetRunsEndToEndAndResumes) {
   const auto eval = nlohmann::json::parse(e.out);
   const auto last = split(runs[24]);  // paper-2d.paper.gmaponet.s2 at NE 24
   ASSERT_EQ(last[0], "paper-2d.paper.gmaponet.s2");
-  EXPECT_NEAR(std::stod(last[13]), eval["success_rate"].get<double>(), 1e-8);
-  EXPECT_NEAR(std::stod(last[12]), 1.0 - eval["collision_rate"].get<double>(), 1e-8);
+  EXPECT_NEAR(field(runs[0], runs[24], "success"), eval["success_rate"].get<double>(), 1e-8);
+  EXPECT_NEAR(field(runs[0], runs[24], "oasr"), 1.0 - eval["collision_rate"].get<double>(), 1e-8);
+  EXPECT_EQ(field(runs[0], runs[24], "eval_episodes"), 2.0);
+  // AR is the mean task return of the training episodes (the shaped mean beside it).
+  const auto episodes = lines(run + "/episodes.csv");
+  double task = 0.0;
+  for (std::size_t k = 1; k < episodes.size(); ++k) task += field(episodes[0], episodes[k], "task_return");
+  EXPECT_NEAR(field(runs[0], runs[24], "ar"), task / 24.0, 1e-8);
 
   // Run again: every run is reused and the results are the same.
   const std::string before = readAll(dir + "/results.csv");
@@ -117,8 +132,8 @@ TEST(ExperimentCli, ACustomRunIsTheTrainCommandsRun) {
   ASSERT_EQ(runs.size(), 3u);
   const auto grpo = split(runs[2]);
   EXPECT_EQ(grpo[3], "grpo");
-  EXPECT_NEAR(std::stod(grpo[13]), eval["success_rate"].get<double>(), 1e-8);  // runs.csv has 9 digits
-  EXPECT_NEAR(std::stod(grpo[14]), eval["spl"].get<double>(), 1e-8);
+  EXPECT_NEAR(field(runs[0], runs[2], "success"), eval["success_rate"].get<double>(), 1e-8);  // 9 digits
+  EXPECT_NEAR(field(runs[0], runs[2], "spl"), eval["spl"].get<double>(), 1e-8);
 }
 
 TEST(ExperimentCli, BadInputExitsTwoNamingTheOptionAndWritesNothing) {
