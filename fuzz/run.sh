@@ -71,8 +71,8 @@ for t in "${targets[@]}"; do
   rc=$?
   set -e
   end=$(date +%s.%N)
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "${log}" | awk '{print $2}' | tail -1)
-  rss=$(grep -o 'stat::peak_rss_mb: [0-9]*' "${log}" | awk '{print $2}' | tail -1)
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "${log}" | awk '{print $2}' | tail -1)
+  rss=$(grep -o 'stat::peak_rss_mb: *[0-9]*' "${log}" | awk '{print $2}' | tail -1)
   last=$(grep -E '^#[0-9]+' "${log}" | grep -E 'cov: [0-9]+' | tail -1)
   cov=$(sed -n 's/.*cov: \([0-9]*\).*/\1/p' <<<"${last}")
   ft=$(sed -n 's/.*ft: \([0-9]*\).*/\1/p' <<<"${last}")
