@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/io/scenario_json.hpp"
 #include "core/output_files.hpp"
+#include "core/stop_request.hpp"
 #include "experiments/bench.hpp"
 
 namespace gmaponet::cli {
@@ -85,11 +86,20 @@ int runBenchCommand(const BenchOptions& o) {
   const auto problems = collectProblems(o);
   for (const auto& p : problems) o.planner_options.checkFits(p.world->grid(), p.map);
 
+  // From here on SIGINT / SIGTERM stop after the problem at hand; the results so far are written, marked incomplete.
+  core::installStopHandlers();
   Progress progress("bench");
   const auto rows = experiments::runBench(problems, settings,
                                           [&](std::size_t done, std::size_t total) { progress.update(done, total); });
   const auto summaries = experiments::summarize(rows);
   nlohmann::json out = experiments::benchJson(summaries);
+  const std::size_t per_problem = settings.planners.size() * static_cast<std::size_t>(settings.repeats);
+  const std::size_t problems_done = rows.size() / per_problem;
+  const bool stopped = core::stopRequested() && problems_done < problems.size();
+  if (stopped) {
+    out["incomplete"] = {
+        {"stopped_by", core::stopSignalName()}, {"problems_done", problems_done}, {"problems", problems.size()}};
+  }
   // Per map as well, inside each planner's entry.
   std::map<std::string, std::vector<experiments::BenchRow>> by_map;
   for (const auto& r : rows) by_map[r.map].push_back(r);
@@ -102,6 +112,11 @@ int runBenchCommand(const BenchOptions& o) {
   }
   if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::benchCsv(rows));
   std::cout << out.dump(2) << std::endl;
+  if (stopped) {
+    std::cerr << "gmaponet: bench stopped by " << core::stopSignalName() << " after " << problems_done << " of "
+              << problems.size() << " problems: the results are incomplete\n";
+    return core::stoppedExitCode();
+  }
   bool any_solved = false;
   for (const auto& s : summaries) any_solved = any_solved || s.solved > 0;
   return any_solved ? 0 : 1;

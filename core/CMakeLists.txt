@@ -11,6 +11,7 @@ add_library(gmaponet_core
   resource_limits.cpp
   reachability.cpp
   scenario.cpp
+  stop_request.cpp
   trajectory.cpp
   uav.cpp
   validator.cpp

@@ -45,17 +45,61 @@ void OutputSet::add(const std::string& name, std::string content) {
   files_.emplace_back(name, std::move(content));
 }
 
+namespace {
+
+// A new hidden folder beside `folder`, on the same filesystem so that renames out of it are atomic.
+fs::path makeStagingFolder(const fs::path& folder) {
+  const fs::path parent = folder.has_parent_path() ? folder.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error(parent.string() + ": cannot create folder: " + ec.message());
+  std::random_device rd;
+  for (int attempt = 0; attempt < 16; ++attempt) {
+    const fs::path staging = parent / ("." + folder.filename().string() + ".staging-" + std::to_string(rd()));
+    if (fs::create_directory(staging, ec)) return staging;
+    if (ec) throw std::runtime_error(staging.string() + ": cannot create folder: " + ec.message());
+  }
+  throw std::runtime_error(folder.string() + ": cannot create a staging folder beside it");
+}
+
+bool isWorkingDirectory(const fs::path& folder) {
+  std::error_code ec;
+  return fs::equivalent(folder, fs::current_path(), ec);
+}
+
+}  // namespace
+
 std::vector<fs::path> OutputSet::commit() {
+  // `plan --out .`: the folder name has no filename part; work on its canonical form.
+  const fs::path folder = fs::absolute(folder_).lexically_normal();
+  const fs::path target = folder.has_filename() ? folder : folder.parent_path();
+  const fs::path staging = makeStagingFolder(target);
   std::vector<fs::path> written;
+  std::vector<fs::path> moved;
+  std::error_code ec;
   try {
-    for (const auto& [name, content] : files_) {
-      const fs::path p = folder_ / name;
-      writeFileAtomic(p, content);
-      written.push_back(p);
+    for (const auto& [name, content] : files_) writeFileAtomic(staging / name, content);
+    for (const auto& [name, content] : files_) written.push_back(folder_ / name);
+    const bool empty_target = !fs::exists(target) || (fs::is_directory(target) && fs::is_empty(target));
+    if (empty_target && !isWorkingDirectory(target)) {
+      fs::rename(staging, target, ec);  // replaces an empty folder: one step, all files at once
+      if (!ec) return written;
+      // A concurrent writer created the folder meanwhile: fall through to moving file by file.
+      ec.clear();
     }
+    for (const auto& [name, content] : files_) {
+      const fs::path to = target / name;
+      fs::create_directories(to.parent_path(), ec);
+      if (ec) throw std::runtime_error(to.parent_path().string() + ": cannot create folder: " + ec.message());
+      fs::rename(staging / name, to, ec);
+      if (ec) throw std::runtime_error(to.string() + ": cannot move into place: " + ec.message());
+      moved.push_back(to);
+    }
+    fs::remove_all(staging, ec);
   } catch (...) {
-    std::error_code ec;
-    for (const auto& p : written) fs::remove(p, ec);
+    std::error_code ignore;
+    for (const auto& p : moved) fs::remove(p, ignore);
+    fs::remove_all(staging, ignore);
     throw;
   }
   return written;

@@ -12,7 +12,16 @@ namespace gmaponet::core {
 void writeFileAtomic(const std::filesystem::path& path, const std::string& content);
 
 /// Collects the files of one command and writes them together at the end, so that a run that fails
-/// before `commit()` leaves nothing behind. A failure while committing removes the files already written.
+/// before `commit()` leaves nothing behind.
+///
+/// `commit()` writes every file into a hidden staging folder next to the output folder
+/// (`.NAME.staging-XXXX`), then makes them visible:
+///  - output folder absent or empty (and not the working directory): one rename of the staging folder,
+///    so the files appear together or not at all, whenever the process is killed;
+///  - output folder already holding other files: each file is renamed in from the staging folder
+///    (every file is whole; a kill during these few renames can leave a subset). Content already in
+///    the folder is never moved, so several processes may write into one shared folder.
+/// A failure while committing removes the staging folder and the files already moved in.
 class OutputSet {
  public:
   explicit OutputSet(std::filesystem::path folder) : folder_(std::move(folder)) {}

@@ -11,6 +11,7 @@
 #include "baselines/astar.hpp"
 #include "core/error.hpp"
 #include "core/io/movingai.hpp"
+#include "core/stop_request.hpp"
 #include "core/validator.hpp"
 #include "experiments/leg.hpp"
 #include "opt/smoother.hpp"
@@ -128,6 +129,7 @@ std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const 
   const std::size_t total = problems.size() * settings.planners.size() * static_cast<std::size_t>(settings.repeats);
   std::size_t done = 0;
   for (std::size_t pi = 0; pi < problems.size(); ++pi) {
+    if (core::stopRequested()) break;  // SIGINT / SIGTERM: every problem done so far has all its rows
     const BenchProblem& p = problems[pi];
     const Optimum opt = optimumFor(p, settings.planner_options);
     for (std::size_t k = 0; k < settings.planners.size(); ++k) {

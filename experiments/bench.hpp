@@ -104,6 +104,8 @@ using BenchProgress = std::function<void(std::size_t, std::size_t)>;
 /// Runs every planner on every problem through the leg pipeline (experiments::flyLeg). The optimum of a problem is its
 /// published one when the connectivity is the benchmark's (8 in 2D, 26 in 3D) and the world is static; otherwise exact
 /// A* with the same connectivity (space–time A* with moving obstacles) is run once per problem.
+/// Stops before the next problem when core::stopRequested() (SIGINT / SIGTERM): the rows returned then
+/// cover the problems done, each with every planner and run.
 std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
                                const BenchProgress& progress = {});
 

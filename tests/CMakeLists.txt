@@ -29,6 +29,7 @@ gmaponet_test_suite(core_tests
     core/export_formats_test.cpp
     core/export_geo_test.cpp
     core/input_limits_test.cpp
+    core/output_files_test.cpp
   LIBS gmaponet::core)
 
 # Hostile-input builds (GMAPONET_PARSERS_ONLY: the sanitizer and fuzz builds) stop here, with the
@@ -98,8 +99,8 @@ gmaponet_test_suite(opt_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
-    SOURCES cli/cli_test.cpp
-    LIBS gmaponet::core)
+    SOURCES cli/cli_test.cpp cli/stop_test.cpp
+    LIBS gmaponet::core nlohmann_json::nlohmann_json)
   target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
   add_dependencies(cli_tests gmaponet)
 
