@@ -1,6 +1,7 @@
 add_library(gmaponet_baselines
   apf.cpp
   astar.cpp
+  ompl_benchmark_log.cpp
   ompl_planner.cpp
   timed_path.cpp
 )

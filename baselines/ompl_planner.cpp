@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_set>
 #include <utility>
@@ -20,9 +21,11 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/tools/config/MagicConstants.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -41,11 +44,30 @@ using Clock = std::chrono::steady_clock;
 
 std::string toString(OmplAlgorithm algorithm) {
   switch (algorithm) {
-    case OmplAlgorithm::RRTstar: return "rrtstar";
-    case OmplAlgorithm::InformedRRTstar: return "informed_rrtstar";
-    case OmplAlgorithm::BITstar: return "bitstar";
+    case OmplAlgorithm::RRTstar:
+      return "rrtstar";
+    case OmplAlgorithm::InformedRRTstar:
+      return "informed_rrtstar";
+    case OmplAlgorithm::BITstar:
+      return "bitstar";
   }
   return "rrtstar";
+}
+
+std::string toString(OmplSamplingRegion region) {
+  return region == OmplSamplingRegion::Map ? "map" : "query";
+}
+
+std::string toString(OmplTreeRoot root) {
+  switch (root) {
+    case OmplTreeRoot::Start:
+      return "start";
+    case OmplTreeRoot::Goal:
+      return "goal";
+    case OmplTreeRoot::MoreEnclosedEnd:
+      return "more_enclosed_end";
+  }
+  return "start";
 }
 
 void OmplSettings::validate() const {
@@ -53,6 +75,17 @@ void OmplSettings::validate() const {
     throw std::invalid_argument("ompl.time_budget_ms must be > 0");
   }
   if (!(range_m >= 0.0) || !std::isfinite(range_m)) throw std::invalid_argument("ompl.range_m must be >= 0");
+  if (!(range_ratio >= 0.0) || !std::isfinite(range_ratio))
+    throw std::invalid_argument("ompl.range_ratio must be >= 0");
+  if (!(region_ratio > 1.0) || !std::isfinite(region_ratio))
+    throw std::invalid_argument("ompl.region_ratio must be > 1");
+  if (!(region_growth > 1.0) || !std::isfinite(region_growth)) {
+    throw std::invalid_argument("ompl.region_growth must be > 1");
+  }
+  if (region_stage_iterations == 0) throw std::invalid_argument("ompl.region_stage_iterations must be > 0");
+  if (!(region_margin_cells >= 0.0) || !std::isfinite(region_margin_cells)) {
+    throw std::invalid_argument("ompl.region_margin_cells must be >= 0");
+  }
   if (!(goal_bias >= 0.0 && goal_bias < 1.0)) throw std::invalid_argument("ompl.goal_bias must be in [0, 1)");
   if (!(rewire_factor > 0.0) || !std::isfinite(rewire_factor)) {
     throw std::invalid_argument("ompl.rewire_factor must be > 0");
@@ -67,6 +100,37 @@ void OmplSettings::validate() const {
   if (!(replan_window_s >= 0.0) || !std::isfinite(replan_window_s)) {
     throw std::invalid_argument("ompl.replan_window_s must be >= 0");
   }
+}
+
+std::map<std::string, std::string> toProperties(const OmplSettings& s) {
+  const auto num = [](double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+  };
+  return {{"algorithm", toString(s.algorithm)},
+          {"time_budget_ms", num(s.time_budget_ms)},
+          {"max_iterations", std::to_string(s.max_iterations)},
+          {"range_m", num(s.range_m)},
+          {"range_ratio", num(s.range_ratio)},
+          {"sampling_region", toString(s.sampling_region)},
+          {"tree_root", toString(s.tree_root)},
+          {"region_ratio", num(s.region_ratio)},
+          {"region_growth", num(s.region_growth)},
+          {"region_stage_iterations", std::to_string(s.region_stage_iterations)},
+          {"region_margin_cells", num(s.region_margin_cells)},
+          {"goal_bias", num(s.goal_bias)},
+          {"rewire_factor", num(s.rewire_factor)},
+          {"samples_per_batch", std::to_string(s.samples_per_batch)},
+          {"seed", std::to_string(s.seed)},
+          {"cost_threshold_m", s.cost_threshold_m ? num(*s.cost_threshold_m) : "none"},
+          {"stop_ratio", num(s.stop_ratio)},
+          {"simplify", s.simplify ? "1" : "0"},
+          {"shortcut_attempts", std::to_string(s.shortcut_attempts)},
+          {"ompl_simplifier", s.ompl_simplifier ? "1" : "0"},
+          {"avoid_movers", s.avoid_movers ? "1" : "0"},
+          {"max_replans", std::to_string(s.max_replans)},
+          {"replan_window_s", num(s.replan_window_s)}};
 }
 
 namespace {
@@ -93,7 +157,7 @@ class LogForwarder final : public ompl::msg::OutputHandler {
  public:
   void log(const std::string& text, ompl::msg::LogLevel level, const char* /*filename*/, int /*line*/) override {
     if (t_log_sink == nullptr || !*t_log_sink) return;
-    const char* tag = level >= ompl::msg::LOG_ERROR ? "error"
+    const char* tag = level >= ompl::msg::LOG_ERROR  ? "error"
                       : level == ompl::msg::LOG_WARN ? "warning"
                       : level == ompl::msg::LOG_INFO ? "info"
                                                      : "debug";
@@ -144,7 +208,9 @@ class CellValidityChecker final : public ob::StateValidityChecker {
  public:
   CellValidityChecker(const ob::SpaceInformationPtr& si, const GridView& view)
       : ob::StateValidityChecker(si), view_(view) {}
-  bool isValid(const ob::State* state) const override { return !view_.cellBlocked(view_.grid->cellAt(view_.point(state))); }
+  bool isValid(const ob::State* state) const override {
+    return !view_.cellBlocked(view_.grid->cellAt(view_.point(state)));
+  }
 
  private:
   GridView view_;
@@ -164,8 +230,7 @@ class CellMotionValidator final : public ob::MotionValidator {
     return ok;
   }
 
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& last_valid) const override {
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     ++*checks_;
     const Vec3 a = view_.point(s1);
     const Vec3 b = view_.point(s2);
@@ -201,6 +266,61 @@ class CellMotionValidator final : public ob::MotionValidator {
   std::uint64_t* checks_;
 };
 
+// ---- the sampling region ----------------------------------------------------------------------
+
+// Axis-aligned box, metres (the first `dim` coordinates are used).
+struct Box {
+  Vec3 lo = Vec3::Zero();
+  Vec3 hi = Vec3::Zero();
+};
+
+double boxDiagonal(const Box& box, unsigned int dim) {
+  double sum = 0.0;
+  for (unsigned int k = 0; k < dim; ++k) sum += (box.hi[k] - box.lo[k]) * (box.hi[k] - box.lo[k]);
+  return std::sqrt(sum);
+}
+
+double boxVolume(const Box& box, unsigned int dim) {
+  double v = 1.0;
+  for (unsigned int k = 0; k < dim; ++k) v *= box.hi[k] - box.lo[k];
+  return v;
+}
+
+// The bounding box of the prolate spheroid that holds every path from a to b at most ratio × |b − a|
+// long (foci a and b, transverse diameter ratio·|b − a|: the informed set of that cost), at least
+// `margin` wider than the segment on every side, clipped to [0, extent].
+Box queryRegion(const Vec3& a, const Vec3& b, double ratio, double margin, const Vec3& extent, unsigned int dim) {
+  const Vec3 mid = 0.5 * (a + b);
+  const double d = (b - a).norm();
+  const double semi_major = 0.5 * ratio * d;
+  const double semi_minor = 0.5 * d * std::sqrt(ratio * ratio - 1.0);
+  Box box;
+  for (unsigned int k = 0; k < dim; ++k) {
+    const double u = d > 0.0 ? (b[k] - a[k]) / d : 0.0;
+    const double spheroid = std::sqrt(semi_major * semi_major * u * u + semi_minor * semi_minor * (1.0 - u * u));
+    const double half = std::max(spheroid, 0.5 * std::abs(b[k] - a[k]) + margin);
+    box.lo[k] = std::max(0.0, mid[k] - half);
+    box.hi[k] = std::min(extent[k], mid[k] + half);
+  }
+  return box;
+}
+
+bool coversMap(const Box& box, const Vec3& extent, unsigned int dim) {
+  for (unsigned int k = 0; k < dim; ++k) {
+    if (box.lo[k] > 0.0 || box.hi[k] < extent[k]) return false;
+  }
+  return true;
+}
+
+void setSpaceBounds(ob::RealVectorStateSpace& space, const Box& box, unsigned int dim) {
+  ob::RealVectorBounds bounds(dim);
+  for (unsigned int k = 0; k < dim; ++k) {
+    bounds.setLow(k, box.lo[k]);
+    bounds.setHigh(k, box.hi[k]);
+  }
+  space.setBounds(bounds);
+}
+
 // ---- one search --------------------------------------------------------------------------------
 
 struct Attempt {
@@ -209,7 +329,9 @@ struct Attempt {
   std::optional<MoverConflict> conflict;  // no such path: where the planner's last one met a mover
   std::uint64_t iterations = 0;
   double tree_size = 0.0;
-  double raw_cost_m = 0.0;                // length of `path` before simplification
+  double raw_cost_m = 0.0;       // length of `path` before simplification
+  int region_stages = 0;         // sampling-region stages run
+  double region_fraction = 1.0;  // volume of the last region / the map's
 };
 
 // Line-of-sight pruning, seeded random shortcuts, pruning again; keeps a valid path valid.
@@ -220,22 +342,47 @@ std::vector<Vec3> simplifyPath(const TimedPathChecker& checker, std::vector<Vec3
   return pruneWaypoints(checker, path, t0);
 }
 
-template <typename RrtLike>
-void configureRrt(RrtLike& p, const OmplSettings& s) {
-  p.setGoalBias(s.goal_bias);
-  p.setRewireFactor(s.rewire_factor);
-  if (s.range_m > 0.0) p.setRange(s.range_m);
+// OMPL's PathSimplifier on a polyline, against the space's own (static, exact) motion validator.
+std::vector<Vec3> omplSimplified(og::PathSimplifier& simplifier, const ob::SpaceInformationPtr& si,
+                                 const GridView& view, const std::vector<Vec3>& path,
+                                 const ob::PlannerTerminationCondition& ptc) {
+  og::PathGeometric geometric(si);
+  ob::ScopedState<ob::RealVectorStateSpace> state(si->getStateSpace());
+  for (const Vec3& p : path) {
+    for (unsigned int k = 0; k < view.dim; ++k) state[k] = p[k];
+    geometric.append(state.get());
+  }
+  simplifier.simplify(geometric, ptc);
+  std::vector<Vec3> out;
+  for (std::size_t i = 0; i < geometric.getStateCount(); ++i) out.push_back(view.point(geometric.getState(i)));
+  return out;
 }
 
 struct AttemptLimits {
   std::uint32_t seed = 1;
+  bool from_goal = false;  // the tree is rooted at the goal (OMPL's start state is the query's goal)
   Clock::time_point deadline;
   std::uint64_t iteration_cap = 0;  // 0: none
   double threshold_m = std::numeric_limits<double>::infinity();
 };
 
+// Where an attempt reports each improvement of the path that would be returned.
+struct ProgressLog {
+  Clock::time_point t_begin;
+  std::vector<core::ProgressSample>* samples = nullptr;
+
+  void record(double length_m) const {
+    if (!samples->empty() && !(length_m < samples->back().length_m)) return;
+    samples->push_back({std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count(), length_m});
+  }
+};
+
+// One search from scratch. With the query region, it starts in the region of `*region_ratio` and
+// grows it in place (the planner keeps its tree) each time a stage ends without a path;
+// `*region_ratio` is left at the last region's ratio.
 Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const Vec3& start, const Vec3& goal,
-                   double t0, const OmplSettings& s, const AttemptLimits& limits, std::uint64_t* motion_checks) {
+                   double t0, const OmplSettings& s, const AttemptLimits& limits, const ProgressLog& progress,
+                   double* region_ratio, std::uint64_t* motion_checks) {
   {
     // Resets the seed sequence every ompl::RNG created from here on draws from. OMPL reports an
     // error when seeds were drawn before (they were, by earlier queries) — expected here, and
@@ -244,14 +391,16 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
     ompl::RNG::setSeed(limits.seed);
   }
   const core::VoxelGrid& grid = *view.grid;
-  auto space = std::make_shared<ob::RealVectorStateSpace>(view.dim);
-  ob::RealVectorBounds bounds(view.dim);
+  const unsigned int dim = view.dim;
   const Vec3 extent = grid.extent();
-  for (unsigned int k = 0; k < view.dim; ++k) {
-    bounds.setLow(k, 0.0);
-    bounds.setHigh(k, extent[k]);
-  }
-  space->setBounds(bounds);
+  const bool query_region = s.sampling_region == OmplSamplingRegion::Query;
+  const double margin = s.region_margin_cells * grid.cellSize();
+  const auto regionFor = [&](double ratio) {
+    return query_region ? queryRegion(start, goal, ratio, margin, extent, dim) : Box{Vec3::Zero(), extent};
+  };
+  Box region = regionFor(*region_ratio);
+  auto space = std::make_shared<ob::RealVectorStateSpace>(dim);
+  setSpaceBounds(*space, region, dim);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<CellValidityChecker>(si, view));
   si->setMotionValidator(std::make_shared<CellMotionValidator>(si, view, motion_checks));
@@ -259,14 +408,18 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
 
   ob::ScopedState<ob::RealVectorStateSpace> s0(space);
   ob::ScopedState<ob::RealVectorStateSpace> g0(space);
-  for (unsigned int k = 0; k < view.dim; ++k) {
-    s0[k] = start[k];
-    g0[k] = goal[k];
+  for (unsigned int k = 0; k < dim; ++k) {
+    s0[k] = limits.from_goal ? goal[k] : start[k];
+    g0[k] = limits.from_goal ? start[k] : goal[k];
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->setStartAndGoalStates(s0, g0);
   auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   pdef->setOptimizationObjective(objective);
+
+  const ob::PlannerTerminationCondition out_of_time([&] { return Clock::now() >= limits.deadline; });
+  std::optional<og::PathSimplifier> ompl_simplifier;
+  if (s.simplify && s.ompl_simplifier) ompl_simplifier.emplace(si);
 
   // Every improved solution the planner reports (OMPL's intermediate-solution callback) is checked
   // exactly against the movers at its constant-speed times and simplified: the shortest simplified
@@ -276,7 +429,9 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
   Attempt out;
   double best_final = std::numeric_limits<double>::infinity();
   bool stuck_on_conflict = false;
+  // `path` runs from OMPL's start to OMPL's goal.
   const auto consider = [&](std::vector<Vec3> path) {
+    if (limits.from_goal) std::reverse(path.begin(), path.end());
     if (path.empty() || path.front() != start) path.insert(path.begin(), start);
     if (path.back() != goal) path.push_back(goal);
     if (const auto c = checker.firstMoverConflict(path, t0)) {
@@ -287,7 +442,13 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       return;
     }
     const double raw = core::polylineLength(path);
-    if (s.simplify) path = simplifyPath(checker, std::move(path), t0, s);
+    if (s.simplify) {
+      if (ompl_simplifier) {
+        std::vector<Vec3> shorter = omplSimplified(*ompl_simplifier, si, view, path, out_of_time);
+        if (!checker.firstMoverConflict(shorter, t0)) path = std::move(shorter);
+      }
+      path = simplifyPath(checker, std::move(path), t0, s);
+    }
     const double cost = core::polylineLength(path);
     if (cost < best_final) {
       best_final = cost;
@@ -295,6 +456,7 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       out.conflict.reset();
       out.path = std::move(path);
       out.raw_cost_m = raw;
+      progress.record(cost);
     }
   };
   pdef->setIntermediateSolutionCallback(
@@ -304,7 +466,15 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
         consider(std::move(path));
       });
 
+  const double query_distance = (goal - start).norm();
+  // RRT*'s range: fixed, relative to the query, or OMPL's rule applied to the region sampled.
+  const auto rangeFor = [&](const Box& box) {
+    if (s.range_m > 0.0) return s.range_m;
+    if (s.range_ratio > 0.0) return std::max(s.range_ratio * query_distance, grid.cellSize());
+    return ompl::magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION * boxDiagonal(box, dim);
+  };
   ob::PlannerPtr planner;
+  og::RRTstar* rrt = nullptr;
   std::function<std::uint64_t()> iterations;
   switch (s.algorithm) {
     case OmplAlgorithm::RRTstar:
@@ -312,9 +482,11 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
       std::shared_ptr<og::RRTstar> p = s.algorithm == OmplAlgorithm::RRTstar
                                            ? std::make_shared<og::RRTstar>(si)
                                            : std::make_shared<og::InformedRRTstar>(si);
-      configureRrt(*p, s);
-      og::RRTstar* raw = p.get();
-      iterations = [raw] { return static_cast<std::uint64_t>(raw->numIterations()); };
+      p->setGoalBias(s.goal_bias);
+      p->setRewireFactor(s.rewire_factor);
+      p->setRange(rangeFor(region));
+      rrt = p.get();
+      iterations = [rrt] { return static_cast<std::uint64_t>(rrt->numIterations()); };
       planner = p;
       break;
     }
@@ -331,13 +503,35 @@ Attempt runAttempt(const GridView& view, const TimedPathChecker& checker, const 
   planner->setProblemDefinition(pdef);
   planner->setup();
 
-  const ob::PlannerTerminationCondition ptc([&] {
-    if (limits.iteration_cap > 0 && iterations() >= limits.iteration_cap) return true;
-    if (std::isfinite(limits.threshold_m) && out.solved && best_final <= limits.threshold_m) return true;
-    if (stuck_on_conflict) return true;
-    return Clock::now() >= limits.deadline;
-  });
-  planner->solve(ptc);
+  // Stages: the planner runs in the region until a path is found or the stage's iterations are
+  // spent; then the region grows — only the state space's bounds change, so the tree (or BIT*'s
+  // graph) is kept and new samples land in the larger box. The last stage covers the map and has
+  // no iteration limit of its own.
+  std::uint64_t stage_iterations = s.region_stage_iterations;
+  bool whole_map = coversMap(region, extent, dim);
+  const auto exhausted = [&] {
+    return (limits.iteration_cap > 0 && iterations() >= limits.iteration_cap) || Clock::now() >= limits.deadline;
+  };
+  for (;;) {
+    ++out.region_stages;
+    const std::uint64_t stage_start = iterations();
+    const std::uint64_t stage_cap = whole_map ? 0 : stage_iterations;
+    const ob::PlannerTerminationCondition ptc([&] {
+      if (std::isfinite(limits.threshold_m) && out.solved && best_final <= limits.threshold_m) return true;
+      if (stuck_on_conflict) return true;
+      if (stage_cap > 0 && iterations() - stage_start >= stage_cap) return true;
+      return exhausted();
+    });
+    planner->solve(ptc);
+    if (out.solved || stuck_on_conflict || pdef->hasExactSolution() || whole_map || exhausted()) break;
+    *region_ratio *= s.region_growth;
+    stage_iterations *= 2;
+    region = regionFor(*region_ratio);
+    whole_map = coversMap(region, extent, dim);
+    setSpaceBounds(*space, region, dim);
+    if (rrt != nullptr) rrt->setRange(rangeFor(region));
+  }
+  out.region_fraction = boxVolume(region, dim) / boxVolume(Box{Vec3::Zero(), extent}, dim);
 
   out.iterations = iterations();
   ob::PlannerData data(si);
@@ -373,6 +567,24 @@ void blockAround(const core::World& world, const core::MovingObstacle& m, double
       }
     }
   }
+}
+
+// Fraction of the cells within `half` cells (a cube, a square on 2D grids) of `c` that are inside
+// the grid and free: how open the surroundings of a query end are.
+double openness(const core::VoxelGrid& grid, const Cell& c, int half) {
+  const int hz = grid.is2D() ? 0 : half;
+  std::size_t free = 0;
+  std::size_t total = 0;
+  for (int z = c.z - hz; z <= c.z + hz; ++z) {
+    for (int y = c.y - half; y <= c.y + half; ++y) {
+      for (int x = c.x - half; x <= c.x + half; ++x) {
+        ++total;
+        const Cell n{x, y, z};
+        if (grid.inBounds(n) && !grid.occupied(n)) ++free;
+      }
+    }
+  }
+  return static_cast<double>(free) / static_cast<double>(total);
 }
 
 // True when `goal` can be reached from `start` through face-adjacent cells that are neither occupied
@@ -447,6 +659,14 @@ PlanResult OmplPlanner::plan(const core::World& world, const core::PlanQuery& qu
   std::uint64_t iterations = 0;
   std::uint64_t motion_checks = 0;
   int replans = 0;
+  double region_ratio = settings_.region_ratio;
+  bool from_goal = settings_.tree_root == OmplTreeRoot::Goal;
+  if (settings_.tree_root == OmplTreeRoot::MoreEnclosedEnd) {
+    const double cells = (goal - start).norm() / grid.cellSize();
+    const int half = static_cast<int>(std::clamp(std::round(0.25 * cells), 2.0, 8.0));
+    from_goal = openness(grid, query.goal, half) < openness(grid, query.start, half);
+  }
+  const ProgressLog progress{t_begin, &result.progress};
   Attempt attempt;
   for (int k = 0;; ++k) {
     const bool can_replan = checker.checksMovers() && k < settings_.max_replans;
@@ -458,11 +678,12 @@ PlanResult OmplPlanner::plan(const core::World& world, const core::PlanQuery& qu
     }
     AttemptLimits limits;
     limits.seed = omplSeed(settings_.seed, k);
+    limits.from_goal = from_goal;
     limits.deadline = deadline;
     limits.iteration_cap = settings_.max_iterations > 0 ? settings_.max_iterations - iterations : 0;
     limits.threshold_m = threshold;
     try {
-      attempt = runAttempt(view, checker, start, goal, t0, settings_, limits, &motion_checks);
+      attempt = runAttempt(view, checker, start, goal, t0, settings_, limits, progress, &region_ratio, &motion_checks);
     } catch (const std::exception& e) {
       result.status = PlanStatus::Failed;
       result.message = std::string("OMPL: ") + e.what();
@@ -501,6 +722,9 @@ PlanResult OmplPlanner::plan(const core::World& world, const core::PlanQuery& qu
   result.counters["tree_size"] = attempt.tree_size;
   result.counters["motion_checks"] = static_cast<double>(motion_checks);
   result.counters["replans"] = static_cast<double>(replans);
+  result.counters["from_goal"] = from_goal ? 1.0 : 0.0;
+  result.counters["region_stages"] = static_cast<double>(attempt.region_stages);
+  result.counters["region_fraction"] = attempt.region_fraction;
   if (result.status != PlanStatus::Success) return finish();
 
   result.counters["raw_length_m"] = attempt.raw_cost_m;

@@ -27,9 +27,33 @@
 /// returned, with its times_s; when every attempt conflicts the result is Timeout. The blocked
 /// cells only steer the search: simplification and the final check use the true world.
 ///
+/// Sampling region (our addition; OmplSettings::sampling_region, default Query). Uniform samples over
+/// a whole large map rarely land near a short query through clutter. The planner therefore samples
+/// the bounding box of the informed set of region_ratio × the straight start–goal distance d (the
+/// prolate spheroid with foci start and goal and transverse diameter region_ratio · d, which holds
+/// every path at most that long), widened to region_margin_cells around the segment and clipped to
+/// the map. It is the state space's bounds, so RRT*, Informed RRT* (its informed sampler rejects
+/// samples outside the bounds) and BIT* all honour it. A stage that spends region_stage_iterations
+/// (doubling per stage) without a path grows the ratio by region_growth, in place: only the bounds
+/// change, the tree (BIT*'s graph) is kept. The last stage covers the map and has no limit of its
+/// own, so the planners stay probabilistically complete. With Map the space is the whole map.
+/// RRT*'s range follows the region: range_m when set, else range_ratio × d, else OMPL's rule (a
+/// fifth of the diagonal of the space, here the region sampled).
+///
+/// Tree root (our addition; OmplSettings::tree_root, default MoreEnclosedEnd). The three planners
+/// grow one tree from OMPL's start state. Entering a narrow pocket (a tube, a room behind a door)
+/// from outside is much harder than leaving it: a sample inside has its nearest tree vertex beyond
+/// the wall, so the extension collides. The query is therefore solved from the end with fewer free
+/// cells within max(2, min(8, d / 4 cells)) cells (a cube; the static map), start on a tie; the path
+/// is reversed before any check, so everything below sees it start first. Paths are symmetric in
+/// length, so the cost is unchanged.
+///
 /// Result and termination: every improved solution the planner reports is (checked against the
-/// movers and) simplified — line-of-sight pruning, seeded random shortcuts, pruning again, all
-/// time-aware (baselines/timed_path.hpp) — and the shortest simplified path is the result. A query
+/// movers and) simplified — optionally OMPL's PathSimplifier on the static world first
+/// (ompl_simplifier), then line-of-sight pruning, seeded random shortcuts, pruning again, all
+/// time-aware (baselines/timed_path.hpp) — and the shortest simplified path is the result. Each time
+/// it gets shorter, PlanResult::progress records its length and the wall time since the query began
+/// (the anytime curve; the first sample is the time to the first solution). A query
 /// stops at the first of (1) a result at most cost_threshold_m long, or at most stop_ratio × the
 /// straight-line distance (a lower bound of every path, so the result is then within that factor
 /// of the optimum; the threshold applies to the path returned, not to the raw tree path); (2)
@@ -48,6 +72,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -65,6 +90,25 @@ enum class OmplAlgorithm {
 /// "rrtstar", "informed_rrtstar", "bitstar" — the planner names in the CLI and benchmark tables.
 std::string toString(OmplAlgorithm algorithm);
 
+/// Where the planner draws its samples.
+enum class OmplSamplingRegion {
+  Map,    ///< the map's whole extent (OMPL's usual set-up)
+  Query,  ///< our addition: a box around start and goal, grown while no path is found (file comment)
+};
+
+/// "map", "query".
+std::string toString(OmplSamplingRegion region);
+
+/// Which end of the query the planner's tree grows from (the path is returned start first either way).
+enum class OmplTreeRoot {
+  Start,            ///< OMPL's usual set-up
+  Goal,             ///< the query reversed
+  MoreEnclosedEnd,  ///< our addition: the end with fewer free cells around it (file comment)
+};
+
+/// "start", "goal", "more_enclosed_end".
+std::string toString(OmplTreeRoot root);
+
 /// OMPL planner options.
 struct OmplSettings {
   OmplAlgorithm algorithm = OmplAlgorithm::RRTstar;
@@ -73,8 +117,24 @@ struct OmplSettings {
   /// Deterministic budget in planner iterations over all attempts (0: none).
   /// RRT*: one sample per iteration; BIT*: one edge or vertex taken from its queue per iteration.
   std::uint64_t max_iterations = 0;
-  /// RRT*: longest motion added in one step, metres (0: OMPL's default, a fifth of the map diagonal).
+  /// RRT*: longest motion added in one step, metres (0: range_ratio, else OMPL's rule — a fifth of
+  /// the diagonal of the region sampled).
   double range_m = 0.0;
+  /// RRT*: range as a fraction of the straight start–goal distance, at least one cell (0: off).
+  double range_ratio = 0.0;
+  /// Where samples are drawn (the sampling region, all three planners).
+  OmplSamplingRegion sampling_region = OmplSamplingRegion::Query;
+  /// Query region: the first stage covers every path at most region_ratio × the straight start–goal
+  /// distance (> 1).
+  double region_ratio = 1.5;
+  /// Query region: region_ratio is multiplied by this (> 1) each time a stage ends without a path.
+  double region_growth = 2.0;
+  /// Query region: planner iterations of the first stage; each later stage gets twice its predecessor's.
+  std::uint64_t region_stage_iterations = 1000;
+  /// Query region: least margin around the start–goal segment, cells (≥ 0).
+  double region_margin_cells = 2.0;
+  /// Where the tree grows from (all three planners).
+  OmplTreeRoot tree_root = OmplTreeRoot::MoreEnclosedEnd;
   /// RRT*: probability of sampling the goal, [0, 1).
   double goal_bias = 0.05;
   /// Scales the rewiring neighbourhood above its asymptotic-optimality minimum (OMPL: ≥ 1 advised).
@@ -90,6 +150,9 @@ struct OmplSettings {
   bool simplify = true;
   /// Random shortcut attempts when simplifying.
   int shortcut_attempts = 100;
+  /// Run OMPL's PathSimplifier::simplify on each solution (static world) before our time-aware pass;
+  /// a result that meets a mover is dropped for the planner's own path.
+  bool ompl_simplifier = false;
   /// Respect moving obstacles (false: plan in the static world and return an untimed path).
   bool avoid_movers = true;
   /// Attempts after the first one when the path meets a mover.
@@ -103,6 +166,9 @@ struct OmplSettings {
   void validate() const;
 };
 
+/// Every setting but `log`, by its field name, as text (e.g. the common properties of an OMPL log).
+std::map<std::string, std::string> toProperties(const OmplSettings& settings);
+
 /// RRT*, Informed RRT* or BIT* from OMPL on the grid world. Thread-safe (queries are serialised).
 class OmplPlanner : public core::Planner {
  public:
@@ -111,7 +177,9 @@ class OmplPlanner : public core::Planner {
 
   std::string name() const override { return toString(settings_.algorithm); }
   /// Counters: iterations (all attempts), tree_size (vertices of the last attempt's tree),
-  /// motion_checks, replans, raw_length_m (the returned path before simplification).
+  /// motion_checks, replans, region_stages (sampling-region stages of the last attempt; 1 when the
+  /// first region sufficed), region_fraction (volume of the last region / the map's), raw_length_m
+  /// (the returned path before simplification). progress: every improvement of the returned path.
   core::PlanResult plan(const core::World& world, const core::PlanQuery& query) override;
   const OmplSettings& settings() const { return settings_; }
 

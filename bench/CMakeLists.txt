@@ -13,3 +13,9 @@ gmaponet_warnings(bench_smoother)
 add_executable(bench_rl rl_bench.cpp)
 target_link_libraries(bench_rl PRIVATE gmaponet::rl benchmark::benchmark)
 gmaponet_warnings(bench_rl)
+
+# `cmake --build build --target bench_ompl && build/bench/bench_ompl --help`: the OMPL planners' levers
+# (sampling region, range, goal bias, OMPL's PathSimplifier) on seeded Moving AI samples.
+add_executable(bench_ompl ompl_bench.cpp)
+target_link_libraries(bench_ompl PRIVATE gmaponet::experiments CLI11::CLI11)
+gmaponet_warnings(bench_ompl)

@@ -1,5 +1,6 @@
 // `gmaponet bench`: every planner on many problems; raw rows to CSV, a JSON summary on stdout.
 
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -37,6 +38,8 @@ struct BenchOptions {
   PlannerCliOptions planner_options;
   std::string smooth = "none";
   std::string out_csv;
+  std::string ompl_log_dir;
+  std::vector<double> checkpoints_ms{10.0, 100.0, 1000.0};
 };
 
 std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
@@ -82,9 +85,23 @@ int runBenchCommand(const BenchOptions& o) {
   settings.planner_options = o.planner_options.resolve();
   settings.repeats = o.repeats;
   settings.smoother = parseSmoother(o.smooth);
+  for (std::size_t k = 0; k < o.checkpoints_ms.size(); ++k) {
+    if (!(o.checkpoints_ms[k] > 0.0) || (k > 0 && !(o.checkpoints_ms[k] > o.checkpoints_ms[k - 1]))) {
+      throw core::InputError("command line", "--checkpoints-ms", "must be positive and increasing");
+    }
+  }
+  settings.checkpoints_ms = o.checkpoints_ms;
   for (const auto& name : settings.planners) (void)experiments::makePlanner(name, settings.planner_options);
   const auto problems = collectProblems(o);
   for (const auto& p : problems) o.planner_options.checkFits(p.world->grid(), p.map);
+
+  if (!o.ompl_log_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.ompl_log_dir, ec);
+    if (ec || !std::filesystem::is_directory(o.ompl_log_dir)) {
+      throw core::InputError("command line", "--ompl-log", "cannot create folder '" + o.ompl_log_dir + "'");
+    }
+  }
 
   // From here on SIGINT / SIGTERM stop after the problem at hand; the results so far are written, marked incomplete.
   core::installStopHandlers();
@@ -111,6 +128,11 @@ int runBenchCommand(const BenchOptions& o) {
     }
   }
   if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::benchCsv(rows));
+  if (!o.ompl_log_dir.empty()) {
+    for (const auto& [name, text] : experiments::benchOmplLogs(problems, rows, settings)) {
+      core::writeFileAtomic((std::filesystem::path(o.ompl_log_dir) / name).string(), text);
+    }
+  }
   std::cout << out.dump(2) << std::endl;
   if (stopped) {
     std::cerr << "gmaponet: bench stopped by " << core::stopSignalName() << " after " << problems_done << " of "
@@ -147,6 +169,12 @@ CommandFn addBenchCommand(CLI::App& app) {
          "Trajectory stage of every solved run: ipopt, nlopt or none (a run whose smoothing fails is not solved)")
       ->capture_default_str();
   cmd->add_option("--out", o->out_csv, "CSV file with one row per planner, problem and run");
+  cmd->add_option("--checkpoints-ms", o->checkpoints_ms,
+                  "Times at which path lengths are read off each run's progress, ms")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--ompl-log", o->ompl_log_dir,
+                  "Folder for OMPL benchmark logs, one per problem (ompl_benchmark_statistics reads them)");
   return [o] { return runBenchCommand(*o); };
 }
 

@@ -13,12 +13,12 @@ namespace gmaponet::core {
 
 /// Outcome of a planning query. Expected outcomes are statuses, never exceptions.
 enum class PlanStatus {
-  Success,      ///< a collision-free path from start to goal
-  NoPath,       ///< the planner finished and proved or concluded that it has no path
-  Timeout,      ///< the time or iteration budget ran out first
-  InvalidStart, ///< the start is outside the map or blocked
-  InvalidGoal,  ///< the goal is outside the map or blocked
-  Failed,       ///< anything else (the message says what)
+  Success,       ///< a collision-free path from start to goal
+  NoPath,        ///< the planner finished and proved or concluded that it has no path
+  Timeout,       ///< the time or iteration budget ran out first
+  InvalidStart,  ///< the start is outside the map or blocked
+  InvalidGoal,   ///< the goal is outside the map or blocked
+  Failed,        ///< anything else (the message says what)
 };
 
 std::string toString(PlanStatus status);
@@ -30,16 +30,26 @@ struct PlanQuery {
   double start_time_s = 0.0;  ///< world time at the start (moving obstacles are evaluated from here)
 };
 
+/// One point of an anytime planner's progress: the length of the path it would return at that time.
+struct ProgressSample {
+  double time_ms = 0.0;   ///< wall time since the query started, milliseconds
+  double length_m = 0.0;  ///< length of the best path held then, metres
+};
+
 /// What a planner returns.
 struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   std::string message;
-  std::vector<Vec3> waypoints_m;  ///< coarse path in the local frame, start first, goal last
-  std::vector<double> times_s;    ///< arrival time per waypoint for time-aware planners, else empty
-  std::vector<Cell> cells;        ///< grid planners: the cell sequence (one per move), else empty
-  double length_m = 0.0;          ///< length of waypoints_m, metres
-  double planning_ms = 0.0;       ///< wall time of the query, milliseconds
+  std::vector<Vec3> waypoints_m;           ///< coarse path in the local frame, start first, goal last
+  std::vector<double> times_s;             ///< arrival time per waypoint for time-aware planners, else empty
+  std::vector<Cell> cells;                 ///< grid planners: the cell sequence (one per move), else empty
+  double length_m = 0.0;                   ///< length of waypoints_m, metres
+  double planning_ms = 0.0;                ///< wall time of the query, milliseconds
   std::map<std::string, double> counters;  ///< planner-specific: expansions, iterations, tree_size, …
+  /// Anytime planners: one sample each time the path they would return got shorter, in time order
+  /// (lengths strictly decreasing; the last one is the returned path's). Empty for planners that
+  /// produce one path, whose first solution is the result at planning_ms.
+  std::vector<ProgressSample> progress;
 
   explicit operator bool() const { return status == PlanStatus::Success; }
 };

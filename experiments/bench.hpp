@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -49,6 +50,9 @@ struct BenchSettings {
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
+  /// Times at which each run's path length is read off its progress (the anytime curve OMPL's
+  /// Planner Arena plots), milliseconds, increasing.
+  std::vector<double> checkpoints_ms = {10.0, 100.0, 1000.0};
 };
 
 /// One run of one planner on one problem.
@@ -74,7 +78,23 @@ struct BenchRow {
   std::string flight;           ///< experiments::FlightSource name of the flight when smoothing ran
   double F = 0.0;               ///< eq 32 of the flight when smoothing ran (the fallback's when it failed)
   double smooth_ms = 0.0;       ///< smoother setup + solve time
+  /// Solved runs: when the planner first held a path, ms (its first progress sample; time_ms for
+  /// planners that produce one path). Never more than time_ms.
+  std::optional<double> first_solution_ms;
+  /// Per BenchSettings::checkpoints_ms: the length of the path held at that time (unset before the
+  /// first one, and for runs not solved), metres; non-increasing.
+  struct LengthAt {
+    double time_ms = 0.0;
+    std::optional<double> length_m;
+  };
+  std::vector<LengthAt> length_at;
+  /// Solved runs: the planner's progress (planners that produce one path: one sample at time_ms).
+  std::vector<core::ProgressSample> progress;
+  std::uint64_t seed = 0;  ///< the seed of the run
 };
+
+/// Length of the path a run held at `time_ms` (unset before its first path), from its progress.
+std::optional<double> lengthAt(const std::vector<core::ProgressSample>& progress, double time_ms);
 
 /// Per-planner summary over the rows.
 struct BenchSummary {
@@ -96,6 +116,16 @@ struct BenchSummary {
   std::optional<std::size_t> smoothing_failed;
   std::optional<double> mean_F;
   std::optional<double> mean_smooth_ms;
+  double median_first_solution_ms = 0.0;  ///< over solved runs
+  double mean_first_solution_ms = 0.0;    ///< over solved runs
+  /// The anytime curve, one entry per checkpoint.
+  struct AtTime {
+    double time_ms = 0.0;
+    std::size_t solved = 0;          ///< solved runs that held a path by then
+    double success_rate = 0.0;       ///< solved / runs
+    double mean_length_ratio = 0.0;  ///< mean of length then / optimal over those runs
+  };
+  std::vector<AtTime> at;
 };
 
 /// Progress: (runs done, runs in total).
@@ -111,7 +141,17 @@ std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const 
 
 std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows);
 std::string benchCsv(const std::vector<BenchRow>& rows);
-/// {"<planner>": {problems, solved, success_rate, mean_length_ratio, …}, …}
+/// {"<planner>": {problems, solved, success_rate, mean_length_ratio, …, "at_ms": {"10": {…}, …}}, …}
 nlohmann::json benchJson(const std::vector<BenchSummary>& summaries);
+
+/// The runs of each problem as one experiment in OMPL's benchmark log format (baselines/
+/// ompl_benchmark_log.hpp), one log per problem as OMPL's tools expect: {file name, text}.
+/// Per run: time, solved, status, best cost (the length), length ratio, first solution time,
+/// iterations, graph states, seed; progress: "best cost" every `progress_period_ms` from 0 to the
+/// time used (what ompl::tools::Benchmark samples), "inf" before the first path.
+std::vector<std::pair<std::string, std::string>> benchOmplLogs(const std::vector<BenchProblem>& problems,
+                                                               const std::vector<BenchRow>& rows,
+                                                               const BenchSettings& settings,
+                                                               double progress_period_ms = 10.0);
 
 }  // namespace gmaponet::experiments

@@ -19,7 +19,7 @@ using Factory = std::function<std::unique_ptr<core::Planner>(const PlannerOption
 // wall-time limit and the seed reseeds OMPL per query.
 Factory omplFactory(baselines::OmplAlgorithm algorithm) {
   return [algorithm](const PlannerOptions& o) {
-    baselines::OmplSettings s;
+    baselines::OmplSettings s = o.ompl;
     s.algorithm = algorithm;
     s.time_budget_ms = o.time_budget_ms;
     s.seed = o.seed;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "baselines/ompl_planner.hpp"
 #include "core/grid_moves.hpp"
 #include "core/planner.hpp"
 #include "rl/policy_config.hpp"
@@ -23,6 +24,9 @@ struct PlannerOptions {
   /// Learned planners: the observation mode (full | paper) the policy must have been trained with;
   /// empty accepts the policy's own. The policy always runs with its own mode.
   std::string observation;
+  /// OMPL planners: every other setting (algorithm, time budget, seed and avoid_movers are set from
+  /// the planner's name and the fields above).
+  baselines::OmplSettings ompl;
 };
 
 /// Throws core::InputError("command line", "--observation", …) when `mode` is not empty and is not

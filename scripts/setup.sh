@@ -13,6 +13,8 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev libgeographiclib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  # ompl_benchmark_statistics: OMPL's own reader of the benchmark logs `gmaponet bench --ompl-log` writes.
+  ompl-demos
   coinor-libipopt-dev libnlopt-cxx-dev
   liboctomap-dev libdynamicedt3d-dev
   libtorch-dev

@@ -44,6 +44,7 @@ gmaponet_test_suite(baselines_tests
     baselines/apf_test.cpp
     baselines/astar_movingai_test.cpp
     baselines/astar_test.cpp
+    baselines/ompl_benchmark_log_test.cpp
     baselines/ompl_planner_test.cpp
     baselines/timed_path_test.cpp
   LIBS gmaponet::baselines)
@@ -99,9 +100,15 @@ gmaponet_test_suite(opt_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
-    SOURCES cli/cli_test.cpp cli/stop_test.cpp
+    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  # OMPL's log parser (Debian package ompl-demos, installed by scripts/setup.sh).
+  find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
+  if(NOT OMPL_BENCHMARK_STATISTICS)
+    set(OMPL_BENCHMARK_STATISTICS /usr/bin/ompl_benchmark_statistics)
+  endif()
+  target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>"
+                                               OMPL_BENCHMARK_STATISTICS="${OMPL_BENCHMARK_STATISTICS}")
   add_dependencies(cli_tests gmaponet)
 
   gmaponet_test_suite(opt_cli_tests

@@ -250,6 +250,85 @@ TEST(OmplPlanner, SimplifyingShortensAndKeepsPathsValid) {
   EXPECT_LE(simple.waypoints_m.size(), raw.waypoints_m.size());
 }
 
+// The progress is the anytime curve of the path that would be returned: it starts at the first
+// solution, gets strictly shorter, ends at the returned path, and never after the time used.
+TEST(OmplPlanner, ProgressIsTheReturnedPathsAnytimeCurve) {
+  for (const core::Scenario& sc : {core::builtinScenario("paper-3d"), core::builtinScenario("paper-flight")}) {
+    for (const OmplAlgorithm a : kAll) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        OmplSettings s = testSettings(a, seed, 1500);
+        s.stop_ratio = 0.0;  // the whole budget: several improvements
+        const auto r = OmplPlanner(s).plan(sc.world, {sc.start, sc.goal});
+        ASSERT_TRUE(r) << toString(a) << " on " << sc.name << ": " << r.message;
+        ASSERT_FALSE(r.progress.empty()) << toString(a);
+        EXPECT_GT(r.progress.front().time_ms, 0.0);
+        EXPECT_LE(r.progress.back().time_ms, r.planning_ms);
+        EXPECT_DOUBLE_EQ(r.progress.back().length_m, r.length_m);
+        for (std::size_t i = 1; i < r.progress.size(); ++i) {
+          EXPECT_GE(r.progress[i].time_ms, r.progress[i - 1].time_ms);
+          EXPECT_LT(r.progress[i].length_m, r.progress[i - 1].length_m);
+        }
+      }
+    }
+  }
+  // No path, no progress.
+  OmplSettings s = testSettings(OmplAlgorithm::RRTstar, 1, 300);
+  const auto closed = OmplPlanner(s).plan(wallWorld(false), {{2, 2, 1}, {17, 2, 1}});
+  EXPECT_FALSE(closed);
+  EXPECT_TRUE(closed.progress.empty());
+}
+
+// The query region is the bounding box of the informed set of region_ratio × the straight-line
+// distance; a stage that finds no path grows it in place until it covers the map. The hole of the
+// wall world lies 60 m off a 150 m query: outside the first region (ratio 1.05), inside a later one.
+TEST(OmplPlanner, QueryRegionGrowsUntilThePathFitsAndOnlyThen) {
+  const core::World world = wallWorld(true);
+  for (const OmplAlgorithm a : kAll) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      OmplSettings s = testSettings(a, seed, 20000);
+      s.region_ratio = 1.05;
+      s.region_margin_cells = 0.0;
+      s.region_stage_iterations = 300;
+      const auto r = OmplPlanner(s).plan(world, {{2, 2, 1}, {17, 2, 1}});
+      ASSERT_TRUE(r) << toString(a) << " seed " << seed << ": " << r.message;
+      EXPECT_FALSE(crossesWallOutsideHole(world, r.waypoints_m));
+      EXPECT_GT(r.counters.at("region_stages"), 1.0) << toString(a);
+      EXPECT_TRUE(core::validatePath(world, r.waypoints_m).ok());
+    }
+  }
+  // An open map: the first region suffices, a small part of the map.
+  const core::World open(core::VoxelGrid(60, 60, 20, 10.0));
+  for (const OmplAlgorithm a : kAll) {
+    const auto r = OmplPlanner(testSettings(a, 1)).plan(open, {{20, 20, 5}, {30, 25, 8}});
+    ASSERT_TRUE(r) << toString(a);
+    EXPECT_EQ(r.counters.at("region_stages"), 1.0) << toString(a);
+    EXPECT_LT(r.counters.at("region_fraction"), 0.1) << toString(a);
+    // The map region is the whole map.
+    OmplSettings s = testSettings(a, 1);
+    s.sampling_region = baselines::OmplSamplingRegion::Map;
+    const auto m = OmplPlanner(s).plan(open, {{20, 20, 5}, {30, 25, 8}});
+    ASSERT_TRUE(m);
+    EXPECT_EQ(m.counters.at("region_fraction"), 1.0);
+  }
+}
+
+// OMPL's PathSimplifier, when asked for, keeps paths valid (around movers too: a simplified path that
+// meets one is dropped), and the result is never longer than the planner's own path.
+TEST(OmplPlanner, OmplPathSimplifierKeepsPathsValid) {
+  const core::Scenario flight = core::builtinScenario("paper-flight");
+  const core::Scenario p3 = core::builtinScenario("paper-3d");
+  for (const core::Scenario* sc : {&flight, &p3}) {
+    for (const OmplAlgorithm a : kAll) {
+      OmplSettings s = testSettings(a, 4, 800);
+      s.ompl_simplifier = true;
+      const auto r = OmplPlanner(s).plan(sc->world, {sc->start, sc->goal});
+      ASSERT_TRUE(r) << toString(a) << " on " << sc->name << ": " << r.message;
+      EXPECT_TRUE(benchValidate(sc->world, r).ok()) << toString(a) << " on " << sc->name;
+      EXPECT_LE(r.length_m, r.counters.at("raw_length_m") + 1e-9);
+    }
+  }
+}
+
 TEST(OmplPlanner, StatusesForBadEnds) {
   core::VoxelGrid g(10, 10, 3, 1.0);
   g.setOccupied({5, 5, 1});
@@ -279,6 +358,18 @@ TEST(OmplPlanner, SettingsValidationNamesTheField) {
   s = {};
   s.range_m = -1.0;
   EXPECT_NE(message(s).find("range_m"), std::string::npos);
+  s = {};
+  s.region_ratio = 1.0;
+  EXPECT_NE(message(s).find("region_ratio"), std::string::npos);
+  s = {};
+  s.region_growth = 0.5;
+  EXPECT_NE(message(s).find("region_growth"), std::string::npos);
+  s = {};
+  s.region_stage_iterations = 0;
+  EXPECT_NE(message(s).find("region_stage_iterations"), std::string::npos);
+  s = {};
+  s.range_ratio = -0.1;
+  EXPECT_NE(message(s).find("range_ratio"), std::string::npos);
   s = {};
   s.cost_threshold_m = -3.0;
   EXPECT_NE(message(s).find("cost_threshold_m"), std::string::npos);
