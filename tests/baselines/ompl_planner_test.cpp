@@ -3,12 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "baselines/ompl_planner.hpp"
 #include "core/builtin_scenarios.hpp"
+#include "core/io/movingai.hpp"
 #include "core/procedural.hpp"
 #include "core/raycast.hpp"
 #include "core/validator.hpp"
@@ -214,6 +217,41 @@ TEST(OmplPlanner, InformedRrtStarAndBitStarSolvePaper3dAndAProceduralMap) {
       EXPECT_GE(st.solved, 97) << toString(a) << " on " << sc.name;
       EXPECT_EQ(st.invalid, 0) << toString(a) << " on " << sc.name;
     }
+  }
+}
+
+// Large Moving AI maps: a seeded sample of each map's problems, the default settings (sampling region
+// around the query, tree from the more enclosed end) with a deterministic budget of iterations, so
+// the counts are exact on any machine. Thresholds: the counts measured (RRT*, 3000 iterations:
+// Simple 29/30, A1 30/30); with the whole map sampled and the tree rooted at the start, Simple's
+// queries into its 3x3-cell tube fail (bench_ompl in the README).
+TEST(OmplPlanner, RrtStarSolvesLargeMovingAiMapSamples) {
+  struct Case {
+    const char* map;
+    const char* scen;
+    int min_solved;
+  };
+  for (const Case& c : {Case{"movingai/3d/Simple.3dmap", "movingai/3d/Simple.3dmap.3dscen", 29},
+                        Case{"movingai/3d/A1.3dmap", "movingai/3d/A1.3dmap.3dscen", 30}}) {
+    const core::World world(core::io::readMovingAiAnyMap(test::dataPath(c.map)));
+    auto problems = core::io::readMovingAiAnyScen(test::dataPath(c.scen));
+    std::mt19937_64 rng(20251216);
+    std::shuffle(problems.begin(), problems.end(), rng);
+    problems.resize(30);
+    int solved = 0;
+    for (std::size_t i = 0; i < problems.size(); ++i) {
+      OmplSettings s;
+      s.seed = 100 + i;
+      s.max_iterations = 3000;
+      s.time_budget_ms = 30000.0;
+      const auto r = OmplPlanner(s).plan(world, {problems[i].start, problems[i].goal});
+      if (!r) continue;
+      ++solved;
+      EXPECT_TRUE(core::validatePath(world, r.waypoints_m).ok()) << c.map << " problem " << i;
+      // Within the continuous planners' usual margin of the grid optimum (ratios below 1 are normal).
+      EXPECT_LT(r.length_m, 1.3 * problems[i].optimal_length * world.cellSize()) << c.map << " problem " << i;
+    }
+    EXPECT_GE(solved, c.min_solved) << c.map;
   }
 }
 
