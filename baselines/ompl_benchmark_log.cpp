@@ -3,8 +3,10 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include <ompl/base/PlannerStatus.h>
+#include <ompl/config.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
@@ -87,7 +89,16 @@ std::string omplBenchmarkLog(const OmplLogExperiment& experiment) {
   }
   std::ostringstream os;
   if (!benchmark.saveResultsToStream(os)) throw std::invalid_argument("OMPL log: the writer refused the experiment");
-  return os.str();
+  std::string log = os.str();
+  // Debian's OMPL 1.5.2 is built with an empty OMPL_VERSION string, so its writer's first line is
+  // "OMPL version " alone; name the version from the numeric macros, which are set.
+  const std::string bare = "OMPL version \n";
+  if (log.rfind(bare, 0) == 0) {
+    log.replace(0, bare.size(), "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." +
+                                    std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION) +
+                                    "\n");
+  }
+  return log;
 }
 
 int omplStatusCode(core::PlanStatus status) {
