@@ -5,6 +5,7 @@ add_executable(gmaponet
   cmd_experiment.cpp
   cmd_export.cpp
   cmd_plan.cpp
+  cmd_route.cpp
   cmd_solve.cpp
   cmd_train.cpp
   flight_output.cpp

@@ -13,6 +13,7 @@ using CommandFn = std::function<int()>;
 CommandFn addPlanCommand(CLI::App& app);
 CommandFn addBenchCommand(CLI::App& app);
 CommandFn addSolveCommand(CLI::App& app);
+CommandFn addRouteCommand(CLI::App& app);
 CommandFn addExportCommand(CLI::App& app);
 CommandFn addTrainCommand(CLI::App& app);
 CommandFn addEvalCommand(CLI::App& app);

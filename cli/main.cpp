@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add("plan", &cli::addPlanCommand);
   add("bench", &cli::addBenchCommand);
   add("solve", &cli::addSolveCommand);
+  add("route", &cli::addRouteCommand);
   add("export", &cli::addExportCommand);
   add("train", &cli::addTrainCommand);
   add("eval", &cli::addEvalCommand);

@@ -17,6 +17,7 @@ add_library(gmaponet_experiments
   study_report.cpp
   study_runner.cpp
   study_stats.cpp
+  routing.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)
 target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::rl gmaponet::opt)

@@ -1,7 +1,14 @@
 add_library(gmaponet_logistics
+  crossover.cpp
   cvrplib.cpp
   delivery.cpp
+  hgs.cpp
+  local_search.cpp
+  route_segment.cpp
   router.cpp
+  solomon.cpp
+  split.cpp
+  text_input.cpp
   vrp.cpp
 )
 add_library(gmaponet::logistics ALIAS gmaponet_logistics)

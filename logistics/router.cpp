@@ -2,12 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
 namespace gmaponet::logistics {
 
+std::string toString(RouterMethod method) {
+  return method == RouterMethod::Hgs ? "hgs" : "construction";
+}
+
+RouterMethod routerMethodFromString(const std::string& name) {
+  if (name == "hgs") return RouterMethod::Hgs;
+  if (name == "construction") return RouterMethod::Construction;
+  throw std::invalid_argument("router method must be hgs or construction, got '" + name + "'");
+}
+
+HgsSettings embeddedHgs() {
+  HgsSettings s;
+  s.max_iterations_without_improvement = 2000;
+  return s;
+}
+
 void RouterSettings::validate() const {
+  hgs.validate();
   if (restarts < 1) throw std::invalid_argument("router.restarts must be >= 1");
   if (max_passes < 1) throw std::invalid_argument("router.max_passes must be >= 1");
 }
@@ -15,10 +33,6 @@ void RouterSettings::validate() const {
 namespace {
 
 constexpr double kEps = 1e-9;
-
-bool routeFeasible(const VrpProblem& p, const Route& r) {
-  return routeLoad(p, r) <= p.capacity + kEps && routeDistance(p, r) <= p.max_route_distance + kEps;
-}
 
 // Parallel savings: start from one route per customer and merge route ends in order of saving.
 std::vector<Route> savings(const VrpProblem& p, double lambda, double mu) {
@@ -73,7 +87,7 @@ std::vector<Route> savings(const VrpProblem& p, double lambda, double mu) {
     if (!routeFeasible(p, joined)) continue;
     // eq 32 depends on direction (load order): keep the cheaper orientation.
     Route reversed(joined.rbegin(), joined.rend());
-    if (routeCost(p, reversed) < routeCost(p, joined)) joined.swap(reversed);
+    if (routeCost(p, reversed) < routeCost(p, joined) && routeFeasible(p, reversed)) joined.swap(reversed);
     if (routeCost(p, joined) >= routeCost(p, ra) + routeCost(p, rb) - kEps) continue;
     ra = std::move(joined);
     rb.clear();
@@ -127,7 +141,7 @@ bool improveInter(const VrpProblem& p, Route& a, Route& b) {
     for (std::size_t j = 0; j <= b.size(); ++j) {
       Route b2 = b;
       b2.insert(b2.begin() + static_cast<std::ptrdiff_t>(j), c);
-      if (cost_a2 + routeCost(p, b2) < base - kEps && routeFeasible(p, b2)) {
+      if (cost_a2 + routeCost(p, b2) < base - kEps && routeFeasible(p, b2) && routeFeasible(p, a2)) {
         a.swap(a2);
         b.swap(b2);
         return true;
@@ -228,6 +242,11 @@ void improveRoutes(const VrpProblem& p, std::vector<Route>& routes, int max_pass
 VrpSolution solveVrp(const VrpProblem& problem, const RouterSettings& settings) {
   problem.validate();
   settings.validate();
+  if (settings.method == RouterMethod::Hgs) {
+    HgsSettings hgs = settings.hgs;
+    hgs.seed = settings.seed;
+    return solveHgs(problem, hgs).solution;
+  }
   std::mt19937_64 rng(settings.seed);
   std::uniform_real_distribution<double> lambda_dist(0.4, 2.0);
   std::uniform_real_distribution<double> mu_dist(0.0, 1.0);

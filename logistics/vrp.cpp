@@ -1,13 +1,40 @@
 #include "logistics/vrp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace gmaponet::logistics {
 
+namespace {
+
+constexpr double kEps = 1e-9;
+/// Time tolerance for windows: Solomon times are sums of one-decimal values, exact up to rounding.
+constexpr double kTimeEps = 1e-6;
+
+std::string num(double v) {
+  std::string s = std::to_string(v);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+std::string VrpProblem::nodeName(int node) const {
+  if (static_cast<std::size_t>(node) < names.size() && !names[static_cast<std::size_t>(node)].empty()) {
+    return "customer '" + names[static_cast<std::size_t>(node)] + "'";
+  }
+  return "customer " + std::to_string(node);
+}
+
 void VrpProblem::validate() const {
   const std::size_t n = demand.size();
   if (n < 2) throw std::invalid_argument("vrp: needs a depot and at least one customer");
+  if (n > kMaxVrpNodes) {
+    throw std::invalid_argument("vrp: " + std::to_string(n) + " nodes, more than the supported " +
+                                std::to_string(kMaxVrpNodes) + " (kMaxVrpNodes)");
+  }
   if (distance.size() != n) throw std::invalid_argument("vrp: distance matrix and demands differ in size");
   for (const auto& row : distance) {
     if (row.size() != n) throw std::invalid_argument("vrp: distance matrix is not square");
@@ -15,20 +42,102 @@ void VrpProblem::validate() const {
       if (!(d >= 0.0) || !std::isfinite(d)) throw std::invalid_argument("vrp: distances must be finite and >= 0");
     }
   }
-  if (!(capacity > 0.0)) throw std::invalid_argument("vrp: capacity must be > 0");
+  if (!(capacity > 0.0) || !std::isfinite(capacity))
+    throw std::invalid_argument("vrp: capacity must be finite and > 0");
   if (demand[0] != 0.0) throw std::invalid_argument("vrp: the depot has no demand");
-  for (std::size_t i = 1; i < n; ++i) {
-    if (!(demand[i] >= 0.0)) throw std::invalid_argument("vrp: demand of customer " + std::to_string(i) + " is negative");
-    if (demand[i] > capacity) {
-      throw std::invalid_argument("vrp: demand of customer " + std::to_string(i) + " exceeds the capacity");
+  if (!(cost.speed_mps > 0.0) || !std::isfinite(cost.speed_mps))
+    throw std::invalid_argument("vrp: cost.speed_mps must be > 0");
+  if (!(cost.energy_coeff >= 0.0)) throw std::invalid_argument("vrp: cost.energy_coeff must be >= 0");
+  if (!(cost.return_load >= 0.0)) throw std::invalid_argument("vrp: cost.return_load must be >= 0");
+  if (!(cost.lateness_weight >= 0.0)) throw std::invalid_argument("vrp: cost.lateness_weight must be >= 0");
+  const auto sized = [&](std::size_t size, const char* what) {
+    if (size != 0 && size != n) {
+      throw std::invalid_argument(std::string("vrp: ") + what + " must be empty or have one entry per node");
     }
-    if (distance[0][i] + distance[i][0] > max_route_distance) {
-      throw std::invalid_argument("vrp: customer " + std::to_string(i) + " is out of range (depot-customer-depot " +
-                                  "exceeds the route distance limit)");
+  };
+  sized(window.size(), "window");
+  sized(service.size(), "service");
+  sized(deadline.size(), "deadline");
+  sized(coords.size(), "coords");
+  sized(names.size(), "names");
+  for (std::size_t i = 0; i < window.size(); ++i) {
+    const TimeWindow w = window[i];
+    if (!std::isfinite(w.earliest) || std::isnan(w.latest) || !(w.earliest <= w.latest)) {
+      throw std::invalid_argument(
+          "vrp: time window of " + (i == 0 ? std::string("the depot") : nodeName(static_cast<int>(i))) +
+          " is empty or not finite (earliest " + num(w.earliest) + ", latest " + num(w.latest) + ")");
     }
   }
-  if (!(cost.speed_mps > 0.0)) throw std::invalid_argument("vrp: cost.speed_mps must be > 0");
-  if (!(cost.energy_coeff >= 0.0)) throw std::invalid_argument("vrp: cost.energy_coeff must be >= 0");
+  for (std::size_t i = 0; i < service.size(); ++i) {
+    if (!(service[i] >= 0.0) || !std::isfinite(service[i])) {
+      throw std::invalid_argument("vrp: service time of " + nodeName(static_cast<int>(i)) + " must be finite and >= 0");
+    }
+  }
+  for (std::size_t i = 1; i < deadline.size(); ++i) {
+    if (std::isnan(deadline[i]))
+      throw std::invalid_argument("vrp: deadline of " + nodeName(static_cast<int>(i)) + " is NaN");
+  }
+  for (std::size_t i = 1; i < n; ++i) {
+    const int c = static_cast<int>(i);
+    if (!(demand[i] >= 0.0)) throw std::invalid_argument("vrp: demand of " + nodeName(c) + " is negative");
+    if (demand[i] > capacity) throw std::invalid_argument("vrp: demand of " + nodeName(c) + " exceeds the capacity");
+    if (distance[0][i] + distance[i][0] > max_route_distance) {
+      throw std::invalid_argument("vrp: " + nodeName(c) +
+                                  " is out of range (depot-customer-depot exceeds the route distance limit)");
+    }
+    if (hasTimeWindows()) {
+      const RouteEvaluation alone = evaluateRoute(*this, {c});
+      if (alone.time_warp > kTimeEps) {
+        const TimeWindow w = windowOf(c);
+        const double arrive = std::max(windowOf(0).earliest + travelTime(0, c), w.earliest);
+        throw std::invalid_argument(
+            "vrp: the time window of " + nodeName(c) + " cannot be kept even by a vehicle serving it alone (" +
+            (arrive > w.latest + kTimeEps
+                 ? "earliest arrival " + num(arrive) + " after the window closes at " + num(w.latest)
+                 : "back at the depot at " + num(alone.return_time) + ", after the depot closes at " +
+                       num(windowOf(0).latest)) +
+            ")");
+      }
+    }
+  }
+}
+
+RouteEvaluation evaluateRoute(const VrpProblem& p, const Route& route) {
+  RouteEvaluation e;
+  if (route.empty()) return e;
+  for (int c : route) e.load += p.demand[static_cast<std::size_t>(c)];
+  double on_board = e.load + p.cost.return_load;
+  double t = p.windowOf(0).earliest;
+  int prev = 0;
+  const auto arrive = [&](int node) {
+    const double g = p.distance[static_cast<std::size_t>(prev)][static_cast<std::size_t>(node)];
+    e.distance += g;
+    e.energy += on_board * g;
+    t += g / p.cost.speed_mps;
+    const TimeWindow w = p.windowOf(node);
+    t = std::max(t, w.earliest);
+    if (t > w.latest) {
+      e.time_warp += t - w.latest;
+      t = w.latest;
+    }
+    prev = node;
+  };
+  for (int c : route) {
+    arrive(c);
+    const double late = t - p.deadlineOf(c);
+    if (late > 0.0) {
+      e.lateness += late;
+      ++e.late;
+    }
+    t += p.serviceOf(c);
+    on_board -= p.demand[static_cast<std::size_t>(c)];
+  }
+  on_board = p.cost.return_load;  // exactly, without the rounding of the subtractions above
+  arrive(0);
+  e.return_time = t;
+  e.flight_time = e.distance / p.cost.speed_mps;
+  e.cost = e.flight_time + p.cost.energy_coeff * e.energy + p.cost.lateness_weight * e.lateness;
+  return e;
 }
 
 double routeDistance(const VrpProblem& p, const Route& route) {
@@ -48,22 +157,32 @@ double routeLoad(const VrpProblem& p, const Route& route) {
 }
 
 double routeCost(const VrpProblem& p, const Route& route) {
-  if (route.empty()) return 0.0;
-  double on_board = routeLoad(p, route) + p.cost.return_load;
-  double time = 0.0;
-  double energy = 0.0;
+  return evaluateRoute(p, route).cost;
+}
+
+std::vector<double> serviceStartTimes(const VrpProblem& p, const Route& route) {
+  std::vector<double> starts;
+  double t = p.windowOf(0).earliest;
   int prev = 0;
   for (int c : route) {
-    const double g = p.distance[static_cast<std::size_t>(prev)][static_cast<std::size_t>(c)];
-    time += g / p.cost.speed_mps;
-    energy += on_board * g;
-    on_board -= p.demand[static_cast<std::size_t>(c)];
+    t = std::max(t + p.travelTime(prev, c), p.windowOf(c).earliest);
+    starts.push_back(t);
+    t += p.serviceOf(c);
     prev = c;
   }
-  const double back = p.distance[static_cast<std::size_t>(prev)][0];
-  time += back / p.cost.speed_mps;
-  energy += p.cost.return_load * back;
-  return time + p.cost.energy_coeff * energy;
+  return starts;
+}
+
+bool routeFeasible(const VrpProblem& p, const Route& route) {
+  if (route.empty()) return true;
+  const RouteEvaluation e = evaluateRoute(p, route);
+  return e.load <= p.capacity + kEps && e.distance <= p.max_route_distance + kEps && e.time_warp <= kTimeEps;
+}
+
+double routeUrgency(const VrpProblem& p, const Route& route) {
+  double u = std::numeric_limits<double>::infinity();
+  for (int c : route) u = std::min({u, p.deadlineOf(c), p.windowOf(c).latest});
+  return u;
 }
 
 double solutionCost(const VrpProblem& p, const std::vector<Route>& routes) {
@@ -79,15 +198,31 @@ std::string checkSolution(const VrpProblem& p, const VrpSolution& s) {
       if (c < 1 || static_cast<std::size_t>(c) >= p.demand.size()) {
         return "route " + std::to_string(r) + " visits unknown node " + std::to_string(c);
       }
-      if (seen[static_cast<std::size_t>(c)]++) return "customer " + std::to_string(c) + " is served twice";
+      if (seen[static_cast<std::size_t>(c)]++) return p.nodeName(c) + " is served twice";
     }
-    if (routeLoad(p, s.routes[r]) > p.capacity + 1e-9) return "route " + std::to_string(r) + " exceeds the capacity";
-    if (routeDistance(p, s.routes[r]) > p.max_route_distance + 1e-9) {
+    if (routeLoad(p, s.routes[r]) > p.capacity + kEps) return "route " + std::to_string(r) + " exceeds the capacity";
+    if (routeDistance(p, s.routes[r]) > p.max_route_distance + kEps) {
       return "route " + std::to_string(r) + " exceeds the route distance limit";
+    }
+    if (p.hasTimeWindows() && !s.routes[r].empty()) {
+      const std::vector<double> starts = serviceStartTimes(p, s.routes[r]);
+      for (std::size_t k = 0; k < starts.size(); ++k) {
+        const int c = s.routes[r][k];
+        if (starts[k] > p.windowOf(c).latest + kTimeEps) {
+          return "route " + std::to_string(r) + " serves " + p.nodeName(c) + " at " + num(starts[k]) +
+                 ", after its window closes at " + num(p.windowOf(c).latest);
+        }
+      }
+      const int last = s.routes[r].back();
+      const double back = starts.back() + p.serviceOf(last) + p.travelTime(last, 0);
+      if (back > p.windowOf(0).latest + kTimeEps) {
+        return "route " + std::to_string(r) + " returns to the depot at " + num(back) + ", after it closes at " +
+               num(p.windowOf(0).latest);
+      }
     }
   }
   for (std::size_t c = 1; c < seen.size(); ++c) {
-    if (!seen[c]) return "customer " + std::to_string(c) + " is not served";
+    if (!seen[c]) return p.nodeName(static_cast<int>(c)) + " is not served";
   }
   return {};
 }

@@ -78,7 +78,9 @@ endif()
 gmaponet_test_suite(logistics_tests
   SOURCES
     logistics/delivery_test.cpp
+    logistics/hgs_test.cpp
     logistics/router_test.cpp
+    logistics/solomon_test.cpp
   LIBS gmaponet::logistics gmaponet::experiments)
 
 gmaponet_test_suite(experiments_tests
@@ -100,7 +102,7 @@ gmaponet_test_suite(opt_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
-    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp
+    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp cli/route_cli_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json)
   # OMPL's log parser (Debian package ompl-demos, installed by scripts/setup.sh).
   find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)

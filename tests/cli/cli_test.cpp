@@ -19,7 +19,7 @@ using test::runGmaponet;
 
 TEST(Cli, HelpOnEveryCommand) {
   test::TempDir tmp;
-  for (const char* cmd : {"", "plan", "bench", "solve", "export", "train", "eval", "experiment"}) {
+  for (const char* cmd : {"", "plan", "bench", "solve", "route", "export", "train", "eval", "experiment"}) {
     const auto r = runGmaponet(std::string(cmd) + " --help", tmp);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;

@@ -108,16 +108,18 @@ TEST(Router, RespectsCapacityAndRouteDistanceOnRandomInstances) {
 
 TEST(Cvrplib, MalformedFilesNameFileAndLine) {
   test::TempDir tmp;
-  const std::string bad = tmp.write("bad.vrp", "NAME : x\nDIMENSION : 3\nCAPACITY : 10\nEDGE_WEIGHT_TYPE : EUC_2D\n"
-                                                "NODE_COORD_SECTION\n1 0 0\n2 a b\n");
+  const std::string bad = tmp.write("bad.vrp",
+                                    "NAME : x\nDIMENSION : 3\nCAPACITY : 10\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+                                    "NODE_COORD_SECTION\n1 0 0\n2 a b\n");
   try {
     (void)readCvrplib(bad);
     FAIL();
   } catch (const core::InputError& e) {
     EXPECT_EQ(e.field(), "line 7");
   }
-  const std::string over = tmp.write("over.vrp", "NAME : x\nDIMENSION : 2\nCAPACITY : 10\nEDGE_WEIGHT_TYPE : EUC_2D\n"
-                                                  "NODE_COORD_SECTION\n1 0 0\n2 3 4\nDEMAND_SECTION\n1 0\n2 11\nEOF\n");
+  const std::string over = tmp.write("over.vrp",
+                                     "NAME : x\nDIMENSION : 2\nCAPACITY : 10\nEDGE_WEIGHT_TYPE : EUC_2D\n"
+                                     "NODE_COORD_SECTION\n1 0 0\n2 3 4\nDEMAND_SECTION\n1 0\n2 11\nEOF\n");
   EXPECT_THROW((void)readCvrplib(over), core::InputError);
   EXPECT_THROW((void)readCvrplib(tmp.file("none.vrp")), core::InputError);
 }

@@ -1,0 +1,174 @@
+// `gmaponet route`: routing without a map, for benchmarks: CVRPLIB and Solomon instances, one file or
+// a folder, with the gap to the best known solution.
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "core/output_files.hpp"
+#include "experiments/routing.hpp"
+#include "logistics/cvrplib.hpp"
+
+namespace gmaponet::cli {
+
+namespace {
+
+struct RouteOptions {
+  std::string cvrp_file;
+  std::string vrptw_file;
+  std::string cvrp_dir;
+  std::string vrptw_dir;
+  std::string sol_file;
+  std::string method = "hgs";
+  double time_limit_s = 0.0;
+  std::int64_t iterations = 0;
+  std::int64_t no_improvement = 20000;
+  bool wall_clock = false;
+  std::vector<std::uint64_t> seeds{1};
+  std::string solomon_distance = "truncated";
+  std::string out_dir;
+};
+
+std::vector<experiments::RoutingInstance> instances(const RouteOptions& o) {
+  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty();
+  if (given != 1)
+    throw core::InputError("command line", "--cvrp", "give exactly one of --cvrp, --vrptw, --cvrp-dir, --vrptw-dir");
+  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty())) {
+    throw core::InputError("command line", "--sol",
+                           "with a folder, each instance's .sol is the file of the same name beside it");
+  }
+  if (o.solomon_distance != "truncated" && o.solomon_distance != "exact") {
+    throw core::InputError("command line", "--solomon-distance", "must be truncated or exact");
+  }
+  const auto distances = o.solomon_distance == "truncated" ? logistics::SolomonDistance::TruncatedOneDecimal
+                                                           : logistics::SolomonDistance::Exact;
+  using experiments::InstanceFormat;
+  if (!o.cvrp_file.empty()) return {experiments::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
+  if (!o.vrptw_file.empty()) {
+    return {experiments::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
+  }
+  if (!o.cvrp_dir.empty()) return experiments::loadRoutingFolder(o.cvrp_dir, InstanceFormat::Cvrplib);
+  return experiments::loadRoutingFolder(o.vrptw_dir, InstanceFormat::Solomon, distances);
+}
+
+logistics::RouterSettings routerSettings(const RouteOptions& o) {
+  logistics::RouterSettings s;
+  try {
+    s.method = logistics::routerMethodFromString(o.method);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--method", e.what());
+  }
+  s.hgs.time_limit_s = o.time_limit_s;
+  s.hgs.max_iterations = o.iterations;
+  s.hgs.max_iterations_without_improvement = o.no_improvement;
+  s.hgs.cpu_clock = !o.wall_clock;
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const char* flag = what.find("time_limit") != std::string::npos   ? "--time-limit-s"
+                       : what.find("without") != std::string::npos    ? "--no-improvement"
+                       : what.find("iterations") != std::string::npos ? "--iterations"
+                                                                      : "--method";
+    throw core::InputError("command line", flag, what);
+  }
+  if (o.seeds.empty()) throw core::InputError("command line", "--seeds", "needs at least one seed");
+  return s;
+}
+
+std::string describe(const experiments::RoutingRun& r) {
+  std::ostringstream s;
+  s << r.instance << " (" << r.customers << " customers, " << r.method << ", seed " << r.seed << "): cost "
+    << logistics::formatCost(r.solution.cost);
+  if (r.best_known) {
+    s.setf(std::ios::fixed);
+    s.precision(2);
+    s << ", best known " << logistics::formatCost(*r.best_known) << ", gap " << r.gap_pct << " %";
+  }
+  s.precision(1);
+  s << ", " << r.solution.routes.size() << " routes";
+  if (r.vehicles_allowed > 0) s << " (file's fleet: " << r.vehicles_allowed << ")";
+  s << ", " << r.cpu_seconds << " s CPU";
+  if (r.method == "hgs") s << " (best at " << r.best_cpu_seconds << " s), " << r.iterations << " iterations";
+  if (!r.check.empty()) s << ", INFEASIBLE: " << r.check;
+  return s.str();
+}
+
+int runRoute(const RouteOptions& o) {
+  const logistics::RouterSettings base = routerSettings(o);
+  const std::vector<experiments::RoutingInstance> list = instances(o);
+  std::vector<experiments::RoutingRun> runs;
+  core::OutputSet out(o.out_dir);
+  const bool single = list.size() == 1 && o.seeds.size() == 1;
+  bool all_feasible = true;
+  for (const auto& inst : list) {
+    for (std::uint64_t seed : o.seeds) {
+      logistics::RouterSettings s = base;
+      s.seed = seed;
+      runs.push_back(experiments::runRouting(inst, s));
+      const experiments::RoutingRun& r = runs.back();
+      all_feasible = all_feasible && r.check.empty();
+      std::cout << describe(r) << "\n" << std::flush;
+      const std::string sol = logistics::formatCvrpSolution(r.solution.routes, r.solution.cost);
+      if (single) {
+        std::cout << sol;
+        out.add("solution.sol", sol);
+      } else {
+        out.add("solutions/" + r.instance + ".seed" + std::to_string(seed) + ".sol", sol);
+      }
+    }
+  }
+  nlohmann::json summary{{"command", "route"}, {"method", o.method}, {"runs", nlohmann::json::array()}};
+  summary["limits"] = {{"time_limit_s", o.time_limit_s},
+                       {"clock", o.wall_clock ? "wall" : "cpu"},
+                       {"max_iterations", o.iterations},
+                       {"max_iterations_without_improvement", o.no_improvement}};
+  for (const auto& r : runs) summary["runs"].push_back(experiments::toJson(r));
+  out.add("results.csv", experiments::routingCsv(runs));
+  const std::string table = experiments::routingMarkdown(runs);
+  out.add("results.md", table);
+  std::vector<std::string> files = out.names();
+  files.push_back("summary.json");
+  summary["files"] = files;
+  out.add("summary.json", summary.dump(1) + "\n");
+  out.commit();
+  if (!single) std::cout << table;
+  std::cout << "  wrote " << o.out_dir << "/{" << (single ? "solution.sol," : "solutions/,")
+            << "results.csv,results.md,summary.json}\n";
+  return all_feasible ? 0 : 1;
+}
+
+}  // namespace
+
+CommandFn addRouteCommand(CLI::App& app) {
+  auto o = std::make_shared<RouteOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "route", "Route CVRPLIB / Solomon instances without a map (benchmarks: cost, gap to the best known, time)");
+  cmd->add_option("--cvrp", o->cvrp_file, "CVRPLIB .vrp instance");
+  cmd->add_option("--vrptw", o->vrptw_file, "Solomon VRPTW .txt instance");
+  cmd->add_option("--cvrp-dir", o->cvrp_dir, "Every .vrp of a folder (with the .sol of the same name when present)");
+  cmd->add_option("--vrptw-dir", o->vrptw_dir, "Every Solomon .txt of a folder (with .sol files beside them)");
+  cmd->add_option("--sol", o->sol_file, "Best known solution (.sol) of the single instance, for the gap");
+  cmd->add_option("--method", o->method, "hgs (hybrid genetic search) or construction (savings + ruin-and-recreate)")
+      ->capture_default_str();
+  cmd->add_option("--time-limit-s", o->time_limit_s, "HGS: stop after this many seconds (0: none; restarts until then)")
+      ->capture_default_str();
+  cmd->add_option("--iterations", o->iterations, "HGS: stop after this many iterations (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--no-improvement", o->no_improvement,
+                  "HGS: iterations without a better solution before stopping (restarting under --time-limit-s)")
+      ->capture_default_str();
+  cmd->add_flag("--wall-clock", o->wall_clock, "HGS: the time limit counts wall-clock time, not the search's CPU time");
+  cmd->add_option("--seeds", o->seeds, "One run per seed")->delimiter(',')->capture_default_str();
+  cmd->add_option("--solomon-distance", o->solomon_distance,
+                  "Solomon edges: truncated (to one decimal, the convention of the published optima) or exact")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out_dir, "Output folder")->required();
+  return [o] { return runRoute(*o); };
+}
+
+}  // namespace gmaponet::cli
