@@ -14,22 +14,6 @@ using core::Vec3;
 
 namespace {
 
-// Arc lengths within one cycle at which the mover's centre changes direction, from 0 to the cycle
-// length, ascending. Between two consecutive ones the centre moves along one straight piece.
-std::vector<double> turnArcs(const MovingObstacle& m) {
-  const auto& w = m.waypoints_m;
-  std::vector<double> cum{0.0};
-  for (std::size_t i = 1; i < w.size(); ++i) cum.push_back(cum.back() + (w[i] - w[i - 1]).norm());
-  if (m.mode == core::MotionMode::Loop) {
-    cum.push_back(cum.back() + (w.front() - w.back()).norm());
-    return cum;
-  }
-  const double open = cum.back();
-  std::vector<double> arcs = cum;
-  for (auto it = cum.rbegin() + 1; it != cum.rend(); ++it) arcs.push_back(2.0 * open - *it);
-  return arcs;
-}
-
 struct Box {
   Vec3 lo;
   Vec3 hi;
@@ -96,20 +80,9 @@ std::optional<MoverHit> TimedPathChecker::moverHit(const Vec3& a, const Vec3& b,
     const Vec3 h = m.half_extent_m + Vec3::Constant(margin_m_);
     auto vehicle = [&](double t) -> Vec3 { return duration > 0.0 ? Vec3(a + (b - a) * ((t - t_a) / duration)) : a; };
     breaks.assign({t_a});
-    const double cycle = m.cycleLength();
-    if (cycle > 0.0 && m.speed_mps > 0.0 && duration > 0.0) {
-      const std::vector<double> arcs = turnArcs(m);
-      const double s0 = (t_a + m.phase_s) * m.speed_mps;
-      const double s1 = (t_b + m.phase_s) * m.speed_mps;
-      for (double k = std::floor(s0 / cycle); k * cycle <= s1; k += 1.0) {
-        for (double arc : arcs) {
-          const double s = k * cycle + arc;
-          if (s > s0 && s < s1) {
-            const double t = s / m.speed_mps - m.phase_s;
-            if (t > breaks.back()) breaks.push_back(t);
-          }
-        }
-      }
+    if (duration > 0.0) {
+      const std::vector<double> turns = m.breakTimes(t_a, t_b);
+      breaks.insert(breaks.end(), turns.begin(), turns.end());
     }
     if (t_b > breaks.back() || breaks.size() == 1) breaks.push_back(t_b);
     for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {

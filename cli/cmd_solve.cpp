@@ -9,6 +9,7 @@
 #include "cli/planner_options.hpp"
 #include "cli/scenario_source.hpp"
 #include "core/error.hpp"
+#include "core/export/flight_formats.hpp"
 #include "core/output_files.hpp"
 #include "experiments/delivery.hpp"
 #include "experiments/planner_factory.hpp"
@@ -31,6 +32,13 @@ struct SolveOptions {
   int ruin_iterations = 3000;
   std::uint64_t router_seed = 1;
   double turnaround_s = 60.0;
+  std::string exports;  ///< flight formats of every sortie, e.g. "csv,json,qgc,plan,geojson"
+  std::string deconflict = "auto";
+  double separation_m = 10.0;
+  double pad_slot_s = 20.0;
+  double drop_hold_s = 5.0;
+  double max_delay_s = 1200.0;
+  double delay_cost = 1.0;
   std::string out_dir;
 };
 
@@ -39,7 +47,8 @@ logistics::DeliveryInstance resolveInstance(const SolveOptions& o) {
     throw core::InputError("command line", "--instance", "give exactly one of --instance and --cvrp");
   }
   if (!o.instance_file.empty()) return logistics::loadDelivery(o.instance_file);
-  if (!o.world.given()) throw core::InputError("command line", "--builtin", "--cvrp needs a map: --builtin or --scenario");
+  if (!o.world.given())
+    throw core::InputError("command line", "--builtin", "--cvrp needs a map: --builtin or --scenario");
   const core::Scenario scenario = o.world.resolve();
   logistics::CvrpPlacement placement;
   placement.layer = o.layer >= 0 ? o.layer : scenario.start.z;
@@ -50,21 +59,44 @@ logistics::DeliveryInstance resolveInstance(const SolveOptions& o) {
 }
 
 int runSolve(const SolveOptions& o) {
-  const logistics::DeliveryInstance instance = resolveInstance(o);
+  // Options are checked before anything is computed: bad input writes nothing.
+  const std::vector<core::io::FlightFormat> formats =
+      o.exports.empty() ? std::vector<core::io::FlightFormat>{} : core::io::parseFlightFormats(o.exports, "--export");
   experiments::DeliverySettings s;
   s.planner = o.planner;
   s.smoother = o.smoother;
-  s.planner_options = o.planner_options.resolve();
-  o.planner_options.checkFits(instance.scenario.world.grid(), instance.name);
   s.router.restarts = o.restarts;
   s.router.ruin_iterations = o.ruin_iterations;
   s.router.seed = o.router_seed;
   s.turnaround_s = o.turnaround_s;
+  s.separation_m = o.separation_m;
+  s.pad_slot_s = o.pad_slot_s;
+  s.drop_hold_s = o.drop_hold_s;
+  s.max_delay_s = o.max_delay_s;
+  s.delay_cost = o.delay_cost;
   try {
+    s.deconfliction = experiments::parseDeconfliction(o.deconflict);
     s.validate();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    throw core::InputError("command line", what.find("smoother") != std::string::npos ? "--smooth" : "--restarts", what);
+    // "delivery.<field> ..." names the option it came from.
+    static const std::vector<std::pair<std::string, std::string>> kOptions = {
+        {"smoother", "--smooth"},       {"deconfliction", "--deconflict"}, {"separation_m", "--separation-m"},
+        {"pad_slot_s", "--pad-slot-s"}, {"drop_hold_s", "--drop-hold-s"},  {"max_delay_s", "--max-delay-s"},
+        {"delay_cost", "--delay-cost"}, {"turnaround_s", "--turnaround-s"}};
+    std::string option = "--restarts";
+    for (const auto& [field, name] : kOptions) {
+      if (what.find(field) != std::string::npos) option = name;
+    }
+    throw core::InputError("command line", option, what);
+  }
+  const logistics::DeliveryInstance instance = resolveInstance(o);
+  s.planner_options = o.planner_options.resolve();
+  o.planner_options.checkFits(instance.scenario.world.grid(), instance.name);
+  if (!(s.separation_m > instance.scenario.uav.safety_radius_m)) {
+    throw core::InputError(
+        "command line", "--separation-m",
+        "must exceed the UAV's safety radius (" + std::to_string(instance.scenario.uav.safety_radius_m) + " m)");
   }
   (void)experiments::makePlanner(s.planner, s.planner_options);
   const experiments::DeliveryReport report = experiments::solveDelivery(instance, s);
@@ -72,17 +104,29 @@ int runSolve(const SolveOptions& o) {
   core::OutputSet out(o.out_dir);
   out.add("instance.json", logistics::toJson(instance).dump(1) + "\n");
   out.add("legs.csv", experiments::legsCsv(report));
-  nlohmann::json summary = experiments::toJson(report, instance);
+  out.add("sorties.csv", experiments::sortiesCsv(report));
+  out.add("fleet.csv", experiments::fleetCsv(report));
+  out.add("stops.csv", experiments::stopsCsv(instance));
+  out.add("map_top.csv", experiments::mapTopCsv(instance.scenario.world));
+  for (auto& [name, content] : experiments::deliveryFlightFiles(report, instance, formats)) out.add(name, content);
+  nlohmann::json summary = experiments::toJson(report, instance, s);
   std::vector<std::string> files = out.names();
   files.push_back("delivery.json");
   summary["files"] = files;
   out.add("delivery.json", summary.dump(1) + "\n");
   out.commit();
+  std::size_t exported = 0;
+  for (const auto& sortie : report.sorties) exported += sortie.exported() ? 1 : 0;
   std::cout << instance.name << ": " << toString(report.status) << ", " << instance.customers.size() << " customers in "
             << report.sorties.size() << " sorties on " << instance.fleet.count << " UAVs, F = " << report.total.total()
             << " (time " << report.total.time_s << " s, energy " << report.total.energy << "), distance "
             << report.distance_m << " m, makespan " << report.makespan_s << " s, validation "
-            << (report.all_valid ? "ok" : "FAILED") << "\n  wrote " << o.out_dir << "/{instance.json,legs.csv,delivery.json}\n";
+            << (report.all_valid ? "ok" : "FAILED") << "\n  fleet (" << toString(s.deconfliction)
+            << "): min separation " << report.separation.min_separation_m << " m, "
+            << report.separation.conflicts.size() << " conflicts";
+  if (!formats.empty()) std::cout << ", " << exported << " sortie missions";
+  std::cout << "\n  wrote " << o.out_dir << "/{instance.json,legs.csv,sorties.csv,fleet.csv,stops.csv,map_top.csv,"
+            << (formats.empty() ? "" : "uav-*/sortie-*/...,") << "delivery.json}\n";
   return report.status == experiments::DeliveryStatus::Solved ? 0 : 1;
 }
 
@@ -98,12 +142,27 @@ CommandFn addSolveCommand(CLI::App& app) {
   cmd->add_option("--fleet", o->fleet, "With --cvrp: number of UAVs")->capture_default_str();
   cmd->add_option("--capacity-kg", o->capacity_kg, "With --cvrp: payload per sortie, kg")->capture_default_str();
   cmd->add_option("--planner", o->planner, "Planner of every leg")->capture_default_str();
-  cmd->add_option("--smooth", o->smoother, "Trajectory stage of every leg: ipopt, nlopt or none")->capture_default_str();
+  cmd->add_option("--smooth", o->smoother, "Trajectory stage of every leg: ipopt, nlopt or none")
+      ->capture_default_str();
   o->planner_options.addOptions(*cmd);
   cmd->add_option("--restarts", o->restarts, "Router: savings restarts")->capture_default_str();
-  cmd->add_option("--ruin-iterations", o->ruin_iterations, "Router: ruin-and-recreate iterations")->capture_default_str();
+  cmd->add_option("--ruin-iterations", o->ruin_iterations, "Router: ruin-and-recreate iterations")
+      ->capture_default_str();
   cmd->add_option("--router-seed", o->router_seed, "Router: seed")->capture_default_str();
   cmd->add_option("--turnaround-s", o->turnaround_s, "Reload time between sorties, s")->capture_default_str();
+  cmd->add_option("--export", o->exports,
+                  "Per-sortie missions uav-U/sortie-S/{trajectory.csv,trajectory.json,mission.waypoints,mission.plan} "
+                  "and fleet.geojson: comma-separated csv, json, qgc, plan, geojson, all");
+  cmd->add_option("--deconflict", o->deconflict, "Keeping own UAVs apart: none, delay, reroute or auto (the cheaper)")
+      ->capture_default_str();
+  cmd->add_option("--separation-m", o->separation_m, "Least distance between own UAVs, m")->capture_default_str();
+  cmd->add_option("--pad-slot-s", o->pad_slot_s, "Duration of a take-off or landing at the depot pad, s")
+      ->capture_default_str();
+  cmd->add_option("--drop-hold-s", o->drop_hold_s, "Hover at each customer while the parcel is released, s")
+      ->capture_default_str();
+  cmd->add_option("--max-delay-s", o->max_delay_s, "Longest departure delay tried, s")->capture_default_str();
+  cmd->add_option("--delay-cost", o->delay_cost, "Eq 32 seconds per second of departure delay when choosing")
+      ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Output folder")->required();
   return [o] { return runSolve(*o); };
 }

@@ -14,6 +14,7 @@ add_library(gmaponet_core
   stop_request.cpp
   trajectory.cpp
   uav.cpp
+  separation.cpp
   validator.cpp
   voxel_grid.cpp
   world.cpp

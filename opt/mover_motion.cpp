@@ -28,6 +28,11 @@ core::Vec3 alongWithDirection(const std::vector<core::Vec3>& pts, double s, bool
 
 MoverState moverState(const core::MovingObstacle& mover, double t_s) {
   MoverState st;
+  if (mover.mode == core::MotionMode::Timed) {
+    st.position_m = mover.positionAt(t_s);
+    st.velocity_mps = mover.velocityAt(t_s);
+    return st;
+  }
   const double cycle = mover.cycleLength();
   if (cycle <= 0.0 || mover.speed_mps <= 0.0) {
     st.position_m = mover.waypoints_m.front();

@@ -13,7 +13,8 @@ struct MoverState {
 };
 
 /// Same position as core::MovingObstacle::positionAt (constant speed along the polyline, ping-pong or
-/// loop, with the phase), plus the velocity of the leg the obstacle is on.
+/// loop, with the phase; or the timetable of a Timed obstacle), plus the velocity of the leg the
+/// obstacle is on.
 MoverState moverState(const core::MovingObstacle& mover, double t_s);
 
 }  // namespace gmaponet::opt

@@ -17,6 +17,11 @@
       violins); Tables 1/2 also write fig-bars.png (Figures 13-14: grouped NCE and AR bars by NE with
       their intervals, hatched where NCE is a censored lower bound); Table 3 draws Figure 16 (FRV and
       OASR bars). The paper's numbers are black marks.
+  scripts/plot.py delivery OUT_DIR --out delivery.png
+      `gmaponet solve --out OUT_DIR`: the map from above (map_top.csv, shaded by obstacle height),
+      the depot and the customers (stops.csv), every sortie's flight coloured by UAV (fleet.csv),
+      and a Gantt chart of the sorties per UAV over time (sorties.csv: ground delay hatched, flight
+      solid, take-off and landing slots dark; legs.csv: a tick at each drop).
 
 Uses /usr/bin/python3 on purpose: the Debian interpreter is the one that sees python3-matplotlib.
 Exit code 2 with one message naming the file and column for a missing file or column.
@@ -286,6 +291,81 @@ def plot_study(args):
         fig2.savefig(bars_path + ".tmp.png", dpi=110)
         os.replace(bars_path + ".tmp.png", bars_path)
         print(f"wrote {bars_path}")
+def plot_delivery(args):
+    d = args.out_dir
+    map_path, stops_path = os.path.join(d, "map_top.csv"), os.path.join(d, "stops.csv")
+    fleet_path, sorties_path = os.path.join(d, "fleet.csv"), os.path.join(d, "sorties.csv")
+    legs_path = os.path.join(d, "legs.csv")
+    stops = read_csv(stops_path, ["kind", "name", "x_m", "y_m"])
+    fleet = read_csv(fleet_path, ["uav", "sortie", "t_s", "x_m", "y_m", "phase"])
+    sorties = read_csv(sorties_path, ["uav", "sortie", "ready_s", "depart_s", "return_s"])
+    legs = read_csv(legs_path, ["uav", "sortie", "to", "arrive_s"])
+    # An empty map (no obstacle above the ground) is a valid map: only the header is required.
+    blocks = []
+    if not os.path.isfile(map_path):
+        raise InputError(f"{map_path}: file not found")
+    with open(map_path, newline="") as f:
+        reader = csv.DictReader(f)
+        for column in ["x_m", "y_m", "cell_m", "top_m"]:
+            if column not in (reader.fieldnames or []):
+                raise InputError(f"{map_path}: missing column '{column}'")
+        blocks = list(reader)
+    uavs = sorted({int(number(sorties_path, r, "uav")) for r in sorties})
+    colours = {u: plt.get_cmap("tab10")(i % 10) for i, u in enumerate(uavs)}
+    fig, (ax_map, ax_gantt) = plt.subplots(1, 2, figsize=(15, 6.2), gridspec_kw={"width_ratios": [1, 1.3]})
+
+    if blocks:
+        tops = [number(map_path, b, "top_m") for b in blocks]
+        high = max(tops) or 1.0
+        for b, top in zip(blocks, tops):
+            cell = number(map_path, b, "cell_m")
+            ax_map.add_patch(plt.Rectangle((number(map_path, b, "x_m"), number(map_path, b, "y_m")), cell, cell,
+                                           color=plt.get_cmap("Greys")(0.25 + 0.6 * top / high), lw=0))
+    for u in uavs:
+        first = True
+        for s in sorted({int(number(fleet_path, r, "sortie")) for r in fleet if int(number(fleet_path, r, "uav")) == u}):
+            pts = [r for r in fleet if int(number(fleet_path, r, "uav")) == u and int(number(fleet_path, r, "sortie")) == s]
+            ax_map.plot([number(fleet_path, r, "x_m") for r in pts], [number(fleet_path, r, "y_m") for r in pts],
+                        color=colours[u], lw=1.2, alpha=0.85, label=f"UAV {u + 1}" if first else None)
+            first = False
+    depot = [r for r in stops if r["kind"] == "depot"]
+    customers = [r for r in stops if r["kind"] == "customer"]
+    ax_map.scatter([number(stops_path, r, "x_m") for r in customers], [number(stops_path, r, "y_m") for r in customers],
+                   s=22, color="black", zorder=3, label="customers")
+    ax_map.scatter([number(stops_path, r, "x_m") for r in depot], [number(stops_path, r, "y_m") for r in depot],
+                   s=160, marker="*", color="gold", edgecolor="black", zorder=4, label="depot")
+    ax_map.set(xlabel="x (east), m", ylabel="y (north), m", aspect="equal", title="sorties from above")
+    ax_map.autoscale_view()
+    ax_map.legend(fontsize="small", loc="upper right")
+
+    slot = 0.0
+    takeoffs = [r for r in fleet if r["phase"] == "takeoff"]
+    if takeoffs and sorties:
+        first = sorties[0]
+        start = [r for r in takeoffs if r["uav"] == first["uav"] and r["sortie"] == first["sortie"]]
+        if start:
+            slot = number(sorties_path, first, "depart_s") - number(fleet_path, start[0], "t_s")
+    for r in sorties:
+        u = int(number(sorties_path, r, "uav"))
+        ready, depart = number(sorties_path, r, "ready_s"), number(sorties_path, r, "depart_s")
+        ret = number(sorties_path, r, "return_s")
+        if depart > ready:
+            ax_gantt.barh(u, depart - ready, left=ready, height=0.5, color="none", edgecolor=colours[u], hatch="//")
+        ax_gantt.barh(u, ret - depart, left=depart, height=0.5, color=colours[u], alpha=0.85)
+        if slot > 0.0:
+            ax_gantt.barh(u, slot, left=depart - slot, height=0.5, color="dimgrey")
+            ax_gantt.barh(u, slot, left=ret, height=0.5, color="dimgrey")
+        ax_gantt.text((depart + ret) / 2, u, str(int(number(sorties_path, r, "sortie")) + 1), ha="center",
+                      va="center", fontsize=8, color="white")
+    for leg in legs:
+        if leg["to"] != "depot" and float(leg["arrive_s"] or 0) > 0:
+            u = int(number(legs_path, leg, "uav"))
+            t = number(legs_path, leg, "arrive_s")
+            ax_gantt.plot([t, t], [u - 0.25, u + 0.25], color="black", lw=0.8)
+    ax_gantt.set(xlabel="t, s", ylabel="UAV", yticks=uavs, yticklabels=[str(u + 1) for u in uavs],
+                 title="sorties per UAV (hatched: ground delay, grey: take-off / landing, ticks: drops)")
+    ax_gantt.invert_yaxis()
+    ax_gantt.grid(alpha=0.3, axis="x")
     return fig
 
 
@@ -307,6 +387,9 @@ def main(argv):
     p.add_argument("--table", required=True, choices=["table1", "table2", "table3", "fig9", "fig10"])
     p.add_argument("--window", type=int, default=10)
     p.set_defaults(draw=plot_study)
+    p = sub.add_parser("delivery", help="map, sorties by UAV and Gantt chart of gmaponet solve")
+    p.add_argument("out_dir", metavar="OUT_DIR")
+    p.set_defaults(draw=plot_delivery)
     for p in sub.choices.values():
         p.add_argument("--out", required=True, metavar="FILE.png")
     args = parser.parse_args(argv)

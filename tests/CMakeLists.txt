@@ -30,6 +30,7 @@ gmaponet_test_suite(core_tests
     core/export_geo_test.cpp
     core/input_limits_test.cpp
     core/output_files_test.cpp
+    core/separation_test.cpp
   LIBS gmaponet::core)
 
 # Hostile-input builds (GMAPONET_PARSERS_ONLY: the sanitizer and fuzz builds) stop here, with the
@@ -85,6 +86,7 @@ gmaponet_test_suite(logistics_tests
 
 gmaponet_test_suite(experiments_tests
   SOURCES
+    experiments/fleet_test.cpp
     experiments/leg_test.cpp
     experiments/study_stats_test.cpp
     experiments/study_test.cpp

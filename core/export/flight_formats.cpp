@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
+#include "core/io/json_reader.hpp"
 
 namespace gmaponet::core::io {
 
@@ -21,20 +22,30 @@ std::string fixed(double v, int decimals) {
 constexpr int kDegreeDecimals = 10;
 constexpr int kMetreDecimals = 4;
 
-// One mission item in the order the two mission formats share.
-struct MissionItem {
-  int frame = 0;
-  int command = 0;
-  double params[4] = {0.0, 0.0, 0.0, 0.0};
-  double lat = 0.0;
-  double lon = 0.0;
-  double alt = 0.0;
-  bool has_position = false;
-};
+MissionItem positioned(int command, const TrackPoint& p, const FlightTrack& track) {
+  MissionItem it;
+  it.frame = kMavFrameGlobalRelativeAlt;
+  it.command = command;
+  it.lat = p.geo.latitude_deg;
+  it.lon = p.geo.longitude_deg;
+  it.alt = p.geo.altitude_m - track.home.altitude_m;
+  it.has_position = true;
+  return it;
+}
+
+MissionItem waypoint(const TrackPoint& p, const FlightTrack& track, double hold_s, double radius) {
+  MissionItem wp = positioned(kMavCmdNavWaypoint, p, track);
+  wp.params[0] = hold_s;
+  wp.params[1] = radius;
+  return wp;
+}
+
+}  // namespace
 
 std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSettings& settings) {
   settings.validate();
   const double radius = acceptanceRadius(track, settings);
+  const MissionActions& actions = track.actions;
   std::vector<MissionItem> items;
   double commanded = -1.0;
   const std::size_t n = track.points.size();
@@ -48,16 +59,22 @@ std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSet
       ++j;
     }
     const TrackPoint& p = track.points[i];
-    MissionItem wp;
-    wp.frame = kMavFrameGlobalRelativeAlt;
-    wp.command = kMavCmdNavWaypoint;
-    wp.params[0] = hold_s;
-    wp.params[1] = radius;
-    wp.lat = p.geo.latitude_deg;
-    wp.lon = p.geo.longitude_deg;
-    wp.alt = p.geo.altitude_m - track.home.altitude_m;
-    wp.has_position = true;
-    items.push_back(wp);
+    const bool drop = std::binary_search(actions.drops.begin(), actions.drops.end(), i);
+    if (i == 0 && actions.takeoff) {
+      items.push_back(positioned(kMavCmdNavTakeoff, p, track));
+      if (hold_s > 0.0) items.push_back(waypoint(p, track, hold_s, radius));
+    } else if (drop) {
+      items.push_back(waypoint(p, track, 0.0, radius));
+      items.push_back(waypoint(p, track, hold_s, radius));
+      MissionItem release;
+      release.frame = kMavFrameMission;
+      release.command = kMavCmdDoGripper;
+      release.params[0] = 1.0;
+      release.params[1] = kGripperActionRelease;
+      items.push_back(release);
+    } else {
+      items.push_back(waypoint(p, track, hold_s, radius));
+    }
     const double leg_speed = track.points[j].speed_mps;
     if (j + 1 < n && (commanded < 0.0 || std::abs(leg_speed - commanded) > settings.speed_change_threshold_mps)) {
       MissionItem speed;
@@ -71,10 +88,15 @@ std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSet
     }
     i = j + 1;
   }
+  if (actions.land) {
+    TrackPoint home_point;
+    home_point.geo = track.home;
+    MissionItem land = positioned(kMavCmdNavLand, home_point, track);
+    land.alt = 0.0;
+    items.push_back(land);
+  }
   return items;
 }
-
-}  // namespace
 
 void MissionSettings::validate() const {
   if (!std::isfinite(acceptance_radius_m)) throw std::invalid_argument("mission.acceptance_radius_m must be finite");
@@ -189,22 +211,32 @@ nlohmann::json trajectoryGeoJson(const FlightTrack& track) {
 
 std::string toString(FlightFormat format) {
   switch (format) {
-    case FlightFormat::Csv: return "csv";
-    case FlightFormat::Json: return "json";
-    case FlightFormat::Qgc: return "qgc";
-    case FlightFormat::Plan: return "plan";
-    case FlightFormat::GeoJson: return "geojson";
+    case FlightFormat::Csv:
+      return "csv";
+    case FlightFormat::Json:
+      return "json";
+    case FlightFormat::Qgc:
+      return "qgc";
+    case FlightFormat::Plan:
+      return "plan";
+    case FlightFormat::GeoJson:
+      return "geojson";
   }
   return "unknown";
 }
 
 std::string fileName(FlightFormat format) {
   switch (format) {
-    case FlightFormat::Csv: return "trajectory.csv";
-    case FlightFormat::Json: return "trajectory.json";
-    case FlightFormat::Qgc: return "mission.waypoints";
-    case FlightFormat::Plan: return "mission.plan";
-    case FlightFormat::GeoJson: return "trajectory.geojson";
+    case FlightFormat::Csv:
+      return "trajectory.csv";
+    case FlightFormat::Json:
+      return "trajectory.json";
+    case FlightFormat::Qgc:
+      return "mission.waypoints";
+    case FlightFormat::Plan:
+      return "mission.plan";
+    case FlightFormat::GeoJson:
+      return "trajectory.geojson";
   }
   return "unknown";
 }
@@ -240,15 +272,121 @@ std::vector<std::pair<std::string, std::string>> renderFlightFiles(const FlightT
   for (FlightFormat f : formats) {
     std::string content;
     switch (f) {
-      case FlightFormat::Csv: content = trajectoryCsv(track); break;
-      case FlightFormat::Json: content = trajectoryJson(track).dump(1) + "\n"; break;
-      case FlightFormat::Qgc: content = missionWaypoints(track, settings); break;
-      case FlightFormat::Plan: content = missionPlan(track, settings).dump(4) + "\n"; break;
-      case FlightFormat::GeoJson: content = trajectoryGeoJson(track).dump(1) + "\n"; break;
+      case FlightFormat::Csv:
+        content = trajectoryCsv(track);
+        break;
+      case FlightFormat::Json:
+        content = trajectoryJson(track).dump(1) + "\n";
+        break;
+      case FlightFormat::Qgc:
+        content = missionWaypoints(track, settings);
+        break;
+      case FlightFormat::Plan:
+        content = missionPlan(track, settings).dump(4) + "\n";
+        break;
+      case FlightFormat::GeoJson:
+        content = trajectoryGeoJson(track).dump(1) + "\n";
+        break;
     }
     files.emplace_back(fileName(f), std::move(content));
   }
   return files;
+}
+
+namespace {
+
+// Parses a number of a WPL row; throws naming the line and the column.
+double wplNumber(const std::string& field, const std::string& source, std::size_t line, const char* column) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(field, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != field.size() || !std::isfinite(v)) {
+    throw InputError(source, "line " + std::to_string(line), std::string(column) + " is not a number: '" + field + "'");
+  }
+  return v;
+}
+
+}  // namespace
+
+MissionFile readMissionWaypoints(const std::string& text, const std::string& source) {
+  std::stringstream ss(text);
+  std::string row;
+  std::size_t line = 0;
+  MissionFile file;
+  bool have_home = false;
+  while (std::getline(ss, row)) {
+    ++line;
+    if (!row.empty() && row.back() == '\r') row.pop_back();
+    if (line == 1) {
+      if (row != "QGC WPL 110") throw InputError(source, "line 1", "expected the header 'QGC WPL 110'");
+      continue;
+    }
+    if (row.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream rs(row);
+    std::string part;
+    while (std::getline(rs, part, '\t')) f.push_back(part);
+    if (f.size() != 12) {
+      throw InputError(source, "line " + std::to_string(line),
+                       "expected 12 tab-separated fields, got " + std::to_string(f.size()));
+    }
+    static const char* kColumns[12] = {"INDEX", "CURRENT_WP", "COORD_FRAME", "COMMAND", "P1",  "P2",
+                                       "P3",    "P4",         "LAT",         "LON",     "ALT", "AUTOCONTINUE"};
+    double v[12];
+    for (int k = 0; k < 12; ++k) v[k] = wplNumber(f[static_cast<std::size_t>(k)], source, line, kColumns[k]);
+    const std::size_t expected = have_home ? file.items.size() + 1 : 0;
+    if (v[0] != static_cast<double>(expected)) {
+      throw InputError(source, "line " + std::to_string(line), "INDEX must be " + std::to_string(expected));
+    }
+    if (!have_home) {
+      file.home = {v[8], v[9], v[10]};
+      have_home = true;
+      continue;
+    }
+    MissionItem it;
+    it.frame = static_cast<int>(v[2]);
+    it.command = static_cast<int>(v[3]);
+    for (int k = 0; k < 4; ++k) it.params[k] = v[4 + k];
+    it.has_position = it.frame != kMavFrameMission;
+    it.lat = v[8];
+    it.lon = v[9];
+    it.alt = v[10];
+    file.items.push_back(it);
+  }
+  if (line == 0) throw InputError(source, "line 1", "expected the header 'QGC WPL 110'");
+  if (!have_home) throw InputError(source, "line 2", "no home row");
+  return file;
+}
+
+MissionFile readMissionPlan(const nlohmann::json& plan, const std::string& source) {
+  const JsonField root(plan, source);
+  if (root.at("fileType").string() != "Plan") root.at("fileType").fail("expected \"Plan\"");
+  const JsonField mission = root.at("mission");
+  const JsonField home = mission.at("plannedHomePosition");
+  if (home.size() != 3) home.fail("expected [lat, lon, alt]");
+  MissionFile file;
+  file.home = {home.at(std::size_t{0}).number(), home.at(1).number(), home.at(2).number()};
+  const JsonField items = mission.at("items");
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const JsonField f = items.at(k);
+    if (f.at("type").string() != "SimpleItem") f.at("type").fail("expected \"SimpleItem\"");
+    MissionItem it;
+    it.command = f.at("command").integer();
+    it.frame = f.at("frame").integer();
+    const JsonField params = f.at("params");
+    if (params.size() != 7) params.fail("expected 7 parameters");
+    for (std::size_t q = 0; q < 4; ++q) it.params[q] = params.at(q).raw().is_null() ? 0.0 : params.at(q).number();
+    it.has_position = it.frame != kMavFrameMission;
+    it.lat = params.at(4).number();
+    it.lon = params.at(5).number();
+    it.alt = params.at(6).number();
+    file.items.push_back(it);
+  }
+  return file;
 }
 
 }  // namespace gmaponet::core::io

@@ -47,8 +47,7 @@ FlightTrack makeFlightTrack(const Trajectory& trajectory, const World& world, co
     p.local_m = trajectory.positions_m[i];
     if (track.altitude_from_eq33) {
       // A 2D map says nothing about height: every altitude is outside the band, so eq 33 corrects it.
-      p.local_m.z() =
-          correctAltitude(uav, world.terrainAt(p.local_m), -std::numeric_limits<double>::infinity());
+      p.local_m.z() = correctAltitude(uav, world.terrainAt(p.local_m), -std::numeric_limits<double>::infinity());
     }
     p.geo = frame.toGeo(p.local_m);
     p.speed_mps = trajectory.speeds_mps[std::min(i, n - 2)];
@@ -73,26 +72,30 @@ nlohmann::json trajectoryJson(const FlightTrack& track) {
                       {"speed_mps", p.speed_mps}});
   }
   const Trajectory t = track.trajectory();
-  return {{"format", kFormat},
-          {"version", kVersion},
-          {"name", track.name},
-          {"origin",
-           {{"latitude_deg", track.origin.latitude_deg},
-            {"longitude_deg", track.origin.longitude_deg},
-            {"altitude_m", track.origin.altitude_m}}},
-          {"home",
-           {{"x_m", track.home_m.x()},
-            {"y_m", track.home_m.y()},
-            {"z_m", track.home_m.z()},
-            {"lat_deg", track.home.latitude_deg},
-            {"lon_deg", track.home.longitude_deg},
-            {"alt_m", track.home.altitude_m}}},
-          {"load_kg", track.load_kg},
-          {"cruise_speed_mps", track.cruise_speed_mps},
-          {"altitude_from_eq33", track.altitude_from_eq33},
-          {"length_m", t.length()},
-          {"duration_s", t.duration()},
-          {"points", points}};
+  nlohmann::json j = {{"format", kFormat},
+                      {"version", kVersion},
+                      {"name", track.name},
+                      {"origin",
+                       {{"latitude_deg", track.origin.latitude_deg},
+                        {"longitude_deg", track.origin.longitude_deg},
+                        {"altitude_m", track.origin.altitude_m}}},
+                      {"home",
+                       {{"x_m", track.home_m.x()},
+                        {"y_m", track.home_m.y()},
+                        {"z_m", track.home_m.z()},
+                        {"lat_deg", track.home.latitude_deg},
+                        {"lon_deg", track.home.longitude_deg},
+                        {"alt_m", track.home.altitude_m}}},
+                      {"load_kg", track.load_kg},
+                      {"cruise_speed_mps", track.cruise_speed_mps},
+                      {"altitude_from_eq33", track.altitude_from_eq33},
+                      {"length_m", t.length()},
+                      {"duration_s", t.duration()},
+                      {"points", points}};
+  if (track.actions.any()) {
+    j["actions"] = {{"takeoff", track.actions.takeoff}, {"land", track.actions.land}, {"drops", track.actions.drops}};
+  }
+  return j;
 }
 
 namespace {
@@ -155,9 +158,28 @@ FlightTrack readTrajectoryJson(const nlohmann::json& json, const std::string& so
   } catch (const std::invalid_argument& e) {
     points.fail(e.what());
   }
+  if (root.has("actions")) {
+    const JsonField actions = root.at("actions");
+    actions.allowOnly({"takeoff", "land", "drops"});
+    track.actions.takeoff = actions.has("takeoff") && actions.at("takeoff").boolean();
+    track.actions.land = actions.has("land") && actions.at("land").boolean();
+    if (actions.has("drops")) {
+      const JsonField drops = actions.at("drops");
+      for (std::size_t k = 0; k < drops.size(); ++k) {
+        const int i = drops.at(k).integer();
+        if (i < 0 || static_cast<std::size_t>(i) >= track.points.size()) drops.at(k).fail("is not a point index");
+        if (!track.actions.drops.empty() && static_cast<std::size_t>(i) <= track.actions.drops.back()) {
+          drops.at(k).fail("drops must be ascending");
+        }
+        track.actions.drops.push_back(static_cast<std::size_t>(i));
+      }
+    }
+  }
   return track;
 }
 
-FlightTrack loadTrajectoryJson(const std::string& path) { return readTrajectoryJson(readJsonFile(path), path); }
+FlightTrack loadTrajectoryJson(const std::string& path) {
+  return readTrajectoryJson(readJsonFile(path), path);
+}
 
 }  // namespace gmaponet::core::io

@@ -55,7 +55,15 @@ constexpr UavField kUavFields[] = {
 };
 
 std::string modeName(MotionMode m) {
-  return m == MotionMode::PingPong ? "ping_pong" : "loop";
+  switch (m) {
+    case MotionMode::PingPong:
+      return "ping_pong";
+    case MotionMode::Loop:
+      return "loop";
+    case MotionMode::Timed:
+      return "timed";
+  }
+  return "ping_pong";
 }
 
 bool belowTerrain(const World& w, const Cell& c) {
@@ -125,6 +133,7 @@ json toJson(const Scenario& s) {
                       {"mode", modeName(m.mode)},
                       {"half_extent_m", vecJson(m.half_extent_m)},
                       {"phase_s", m.phase_s}});
+    if (m.mode == MotionMode::Timed) movers.back()["times_s"] = m.times_s;
   }
   world["moving_obstacles"] = movers;
 
@@ -217,7 +226,7 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
     const JsonField mf = wf.at("moving_obstacles");
     for (std::size_t i = 0; i < mf.size(); ++i) {
       const JsonField o = mf.at(i);
-      o.allowOnly({"waypoints_m", "speed_mps", "mode", "half_extent_m", "phase_s"});
+      o.allowOnly({"waypoints_m", "speed_mps", "mode", "half_extent_m", "phase_s", "times_s"});
       MovingObstacle m;
       const JsonField path = o.at("waypoints_m");
       if (path.size() == 0) path.fail("needs at least one waypoint");
@@ -228,9 +237,18 @@ Scenario scenarioFromJson(const json& json_value, const std::string& source, con
         m.mode = MotionMode::PingPong;
       } else if (mode == "loop") {
         m.mode = MotionMode::Loop;
+      } else if (mode == "timed") {
+        m.mode = MotionMode::Timed;
+        const JsonField tf = o.at("times_s");
+        if (tf.size() != m.waypoints_m.size()) tf.fail("needs one time per waypoint");
+        for (std::size_t k = 0; k < tf.size(); ++k) {
+          m.times_s.push_back(tf.at(k).number());
+          if (k > 0 && m.times_s[k] < m.times_s[k - 1]) tf.at(k).fail("times must not decrease");
+        }
       } else {
-        o.at("mode").fail("expected \"ping_pong\" or \"loop\", got \"" + mode + "\"");
+        o.at("mode").fail("expected \"ping_pong\", \"loop\" or \"timed\", got \"" + mode + "\"");
       }
+      if (m.mode != MotionMode::Timed && o.has("times_s")) o.at("times_s").fail("only for \"mode\": \"timed\"");
       if (o.has("half_extent_m")) {
         m.half_extent_m = vecFrom(o.at("half_extent_m"));
         if (!(m.half_extent_m.array() > 0.0).all()) o.at("half_extent_m").fail("every half extent must be > 0");

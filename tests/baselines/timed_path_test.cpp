@@ -33,7 +33,11 @@ core::World moverWorld() {
   core::MovingObstacle parked;
   parked.waypoints_m = {{150.0, 150.0, 10.0}};
   parked.half_extent_m = {20.0, 5.0, 5.0};
-  return core::World(g, {}, {ping, loop, parked}, core::GeoOrigin{}, 1.0);
+  // Another vehicle's trajectory: diagonal across the map, a hover, and back (at most 12.3 m/s).
+  const core::MovingObstacle timed =
+      core::MovingObstacle::timed({{20.0, 280.0, 20.0}, {280.0, 20.0, 40.0}, {280.0, 20.0, 40.0}, {20.0, 280.0, 20.0}},
+                                  {10.0, 40.0, 60.0, 90.0}, {6.0, 6.0, 6.0});
+  return core::World(g, {}, {ping, loop, parked, timed}, core::GeoOrigin{}, 1.0);
 }
 
 TEST(TimedPathChecker, MoverHitsAgreeWithDenseSampling) {
@@ -99,8 +103,8 @@ TEST(TimedPathShortening, KeepsTimedPathsValidAndNeverLonger) {
   ps.density = 0.2;
   ps.moving = 5;
   ps.seed = 21;
-  for (const core::Scenario& sc : {core::builtinScenario("paper-3d"), core::builtinScenario("paper-flight"),
-                                   core::generateProcedural(ps)}) {
+  for (const core::Scenario& sc :
+       {core::builtinScenario("paper-3d"), core::builtinScenario("paper-flight"), core::generateProcedural(ps)}) {
     const TimedPathChecker checker(sc.world);
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       baselines::OmplSettings s;
@@ -151,7 +155,7 @@ TEST(TimedPathShortening, KeepsADetourThatTimingRequires) {
   for (const auto* p : {&pruned, &cut}) {
     EXPECT_TRUE(checker.pathFree(*p, 0.0));
     EXPECT_TRUE(core::validatePath(world, *p, checker.times(*p, 0.0)).ok());
-    EXPECT_GT(core::polylineLength(*p), 190.0 + 1.0);  // not the straight line
+    EXPECT_GT(core::polylineLength(*p), 190.0 + 1.0);                   // not the straight line
     EXPECT_LT(core::polylineLength(*p), core::polylineLength(detour));  // but shorter than the detour
   }
 }

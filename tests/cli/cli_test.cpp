@@ -2,12 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
 #include <ostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "core/builtin_scenarios.hpp"
+#include "core/export/flight_formats.hpp"
+#include "core/export/flight_track.hpp"
+#include "core/export/geo_frame.hpp"
 #include "core/io/scenario_json.hpp"
 #include "tests/cli/cli_runner.hpp"
 
@@ -104,6 +110,110 @@ TEST(Cli, SolveACvrplibInstanceEndToEnd) {
   ASSERT_EQ(again.code, 0) << again.err;
   const auto j2 = nlohmann::json::parse(test::readAll(tmp.file("again") + "/delivery.json"));
   EXPECT_DOUBLE_EQ(j2["F"].get<double>(), j["F"].get<double>());
+}
+
+// Every mission `solve --export all` writes parses back with the readers and says what the sortie's
+// trajectory says: take-off at the depot, a release at each customer, the landing, the same points.
+TEST(CliDelivery, EveryExportedMissionParsesBackAndMatchesItsTrajectory) {
+  test::TempDir tmp;
+  const std::string f = tmp.write("lane.json", R"({
+    "version": 1, "name": "lane",
+    "scenario": {"version": 1, "name": "lane-world", "start": [0, 3, 1], "goal": [1, 3, 1],
+                 "world": {"size": [40, 7, 3], "cell_size_m": 20.0, "obstacle_boxes": [{"min": [20, 0, 0], "max": [21, 4, 2]}]},
+                 "uav": {"min_clearance_m": 5.0}},
+    "depot": [0, 3, 1],
+    "customers": [{"name": "a", "cell": [33, 3, 1], "load_kg": 0.5}, {"name": "b", "cell": [39, 6, 1], "load_kg": 0.5},
+                  {"name": "c", "cell": [30, 0, 1], "load_kg": 1.0}],
+    "fleet": {"count": 2, "capacity_kg": 1.0}})");
+  const std::string out = tmp.file("o");
+  const auto r = runGmaponet("solve --instance " + f + " --ruin-iterations 100 --export all --out " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(test::readAll(out + "/delivery.json"));
+  EXPECT_TRUE(j["all_valid"].get<bool>());
+  EXPECT_GE(j["min_separation_m"].get<double>(), 10.0);
+  const auto files = j["files"].get<std::vector<std::string>>();
+  const auto has = [&](const std::string& name) { return std::find(files.begin(), files.end(), name) != files.end(); };
+  EXPECT_TRUE(has("fleet.geojson"));
+  // Stops in WGS84, through the track's own frame.
+  std::map<std::string, core::Vec3> stops;
+  {
+    std::istringstream in(test::readAll(out + "/stops.csv"));
+    std::string row;
+    std::getline(in, row);
+    while (std::getline(in, row)) {
+      std::vector<std::string> c;
+      std::stringstream rs(row);
+      std::string part;
+      while (std::getline(rs, part, ',')) c.push_back(part);
+      stops[c[1]] = core::Vec3(std::stod(c[2]), std::stod(c[3]), std::stod(c[4]));
+    }
+  }
+  ASSERT_EQ(stops.size(), 4u);
+  std::size_t drops_seen = 0;
+  for (const auto& s : j["sorties"]) {
+    const std::string folder = s["folder"];
+    ASSERT_TRUE(s["exported"].get<bool>()) << folder;
+    for (const char* name : {"trajectory.csv", "trajectory.json", "mission.waypoints", "mission.plan"}) {
+      EXPECT_TRUE(has(folder + "/" + name)) << folder << "/" << name;
+    }
+    const core::io::FlightTrack track = core::io::loadTrajectoryJson(out + "/" + folder + "/trajectory.json");
+    EXPECT_NEAR(track.points.front().t_s, s["depart_s"].get<double>(), 1e-9);
+    EXPECT_NEAR(track.points.back().t_s, s["return_s"].get<double>(), 1e-9);
+    EXPECT_TRUE(track.actions.takeoff);
+    EXPECT_TRUE(track.actions.land);
+    const auto want = core::io::missionItems(track);
+    const auto wpl = core::io::readMissionWaypoints(test::readAll(out + "/" + folder + "/mission.waypoints"), "w");
+    const auto plan =
+        core::io::readMissionPlan(nlohmann::json::parse(test::readAll(out + "/" + folder + "/mission.plan")), "p");
+    for (const auto* got : {&wpl.items, &plan.items}) {
+      ASSERT_EQ(got->size(), want.size()) << folder;
+      for (std::size_t k = 0; k < want.size(); ++k) {
+        EXPECT_EQ((*got)[k].command, want[k].command) << folder << " item " << k;
+        EXPECT_NEAR((*got)[k].params[0], want[k].params[0], 1e-6);
+        EXPECT_NEAR((*got)[k].params[1], want[k].params[1], 1e-6);
+        EXPECT_NEAR((*got)[k].lat, want[k].lat, 1e-7);
+        EXPECT_NEAR((*got)[k].lon, want[k].lon, 1e-7);
+        EXPECT_NEAR((*got)[k].alt, want[k].alt, 1e-3);
+      }
+    }
+    const core::io::GeoFrame frame(track.origin);
+    const core::io::GeoPoint depot = frame.toGeo(stops.at("depot"));
+    ASSERT_FALSE(want.empty());
+    EXPECT_EQ(want.front().command, core::io::kMavCmdNavTakeoff);
+    EXPECT_NEAR(want.front().lat, depot.latitude_deg, 1e-7);
+    EXPECT_NEAR(want.front().lon, depot.longitude_deg, 1e-7);
+    EXPECT_NEAR(want.front().alt, depot.altitude_m - wpl.home.altitude_m, 1e-3);
+    EXPECT_EQ(want.back().command, core::io::kMavCmdNavLand);
+    EXPECT_NEAR(want.back().lat, depot.latitude_deg, 1e-7);
+    // A release right after a waypoint at each customer of the sortie, in visiting order.
+    const auto customers = s["customers"].get<std::vector<std::string>>();
+    std::size_t next = 0;
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      if (want[k].command != core::io::kMavCmdDoGripper) continue;
+      ASSERT_LT(next, customers.size()) << folder;
+      ASSERT_GE(k, 2u);
+      const core::io::GeoPoint c = frame.toGeo(stops.at(customers[next]));
+      for (std::size_t q : {k - 1, k - 2}) {
+        EXPECT_EQ(want[q].command, core::io::kMavCmdNavWaypoint);
+        EXPECT_NEAR(want[q].lat, c.latitude_deg, 1e-7) << customers[next];
+        EXPECT_NEAR(want[q].lon, c.longitude_deg, 1e-7) << customers[next];
+      }
+      EXPECT_NEAR(want[k - 1].params[0], j["deconfliction"]["drop_hold_s"].get<double>(), 1e-6);
+      ++next;
+    }
+    EXPECT_EQ(next, customers.size()) << folder;
+    drops_seen += next;
+    // trajectory.csv has the same points.
+    const std::string csv = test::readAll(out + "/" + folder + "/trajectory.csv");
+    EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), track.points.size() + 1);
+  }
+  EXPECT_EQ(drops_seen, 3u);
+  const auto geo = nlohmann::json::parse(test::readAll(out + "/fleet.geojson"));
+  std::map<std::string, int> kinds;
+  for (const auto& feature : geo["features"]) ++kinds[feature["properties"]["kind"].get<std::string>()];
+  EXPECT_EQ(kinds["sortie"], static_cast<int>(j["sorties"].size()));
+  EXPECT_EQ(kinds["depot"], 1);
+  EXPECT_EQ(kinds["customer"], 3);
 }
 
 TEST(Cli, BenchOnMovingAiMatchesTheOptimum) {
@@ -256,6 +366,17 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"solve_cvrp_missing", "", "", "solve --cvrp /nonexistent/x.vrp --builtin paper-flight", "/nonexistent/x.vrp"},
         BadInput{"solve_cvrp_bad", "x.vrp", "NAME : x\nDIMENSION : two\n", "solve --cvrp {f} --builtin paper-flight",
                  "line 2"},
+        BadInput{"solve_bad_export", "", "",
+                 "solve --cvrp {data}/vrp/cvrp/E-n13-k4.vrp --builtin paper-flight --export csv,kml", "--export"},
+        BadInput{"solve_empty_export", "", "",
+                 "solve --cvrp {data}/vrp/cvrp/E-n13-k4.vrp --builtin paper-flight --export ,", "--export"},
+        BadInput{"solve_bad_deconflict", "", "",
+                 "solve --cvrp {data}/vrp/cvrp/E-n13-k4.vrp --builtin paper-flight --deconflict sideways",
+                 "--deconflict"},
+        BadInput{"solve_separation_below_safety", "", "",
+                 "solve --cvrp {data}/vrp/cvrp/P-n16-k8.vrp --builtin paper-flight --separation-m 1", "--separation-m"},
+        BadInput{"solve_negative_hold", "", "",
+                 "solve --cvrp {data}/vrp/cvrp/E-n13-k4.vrp --builtin paper-flight --drop-hold-s -1", "--drop-hold-s"},
         BadInput{"unknown_planner", "", "", "plan --builtin paper-2d --planner dijkstra9", "--planner"},
         BadInput{"bench_unknown_smoother", "", "", "bench --builtin paper-2d --smooth cplex", "--smooth"},
         BadInput{"unknown_builtin", "", "", "plan --builtin paper-9d", "--builtin"},

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -46,7 +47,9 @@ core::Trajectory sampleTrajectory() {
   return t;
 }
 
-core::UavParams uav() { return core::UavParams{}; }
+core::UavParams uav() {
+  return core::UavParams{};
+}
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -56,9 +59,13 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
-std::vector<std::string> lines(const std::string& s) { return split(s, '\n'); }
+std::vector<std::string> lines(const std::string& s) {
+  return split(s, '\n');
+}
 
-FlightTrack sampleTrack() { return makeFlightTrack(sampleTrajectory(), slopedWorld(), uav(), "sample"); }
+FlightTrack sampleTrack() {
+  return makeFlightTrack(sampleTrajectory(), slopedWorld(), uav(), "sample");
+}
 
 TEST(FlightTrack, CarriesLocalAndGeoCoordinatesAndHome) {
   const core::World world = slopedWorld();
@@ -378,7 +385,8 @@ TEST(FlightExports, BadTrajectoryJsonNamesTheField) {
 }
 
 TEST(FlightExports, FormatListsParse) {
-  EXPECT_EQ(parseFlightFormats("csv,json", "--export"), (std::vector<FlightFormat>{FlightFormat::Csv, FlightFormat::Json}));
+  EXPECT_EQ(parseFlightFormats("csv,json", "--export"),
+            (std::vector<FlightFormat>{FlightFormat::Csv, FlightFormat::Json}));
   EXPECT_EQ(parseFlightFormats("all", "--export").size(), 5u);
   EXPECT_EQ(parseFlightFormats("qgc,qgc,plan", "--export").size(), 2u);
   try {
@@ -397,6 +405,123 @@ TEST(FlightExports, FormatListsParse) {
   EXPECT_EQ(files[3].first, "mission.plan");
   EXPECT_EQ(files[4].first, "trajectory.geojson");
   for (const auto& [name, content] : files) EXPECT_FALSE(content.empty()) << name;
+}
+
+// A delivery sortie: take-off at the first point, a drop at point 2 (held 2.5 s: points 2 and 3),
+// landing after the last point.
+FlightTrack sortieTrack() {
+  FlightTrack track = sampleTrack();
+  track.actions.takeoff = true;
+  track.actions.land = true;
+  track.actions.drops = {2};
+  return track;
+}
+
+TEST(FlightExports, SortieMissionTakesOffReleasesAtTheDropPointAndLands) {
+  const FlightTrack track = sortieTrack();
+  const std::vector<MissionItem> items = missionItems(track);
+  ASSERT_GE(items.size(), 6u);
+  EXPECT_EQ(items.front().command, kMavCmdNavTakeoff);
+  EXPECT_NEAR(items.front().lat, track.points[0].geo.latitude_deg, 1e-12);
+  EXPECT_NEAR(items.front().alt, track.points[0].geo.altitude_m - track.home.altitude_m, 1e-9);
+  EXPECT_EQ(items.back().command, kMavCmdNavLand);
+  EXPECT_NEAR(items.back().lat, track.home.latitude_deg, 1e-12);
+  EXPECT_NEAR(items.back().lon, track.home.longitude_deg, 1e-12);
+  EXPECT_EQ(items.back().alt, 0.0);
+  // The drop: arrival waypoint (hold 0), the same point with the 2.5 s hold, then the release.
+  std::size_t grip = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    if (items[k].command == kMavCmdDoGripper) grip = k;
+  }
+  ASSERT_GE(grip, 2u);
+  EXPECT_EQ(
+      std::count_if(items.begin(), items.end(), [](const MissionItem& i) { return i.command == kMavCmdDoGripper; }), 1);
+  const MissionItem& arrive = items[grip - 2];
+  const MissionItem& hold = items[grip - 1];
+  EXPECT_EQ(arrive.command, kMavCmdNavWaypoint);
+  EXPECT_EQ(hold.command, kMavCmdNavWaypoint);
+  EXPECT_EQ(arrive.params[0], 0.0);
+  EXPECT_NEAR(hold.params[0], 2.5, 1e-9);
+  EXPECT_EQ(arrive.lat, hold.lat);
+  EXPECT_NEAR(hold.lat, track.points[2].geo.latitude_deg, 1e-12);
+  EXPECT_EQ(items[grip].frame, kMavFrameMission);
+  EXPECT_EQ(items[grip].params[0], 1.0);  // gripper 1
+  EXPECT_EQ(items[grip].params[1], static_cast<double>(kGripperActionRelease));
+  // A plain track (plan's legs) keeps its mission exactly.
+  const std::vector<MissionItem> plain = missionItems(sampleTrack());
+  EXPECT_EQ(plain.front().command, kMavCmdNavWaypoint);
+  EXPECT_EQ(std::count_if(plain.begin(), plain.end(),
+                          [](const MissionItem& i) {
+                            return i.command != kMavCmdNavWaypoint && i.command != kMavCmdDoChangeSpeed;
+                          }),
+            0);
+}
+
+void expectSameItems(const std::vector<MissionItem>& got, const std::vector<MissionItem>& want, const char* what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_EQ(got[k].command, want[k].command) << what << " item " << k;
+    EXPECT_EQ(got[k].frame, want[k].frame) << what << " item " << k;
+    for (int q = 0; q < 3; ++q) EXPECT_NEAR(got[k].params[q], want[k].params[q], 1e-6) << what << " item " << k;
+    EXPECT_NEAR(got[k].lat, want[k].lat, kDegTol) << what << " item " << k;
+    EXPECT_NEAR(got[k].lon, want[k].lon, kDegTol) << what << " item " << k;
+    EXPECT_NEAR(got[k].alt, want[k].alt, kMetreTol) << what << " item " << k;
+  }
+}
+
+TEST(FlightExports, MissionReadersParseBothFormatsBack) {
+  for (const FlightTrack& track : {sampleTrack(), sortieTrack()}) {
+    const std::vector<MissionItem> want = missionItems(track);
+    const MissionFile wpl = readMissionWaypoints(missionWaypoints(track), "m.waypoints");
+    expectSameItems(wpl.items, want, "waypoints");
+    EXPECT_NEAR(wpl.home.latitude_deg, track.home.latitude_deg, kDegTol);
+    EXPECT_NEAR(wpl.home.altitude_m, track.home.altitude_m, kMetreTol);
+    const MissionFile plan = readMissionPlan(nlohmann::json::parse(missionPlan(track).dump(4)), "m.plan");
+    expectSameItems(plan.items, want, "plan");
+    EXPECT_NEAR(plan.home.longitude_deg, track.home.longitude_deg, kDegTol);
+  }
+  // The actions survive trajectory.json.
+  const FlightTrack back = readTrajectoryJson(trajectoryJson(sortieTrack()), "t.json");
+  EXPECT_TRUE(back.actions == sortieTrack().actions);
+  EXPECT_FALSE(trajectoryJson(sampleTrack()).contains("actions"));  // plan's files are unchanged
+}
+
+TEST(FlightExports, BadMissionFilesNameTheLineOrField) {
+  const std::string good = missionWaypoints(sortieTrack());
+  const auto expectLine = [](const std::string& text, const std::string& field) {
+    try {
+      (void)readMissionWaypoints(text, "bad.waypoints");
+      ADD_FAILURE() << "accepted; expected " << field;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.source(), "bad.waypoints");
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  };
+  expectLine("QGC WPL 100\n", "line 1");
+  std::string text = good;
+  text.replace(text.find("\n1\t0\t") + 1, 1, "7");  // index out of order
+  expectLine(text, "line 3");
+  text = good;
+  const std::size_t third = text.find('\t', text.find("\n2\t") + 1);
+  text.replace(third + 1, 1, "x");
+  expectLine(text, "line 4");
+  expectLine("QGC WPL 110\n0\t1\t0\t16\n", "line 2");
+  nlohmann::json plan = missionPlan(sortieTrack());
+  plan["mission"]["items"][1]["params"] = nlohmann::json::array({1, 2});
+  try {
+    (void)readMissionPlan(plan, "bad.plan");
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "mission.items[1].params") << e.what();
+  }
+  nlohmann::json j = trajectoryJson(sortieTrack());
+  j["actions"]["drops"] = nlohmann::json::array({3, 2});
+  try {
+    (void)readTrajectoryJson(j, "t.json");
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.field(), "actions.drops[1]") << e.what();
+  }
 }
 
 }  // namespace

@@ -59,6 +59,14 @@ TEST(ScenarioJson, RoundTripIsExact) {
   hills.uav.max_speed_mps = 12.5;
   hills.load_kg = 0.125;
   all.push_back(hills);
+  // A timed mover (another vehicle's trajectory) keeps its timetable.
+  Scenario traffic = builtinScenario("paper-3d");
+  traffic.name = "traffic";
+  std::vector<MovingObstacle> movers = traffic.world.movers();
+  movers.push_back(
+      MovingObstacle::timed({{50, 50, 250}, {250, 50, 250}, {250, 50, 250}}, {3.0, 23.5, 30.0}, Vec3::Constant(8.0)));
+  traffic.world = World(VoxelGrid(traffic.world.grid()), {}, movers, traffic.world.origin(), traffic.world.timeStep());
+  all.push_back(traffic);
   for (const Scenario& s : all) {
     const std::string path = tmp.file(s.name + ".json");
     io::saveScenario(s, path);
@@ -109,6 +117,13 @@ INSTANTIATE_TEST_SUITE_P(
                       BadJson{"mover mode", R"({"world": {"moving_obstacles": [{"waypoints_m": [[1,1,1]],
                                "speed_mps": 1, "mode": "zigzag"}]}})",
                               "world.moving_obstacles[0].mode"},
+                      BadJson{"timed mover times",
+                              R"({"world": {"moving_obstacles": [{"waypoints_m": [[1,1,1], [9,9,9]],
+                               "speed_mps": 1, "mode": "timed", "times_s": [0]}]}})",
+                              "world.moving_obstacles[0].times_s"},
+                      BadJson{"times of a cyclic mover", R"({"world": {"moving_obstacles": [{"waypoints_m": [[1,1,1]],
+                               "speed_mps": 1, "times_s": [0]}]}})",
+                              "world.moving_obstacles[0].times_s"},
                       BadJson{"terrain rows", R"({"world": {"terrain_m": [[0, 0]]}})", "world.terrain_m"},
                       BadJson{"load", R"({"load_kg": -2})", "load_kg"}),
     [](const ::testing::TestParamInfo<BadJson>& info) {

@@ -51,7 +51,8 @@ TEST(DeliveryJson, RoundTripAndFieldErrors) {
   }
 }
 
-void expectConsistent(const experiments::DeliveryReport& r, const logistics::DeliveryInstance& d) {
+void expectConsistent(const experiments::DeliveryReport& r, const logistics::DeliveryInstance& d,
+                      const experiments::DeliverySettings& settings) {
   ASSERT_EQ(r.status, experiments::DeliveryStatus::Solved) << r.message;
   EXPECT_TRUE(r.all_valid);
   std::multiset<std::string> served;
@@ -69,11 +70,12 @@ void expectConsistent(const experiments::DeliveryReport& r, const logistics::Del
     F += l.leg.terms.total();
   }
   EXPECT_NEAR(F, r.total.total(), 1e-6 * F);
-  // Each leg starts where and when the previous leg of the sortie ended.
+  // Each leg starts where the previous leg of the sortie ended, when the drop hold there is over.
   for (std::size_t i = 1; i < r.legs.size(); ++i) {
     if (r.legs[i].uav == r.legs[i - 1].uav && r.legs[i].sortie == r.legs[i - 1].sortie) {
       EXPECT_EQ(r.legs[i].from, r.legs[i - 1].to);
-      EXPECT_DOUBLE_EQ(r.legs[i].leg.flight.times_s.front(), r.legs[i - 1].leg.flight.times_s.back());
+      EXPECT_DOUBLE_EQ(r.legs[i].leg.flight.times_s.front(),
+                       r.legs[i - 1].leg.flight.times_s.back() + settings.drop_hold_s);
       EXPECT_LE(r.legs[i].load_kg, r.legs[i - 1].load_kg);
     }
   }
@@ -83,7 +85,7 @@ TEST(Delivery, SolvesASmallInstanceWithMovingObstacles) {
   const auto d = logistics::deliveryFromJson(smallInstance(), "i.json");
   const experiments::DeliverySettings settings;  // A* legs smoothed by Ipopt
   const auto r = experiments::solveDelivery(d, settings);
-  expectConsistent(r, d);
+  expectConsistent(r, d, settings);
   EXPECT_GE(r.sorties.size(), 2u);  // 5 kg of parcels, 3 kg per sortie
   EXPECT_GT(r.total.energy, 0.0);
   for (const auto& l : r.legs) EXPECT_EQ(l.smootherStatus(), "solved");
@@ -91,7 +93,7 @@ TEST(Delivery, SolvesASmallInstanceWithMovingObstacles) {
   experiments::DeliverySettings coarse;
   coarse.smoother = "none";
   const auto c = experiments::solveDelivery(d, coarse);
-  expectConsistent(c, d);
+  expectConsistent(c, d, coarse);
   EXPECT_LT(r.total.total(), c.total.total());
 }
 
@@ -111,7 +113,7 @@ TEST(Delivery, CvrplibInstanceOnThePaperFlightArea) {
   experiments::DeliverySettings s;
   s.router.ruin_iterations = 500;
   const auto r = experiments::solveDelivery(d, s);
-  expectConsistent(r, d);
+  expectConsistent(r, d, s);
   EXPECT_GE(r.makespan_s, 0.0);
   // Same settings, same answer.
   EXPECT_DOUBLE_EQ(experiments::solveDelivery(d, s).total.total(), r.total.total());

@@ -199,10 +199,12 @@ TEST(SmoothingFailureRule, SolveFailsTheInstanceAndFliesTheLegsAsPlannedInTheRep
                              {"fleet", {{"count", 1}, {"capacity_kg", 3.0}}}};
   const std::string f = tmp.write("d.json", instance.dump());
   const std::string out = tmp.file("o");
-  const auto r = runGmaponet("solve --instance " + f + " --ruin-iterations 50 --out " + out, tmp);
+  const auto r = runGmaponet("solve --instance " + f + " --ruin-iterations 50 --export all --out " + out, tmp);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_FALSE(fs::exists(out + "/uav-1")) << "a mission was written from a failed leg";
   const auto j = nlohmann::json::parse(test::readAll(out + "/delivery.json"));
   EXPECT_EQ(j["status"], "leg_failed");
+  EXPECT_FALSE(j["sorties"][0]["exported"].get<bool>());
   EXPECT_NE(j["message"].get<std::string>().find("smoothing failed: no_corridor"), std::string::npos) << j["message"];
   EXPECT_FALSE(j["all_valid"].get<bool>());
   const auto& legs = j["legs"];
@@ -213,8 +215,9 @@ TEST(SmoothingFailureRule, SolveFailsTheInstanceAndFliesTheLegsAsPlannedInTheRep
     EXPECT_FALSE(legs[i]["valid"].get<bool>());
     EXPECT_NE(legs[i]["violations"].get<std::string>().find("altitude_low"), std::string::npos);
     EXPECT_GT(legs[i]["F"].get<double>(), 0.0);  // the fallback is priced
-    if (i > 0) {
-      EXPECT_DOUBLE_EQ(legs[i]["depart_s"].get<double>(), legs[i - 1]["arrive_s"].get<double>());
+    if (i > 0) {                                 // after the drop hold at the customer
+      EXPECT_DOUBLE_EQ(legs[i]["depart_s"].get<double>(),
+                       legs[i - 1]["arrive_s"].get<double>() + j["deconfliction"]["drop_hold_s"].get<double>());
     }
   }
   const double F = j["F"].get<double>();

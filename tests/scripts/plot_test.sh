@@ -61,12 +61,53 @@ table3,paper-flight-coarse,paper,gmaponet,40,oasr,1,1,1,1,2,0,0.9922,student-t
 table3,paper-flight-coarse,paper,apf,0,oasr,1,,,1,1,0,0.9824,student-t
 CSV
 
+mkdir -p "$tmp/delivery"
+cat >"$tmp/delivery/map_top.csv" <<'CSV'
+x_m,y_m,cell_m,top_m
+40,0,20,40
+40,20,20,20
+CSV
+cat >"$tmp/delivery/stops.csv" <<'CSV'
+kind,name,x_m,y_m,z_m,load_kg
+depot,depot,10,10,30,0
+customer,a,150,10,30,1
+customer,b,150,90,30,1
+CSV
+cat >"$tmp/delivery/fleet.csv" <<'CSV'
+uav,sortie,t_s,x_m,y_m,z_m,phase
+0,0,-20,10,10,0,takeoff
+0,0,0,10,10,30,air
+0,0,10,150,10,30,air
+0,0,15,150,10,30,air
+0,0,25,10,10,30,air
+0,0,45,10,10,0,landing
+1,0,0,10,10,0,takeoff
+1,0,20,10,10,30,air
+1,0,35,150,90,30,air
+1,0,40,150,90,30,air
+1,0,55,10,10,30,air
+1,0,75,10,10,0,landing
+CSV
+cat >"$tmp/delivery/sorties.csv" <<'CSV'
+uav,sortie,ready_s,depart_s,return_s,delay_s,method,load_kg,F,customers,conflicts,exported
+0,0,0,0,25,0,independent,1,30,a,0,1
+1,0,0,20,55,20,delayed,1,40,b,0,1
+CSV
+cat >"$tmp/delivery/legs.csv" <<'CSV'
+uav,sortie,from,to,load_kg,length_m,depart_s,arrive_s,time_s,energy,F,status,valid
+0,0,depot,a,1,140,0,10,10,1,11,success,1
+0,0,a,depot,0,140,15,25,10,0,10,success,1
+1,0,depot,b,1,160,20,35,15,1,16,success,1
+1,0,b,depot,0,160,40,55,15,0,15,success,1
+CSV
+
+/usr/bin/python3 "$plot" delivery "$tmp/delivery" --out "$tmp/delivery.png"
 /usr/bin/python3 "$plot" training "$tmp/run-a" "$tmp/run-b" --window 5 --out "$tmp/training.png"
 /usr/bin/python3 "$plot" study "$tmp/study" --table table2 --window 5 --out "$tmp/study.png"
 /usr/bin/python3 "$plot" study "$tmp/study" --table table3 --out "$tmp/study3.png"
 /usr/bin/python3 "$plot" bench "$tmp/rows.csv" --out "$tmp/bench.png"
 /usr/bin/python3 "$plot" trajectory "$tmp/flight" --out "$tmp/trajectory.png"
-for f in training bench trajectory study study-bars study3; do
+for f in training bench trajectory study study-bars study3 delivery; do
   [[ -s "$tmp/$f.png" ]] || { echo "FAIL: $f.png not written"; exit 1; }
   [[ "$(head -c 4 "$tmp/$f.png" | od -An -tx1 | tr -d ' ')" == "89504e47" ]] || { echo "FAIL: $f.png is not a PNG"; exit 1; }
 done
@@ -115,4 +156,8 @@ rc=$?
 set -e
 [[ $rc -eq 2 && ! -s "$tmp/out" ]] || { echo "FAIL: study_tables.py on a missing folder: exit $rc"; exit 1; }
 grep -qF "$tmp/nostudy/results.csv: file not found" "$tmp/err" || { echo "FAIL: message '$(cat "$tmp/err")'"; exit 1; }
+mkdir -p "$tmp/baddelivery" && cp "$tmp/delivery/"*.csv "$tmp/baddelivery/" && rm "$tmp/baddelivery/fleet.csv"
+expect_bad "$tmp/baddelivery/fleet.csv: file not found" delivery "$tmp/baddelivery"
+cp "$tmp/delivery/fleet.csv" "$tmp/baddelivery/" && cut -d, -f1-4 "$tmp/delivery/sorties.csv" >"$tmp/baddelivery/sorties.csv"
+expect_bad "missing column 'return_s'" delivery "$tmp/baddelivery"
 echo "plot.py: all figures drawn, bad input rejected; study_tables.py: tables and claims, bad input rejected"
