@@ -291,6 +291,9 @@ def plot_study(args):
         fig2.savefig(bars_path + ".tmp.png", dpi=110)
         os.replace(bars_path + ".tmp.png", bars_path)
         print(f"wrote {bars_path}")
+    return fig
+
+
 def plot_delivery(args):
     d = args.out_dir
     map_path, stops_path = os.path.join(d, "map_top.csv"), os.path.join(d, "stops.csv")
