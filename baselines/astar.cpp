@@ -243,7 +243,7 @@ namespace {
 // index; space–time: key = cell index · (horizon + 1) + step).
 template <typename Store>
 PlanResult search(const core::World& world, const core::PlanQuery& query, const AStarSettings& settings,
-                  Connectivity conn, bool spacetime, Store& store, OpenList& open) {
+                  Connectivity conn, bool spacetime, core::MoverTimeline& movers, Store& store, OpenList& open) {
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   const core::VoxelGrid& grid = world.grid();
@@ -257,7 +257,6 @@ PlanResult search(const core::World& world, const core::PlanQuery& query, const 
   };
   Move wait;
   wait.length_cells = 0.0;
-  core::MoverTimeline movers(world);
 
   PlanResult result;
   open.clear();
@@ -349,6 +348,11 @@ PlanResult search(const core::World& world, const core::PlanQuery& query, const 
 }  // namespace
 
 PlanResult AStar::plan(const core::World& world, const core::PlanQuery& query) {
+  core::MoverTimeline movers(world);
+  return plan(world, query, movers);
+}
+
+PlanResult AStar::plan(const core::World& world, const core::PlanQuery& query, core::MoverTimeline& movers) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult result;
   std::string why;
@@ -362,12 +366,12 @@ PlanResult AStar::plan(const core::World& world, const core::PlanQuery& query) {
     result.message = "connectivity " + core::toString(conn) + " does not fit a " +
                      (world.grid().is2D() ? std::string("2D") : std::string("3D")) + " grid";
   } else {
-    if (settings_.time_aware && world.hasMovers()) {
+    if (settings_.time_aware && movers.active()) {
       memory_->hashed.reset();
-      result = search(world, query, settings_, conn, true, memory_->hashed, memory_->open);
+      result = search(world, query, settings_, conn, true, movers, memory_->hashed, memory_->open);
     } else {
       memory_->dense.reset(world.grid(), core::movesFor(conn));
-      result = search(world, query, settings_, conn, false, memory_->dense, memory_->open);
+      result = search(world, query, settings_, conn, false, movers, memory_->dense, memory_->open);
     }
   }
   result.planning_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

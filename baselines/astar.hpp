@@ -8,6 +8,7 @@
 
 #include "core/grid_moves.hpp"
 #include "core/planner.hpp"
+#include "core/reachability.hpp"
 
 namespace gmaponet::baselines {
 
@@ -46,6 +47,10 @@ class AStar : public core::Planner {
 
   std::string name() const override { return "astar"; }
   core::PlanResult plan(const core::World& world, const core::PlanQuery& query) override;
+  /// The same search against the movers of `movers` instead of the world's own (whose movers are
+  /// then ignored; the world gives the static grid and the time step): space–time when time_aware and
+  /// `movers` is active. The closed-loop simulator's hindsight optimum runs it on realised tracks.
+  core::PlanResult plan(const core::World& world, const core::PlanQuery& query, core::MoverTimeline& movers);
   const AStarSettings& settings() const { return settings_; }
 
  private:

@@ -4,6 +4,7 @@ add_executable(gmaponet
   cmd_eval.cpp
   cmd_experiment.cpp
   cmd_export.cpp
+  cmd_fly.cpp
   cmd_plan.cpp
   cmd_route.cpp
   cmd_solve.cpp
@@ -14,5 +15,5 @@ add_executable(gmaponet
   rl_env_options.cpp
   scenario_source.cpp
 )
-target_link_libraries(gmaponet PRIVATE gmaponet::experiments CLI11::CLI11)
+target_link_libraries(gmaponet PRIVATE gmaponet::experiments gmaponet::sim CLI11::CLI11)
 gmaponet_warnings(gmaponet)

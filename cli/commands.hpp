@@ -18,5 +18,6 @@ CommandFn addExportCommand(CLI::App& app);
 CommandFn addTrainCommand(CLI::App& app);
 CommandFn addEvalCommand(CLI::App& app);
 CommandFn addExperimentCommand(CLI::App& app);
+CommandFn addFlyCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   add("train", &cli::addTrainCommand);
   add("eval", &cli::addEvalCommand);
   add("experiment", &cli::addExperimentCommand);
+  add("fly", &cli::addFlyCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

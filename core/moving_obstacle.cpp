@@ -188,8 +188,12 @@ double MovingObstacle::distance(const Vec3& p, double t_s) const {
 }
 
 bool MovingObstacle::overlapsCell(const Cell& c, double cell_size_m, double t_s) const {
-  const Vec3 center((c.x + 0.5) * cell_size_m, (c.y + 0.5) * cell_size_m, (c.z + 0.5) * cell_size_m);
-  const Vec3 d = (center - positionAt(t_s)).cwiseAbs();
+  return boxOverlapsCell(positionAt(t_s), half_extent_m, c, cell_size_m);
+}
+
+bool boxOverlapsCell(const Vec3& center_m, const Vec3& half_extent_m, const Cell& c, double cell_size_m) {
+  const Vec3 cell_center((c.x + 0.5) * cell_size_m, (c.y + 0.5) * cell_size_m, (c.z + 0.5) * cell_size_m);
+  const Vec3 d = (cell_center - center_m).cwiseAbs();
   return (d.array() < (half_extent_m.array() + 0.5 * cell_size_m)).all();
 }
 

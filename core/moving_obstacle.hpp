@@ -60,4 +60,8 @@ struct MovingObstacle {
   }
 };
 
+/// True when the open box (centre, half extents) overlaps the open cube of cell `c` (cell side
+/// `cell_size_m`): the occupancy rule of every discrete component, whatever says where a box is.
+bool boxOverlapsCell(const Vec3& center_m, const Vec3& half_extent_m, const Cell& c, double cell_size_m);
+
 }  // namespace gmaponet::core

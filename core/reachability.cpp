@@ -34,12 +34,17 @@ const std::vector<Cell>& MoverTimeline::cellsAt(double t_s) {
   auto it = cache_.find(t_s);
   if (it != cache_.end()) return it->second;
   if (cache_.size() > 65536) cache_.clear();
+  scratch_.clear();
+  if (boxes_) {
+    boxes_(t_s, scratch_);
+  } else {
+    for (const auto& m : world_->movers()) scratch_.push_back({m.positionAt(t_s), m.half_extent_m});
+  }
   std::vector<Cell> cells;
   const double cs = world_->cellSize();
-  for (const auto& m : world_->movers()) {
-    const Vec3 p = m.positionAt(t_s);
-    const Vec3 lo = p - m.half_extent_m;
-    const Vec3 hi = p + m.half_extent_m;
+  for (const MoverBox& b : scratch_) {
+    const Vec3 lo = b.center_m - b.half_extent_m;
+    const Vec3 hi = b.center_m + b.half_extent_m;
     // Cell i overlaps the open box when i·cs < hi and (i+1)·cs > lo on every axis.
     const auto first = [&](double v) { return static_cast<int>(std::floor(v / cs)); };
     const auto last = [&](double v) { return static_cast<int>(std::ceil(v / cs)) - 1; };
@@ -47,20 +52,20 @@ const std::vector<Cell>& MoverTimeline::cellsAt(double t_s) {
       for (int y = first(lo.y()); y <= last(hi.y()); ++y)
         for (int x = first(lo.x()); x <= last(hi.x()); ++x) {
           const Cell c{x, y, z};
-          if (m.overlapsCell(c, cs, t_s)) cells.push_back(c);
+          if (boxOverlapsCell(b.center_m, b.half_extent_m, c, cs)) cells.push_back(c);
         }
   }
   return cache_.emplace(t_s, std::move(cells)).first->second;
 }
 
 bool MoverTimeline::occupied(const Cell& c, double t_s) {
-  if (!world_->hasMovers()) return false;
+  if (!active_) return false;
   const auto& cells = cellsAt(t_s);
   return std::find(cells.begin(), cells.end(), c) != cells.end();
 }
 
 bool moveCollidesWithMovers(MoverTimeline& movers, const Cell& from, const Move& move, double t0_s) {
-  if (!movers.world().hasMovers()) return false;
+  if (!movers.active()) return false;
   const double t1 = t0_s + movers.world().timeStep();
   const Cell to{from.x + move.dx, from.y + move.dy, from.z + move.dz};
   if (movers.occupied(to, t1)) return true;

@@ -2,6 +2,7 @@
 /// @file Yes/no reachability (breadth-first), used to guarantee that generated maps are solvable.
 /// The optimal planners live in baselines/; this only answers "is there any path".
 
+#include <functional>
 #include <unordered_map>
 #include <vector>
 
@@ -20,18 +21,39 @@ bool staticallyReachable(const World& world, const Cell& start, const Cell& goal
 bool reachableInTime(const World& world, const Cell& start, const Cell& goal, Connectivity connectivity,
                      int max_steps);
 
+/// The box one moving obstacle covers at an instant.
+struct MoverBox {
+  Vec3 center_m;       ///< local frame, metres
+  Vec3 half_extent_m;  ///< half size along x, y, z, metres
+};
+
+/// Appends the box of every moving obstacle at time t to `out`: any account of where the movers
+/// are (the realised tracks of a simulation, say) other than the world's own polylines.
+using MoverBoxesAt = std::function<void(double t_s, std::vector<MoverBox>& out)>;
+
 /// Cells covered by moving obstacles, computed once per time and cached: discrete searches ask the
 /// same times (t0 + k · step) over and over. Not thread-safe; one per search.
 class MoverTimeline {
  public:
-  explicit MoverTimeline(const World& world) : world_(&world) {}
-  /// Same answer as World::movingOccupied(c, t).
+  /// The world's own moving obstacles.
+  explicit MoverTimeline(const World& world) : world_(&world), active_(world.hasMovers()) {}
+  /// Movers from `boxes` instead of the world's (whose movers are then ignored); the world gives the
+  /// grid and the time step. `active` false: nothing moves.
+  MoverTimeline(const World& world, MoverBoxesAt boxes, bool active)
+      : world_(&world), boxes_(std::move(boxes)), active_(active) {}
+  /// True when a moving obstacle overlaps the open cube of cell c at time t (core::boxOverlapsCell);
+  /// for the world's own movers the same answer as World::movingOccupied(c, t).
   bool occupied(const Cell& c, double t_s);
+  /// False when nothing moves: then no move collides.
+  bool active() const { return active_; }
   const World& world() const { return *world_; }
 
  private:
   const std::vector<Cell>& cellsAt(double t_s);
   const World* world_;
+  MoverBoxesAt boxes_;
+  bool active_;
+  std::vector<MoverBox> scratch_;
   std::unordered_map<double, std::vector<Cell>> cache_;
 };
 

@@ -1,5 +1,6 @@
 #include "rl/policy.hpp"
 
+#include <chrono>
 #include <random>
 #include <stdexcept>
 
@@ -7,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/grid_moves.hpp"
+#include "core/reachability.hpp"
 #include "rl/policy_model.hpp"
 #include "rl/rollout.hpp"
 
@@ -104,6 +107,51 @@ PolicyRollout Policy::rollout(std::shared_ptr<const EpisodeMap> map, const Rollo
   out.decision_ms = d.decision_ms;
   out.shield_overrides = d.overrides;
   return out;
+}
+
+PolicyDecision Policy::decide(const DecisionState& state, core::MoverTimeline& movers,
+                              const RolloutOptions& options) const {
+  const PolicyConfig& config = model_->config;
+  const core::VoxelGrid& grid = state.world->grid();
+  if (grid.is2D() != core::isPlanar(config.connectivity)) {
+    throw std::invalid_argument("the policy was trained for " +
+                                std::string(core::isPlanar(config.connectivity) ? "2D" : "3D") + " maps");
+  }
+  torch::NoGradGuard no_grad;
+  ObservationBatch batch(*model_->window, 1);
+  const ObservationSettings& obs = config.env.observation;
+  if (obs.mode == ObservationMode::Paper) {
+    buildPaperObservation(*model_->window, *state.world, movers, state.agent, state.goal, state.step,
+                          state.start_time_s, obs.sensor_range_cells, config.env.mask_static, batch.row(0));
+  } else {
+    if (state.field == nullptr)
+      throw std::invalid_argument("Policy::decide: the full observation needs a geodesic field");
+    buildObservation(*model_->window, *state.world, *state.field, movers, state.agent, state.goal, state.step,
+                     state.start_time_s, config.env.maxStepsFor(grid), config.env.mask_static, batch.row(0));
+  }
+  // The shield's check, made directly: a statically legal move that collides with a mover now.
+  const double t_now = state.start_time_s + state.step * state.world->timeStep();
+  const auto blocked = [&](const core::Cell& c) { return grid.occupied(c); };
+  const auto hits_mover = [&](int a) {
+    const core::Move& m = model_->window->actionMove(a);
+    return core::moveLegal(state.agent, m, blocked) && core::moveCollidesWithMovers(movers, state.agent, m, t_now);
+  };
+  PolicyDecision d;
+  const auto t0 = std::chrono::steady_clock::now();
+  const torch::Tensor logits =
+      model_->net->forward(batch.nodes(1), batch.valid(1), batch.global(1), batch.mask(1)).contiguous();
+  const float* row = logits.data_ptr<float>();
+  const int actions = model_->window->actionCount();
+  if (options.shield) {
+    const ActionChoice c = shieldedChoice(row, batch.row(0).action_mask, actions, hits_mover);
+    d.action = c.action;
+    d.shield_override = c.overridden;
+  } else {
+    d.action = greedyChoice(row, actions);
+  }
+  d.decision_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  d.move = model_->window->actionMove(d.action);
+  return d;
 }
 
 }  // namespace gmaponet::rl

@@ -35,6 +35,26 @@ struct RolloutOptions {
   bool shield = false;
 };
 
+/// The state one decision is taken in: what GridEnv holds during a rollout, for callers that run
+/// their own loop (the closed-loop simulator). The observation is built from `world` as given, so
+/// its movers are whatever the caller believes (predictions, say), never anything else.
+struct DecisionState {
+  const core::World* world = nullptr;    ///< static map and the movers the policy is to see
+  const GeodesicField* field = nullptr;  ///< the goal's geodesic field over world's grid (full observation)
+  core::Cell agent;
+  core::Cell goal;
+  int step = 0;               ///< steps since the start of the flight (the step-fraction feature)
+  double start_time_s = 0.0;  ///< world time of step 0, so the current time is start + step · timeStep()
+};
+
+/// One greedy decision.
+struct PolicyDecision {
+  int action = 0;                ///< index into the policy's actions
+  core::Move move;               ///< the move taken (hovering: the zero move)
+  bool shield_override = false;  ///< the shield replaced the policy's move (RolloutOptions)
+  double decision_ms = 0.0;      ///< wall time in the network, milliseconds
+};
+
 /// A policy for inference. Copies share one network. Greedy: each step takes the most probable
 /// unmasked action.
 class Policy {
@@ -47,6 +67,10 @@ class Policy {
   /// Runs one greedy episode on the map with the environment rules the policy was trained under.
   /// Throws std::invalid_argument when the map does not fit the policy (2D vs 3D, connectivity).
   PolicyRollout rollout(std::shared_ptr<const EpisodeMap> map, const RolloutOptions& options = {}) const;
+  /// The move a rollout would take in `state` (same observation, network and shield). `movers` must be
+  /// a timeline of state.world. Throws std::invalid_argument when the world does not fit the policy.
+  PolicyDecision decide(const DecisionState& state, core::MoverTimeline& movers,
+                        const RolloutOptions& options = {}) const;
   /// Number of trainable parameters of the policy network.
   std::int64_t parameterCount() const;
 

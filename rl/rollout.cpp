@@ -90,16 +90,23 @@ ActionRule greedyRule() {
 ActionRule shieldRule() {
   ActionRule rule;
   rule.choose = [](const ActionInputs& in, std::mt19937_64&) {
-    const int greedy = argmax(in.logits, in.actions);
-    if (!in.env->actionHitsMover(greedy)) return ActionChoice{greedy};
-    int best = -1;
-    for (int a = 0; a < in.actions; ++a) {
-      if (!in.mask[a] || in.env->actionHitsMover(a)) continue;
-      if (best < 0 || in.logits[a] > in.logits[best]) best = a;
-    }
-    return best >= 0 ? ActionChoice{best, true} : ActionChoice{greedy};
+    return shieldedChoice(in.logits, in.mask, in.actions, [&](int a) { return in.env->actionHitsMover(a); });
   };
   return rule;
+}
+
+int greedyChoice(const float* logits, int actions) { return argmax(logits, actions); }
+
+ActionChoice shieldedChoice(const float* logits, const std::uint8_t* mask, int actions,
+                            const std::function<bool(int)>& hits_mover) {
+  const int greedy = argmax(logits, actions);
+  if (!hits_mover(greedy)) return ActionChoice{greedy};
+  int best = -1;
+  for (int a = 0; a < actions; ++a) {
+    if (!mask[a] || hits_mover(a)) continue;
+    if (best < 0 || logits[a] > logits[best]) best = a;
+  }
+  return best >= 0 ? ActionChoice{best, true} : ActionChoice{greedy};
 }
 
 RolloutCollector::RolloutCollector(PolicyModel& model, EnvSettings env) : model_(&model), env_(std::move(env)) {}

@@ -78,6 +78,14 @@ ActionRule greedyRule();
 /// unmasked move that does not; when every move collides, the greedy one.
 ActionRule shieldRule();
 
+/// The choices the greedy rules make on one state's network outputs, for callers that run their own
+/// loop (rl::Policy::decide, the closed-loop simulator): the most probable action (the first one on
+/// ties; masked actions are at −1e9), and the shield's choice, where `hits_mover(a)` is the caller's
+/// space–time collision check of action a.
+int greedyChoice(const float* logits, int actions);
+ActionChoice shieldedChoice(const float* logits, const std::uint8_t* mask, int actions,
+                            const std::function<bool(int)>& hits_mover);
+
 /// What a rollout keeps of an episode.
 enum class Recording {
   Training,  ///< everything the updates need: observations, actions, log-probabilities, rewards

@@ -8,6 +8,11 @@
   scripts/plot.py bench ROWS.csv --out bench.png
       `gmaponet bench --out ROWS.csv`: per planner the success rate, the length / optimum ratio of
       solved runs and the query time.
+  scripts/plot.py fly SUMMARY.csv [SUMMARY.csv ...] --out fly.png [--deviation X]
+      `gmaponet fly --out DIR` (DIR/summary.csv, one row per planner and family): per map size, the
+      success rate (Wilson 95 % bars) and the p99 decision time (bootstrap 95 % bars, log scale)
+      against the number of movers, one colour per planner, one line style per deviation level
+      (only level X with --deviation).
   scripts/plot.py trajectory OUT_DIR --out trajectory.png
       `gmaponet plan --smooth ... --out OUT_DIR`: the coarse path (path.csv) and the smoothed
       trajectory (trajectory.csv) from above, coloured by speed, with altitude and speed over time.
@@ -120,6 +125,66 @@ def plot_bench(args):
         ax.grid(alpha=0.3, axis="y")
         ax.tick_params(axis="x", labelrotation=30)
     fig.suptitle(os.path.basename(path))
+    return fig
+
+
+def map_cells(name):
+    """Sort key of a map label: its cell count for WxHxD, else the label itself."""
+    try:
+        cells = 1
+        for part in name.split("x"):
+            cells *= int(part)
+        return (0, cells, name)
+    except ValueError:
+        return (1, 0, name)
+
+
+def plot_fly(args):
+    columns = ["planner", "map", "moving", "deviation", "episodes", "success_rate", "success_lo", "success_hi",
+               "p99_step_ms", "p99_step_lo", "p99_step_hi"]
+    rows = []
+    for path in args.summaries:
+        for r in read_csv(path, columns):
+            rows.append((path, r))
+    if args.deviation is not None:
+        rows = [(p, r) for p, r in rows if abs(number(p, r, "deviation") - args.deviation) < 1e-9]
+        if not rows:
+            raise InputError(f"{args.summaries[0]}: no rows with deviation {args.deviation}")
+    maps = sorted({r["map"] for _, r in rows}, key=map_cells)
+    planners = sorted({r["planner"] for _, r in rows})
+    levels = sorted({number(p, r, "deviation") for p, r in rows})
+    styles = ["-", "--", ":", "-."]
+    colours = {p: f"C{i}" for i, p in enumerate(planners)}
+    fig, axes = plt.subplots(2, len(maps), figsize=(4.6 * len(maps), 7.5), squeeze=False)
+    for col, m in enumerate(maps):
+        ax_s, ax_t = axes[0][col], axes[1][col]
+        for planner in planners:
+            for li, level in enumerate(levels):
+                mine = sorted(((p, r) for p, r in rows if r["map"] == m and r["planner"] == planner
+                               and abs(number(p, r, "deviation") - level) < 1e-9),
+                              key=lambda pr: number(pr[0], pr[1], "moving"))
+                if not mine:
+                    continue
+                x = [number(p, r, "moving") for p, r in mine]
+                s_ = [number(p, r, "success_rate") for p, r in mine]
+                s_err = [[v - number(p, r, "success_lo") for v, (p, r) in zip(s_, mine)],
+                         [number(p, r, "success_hi") - v for v, (p, r) in zip(s_, mine)]]
+                t = [max(number(p, r, "p99_step_ms"), 1e-4) for p, r in mine]
+                t_err = [[max(v - number(p, r, "p99_step_lo"), 0.0) for v, (p, r) in zip(t, mine)],
+                         [max(number(p, r, "p99_step_hi") - v, 0.0) for v, (p, r) in zip(t, mine)]]
+                style = dict(color=colours[planner], ls=styles[li % len(styles)], marker="o", ms=3, capsize=2,
+                             lw=1.2)
+                label = planner if li == 0 else None
+                ax_s.errorbar(x, s_, yerr=s_err, label=label, **style)
+                ax_t.errorbar(x, t, yerr=t_err, label=label, **style)
+        ax_s.set(title=m, xlabel="moving obstacles", ylabel="success rate", ylim=(-0.02, 1.02))
+        ax_t.set(xlabel="moving obstacles", ylabel="p99 decision time, ms (thread CPU)", yscale="log")
+        for ax in (ax_s, ax_t):
+            ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize="small", loc="lower left")
+    if len(levels) > 1:
+        handles = [plt.Line2D([], [], color="black", ls=styles[i % len(styles)]) for i in range(len(levels))]
+        axes[1][0].legend(handles, [f"deviation {v:g}" for v in levels], fontsize="small", loc="upper left")
     return fig
 
 
@@ -382,6 +447,10 @@ def main(argv):
     p = sub.add_parser("bench", help="planner comparison from gmaponet bench rows")
     p.add_argument("rows", metavar="ROWS.csv")
     p.set_defaults(draw=plot_bench)
+    p = sub.add_parser("fly", help="closed-loop success and p99 decision time against traffic (gmaponet fly)")
+    p.add_argument("summaries", nargs="+", metavar="SUMMARY.csv")
+    p.add_argument("--deviation", type=float, default=None, help="draw only this deviation level")
+    p.set_defaults(draw=plot_fly)
     p = sub.add_parser("trajectory", help="coarse path and smoothed trajectory of gmaponet plan")
     p.add_argument("out_dir", metavar="OUT_DIR")
     p.set_defaults(draw=plot_trajectory)

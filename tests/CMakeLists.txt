@@ -76,6 +76,20 @@ if(TARGET gmaponet)
   add_dependencies(rl_cli_tests gmaponet)
 endif()
 
+gmaponet_test_suite(sim_tests
+  SOURCES
+    sim/flight_test.cpp
+    sim/traffic_test.cpp
+  LIBS gmaponet::sim)
+
+if(TARGET gmaponet)
+  gmaponet_test_suite(sim_cli_tests
+    SOURCES sim/fly_cli_test.cpp
+    LIBS gmaponet::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(sim_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  add_dependencies(sim_cli_tests gmaponet)
+endif()
+
 gmaponet_test_suite(logistics_tests
   SOURCES
     logistics/delivery_test.cpp

@@ -25,13 +25,14 @@ using test::runGmaponet;
 
 TEST(Cli, HelpOnEveryCommand) {
   test::TempDir tmp;
-  for (const char* cmd : {"", "plan", "bench", "solve", "route", "export", "train", "eval", "experiment"}) {
+  for (const char* cmd : {"", "plan", "bench", "solve", "route", "export", "train", "eval", "experiment", "fly"}) {
     const auto r = runGmaponet(std::string(cmd) + " --help", tmp);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd;
   }
   EXPECT_EQ(runGmaponet("", tmp).code, 2);
-  EXPECT_EQ(runGmaponet("fly", tmp).code, 2);
+  EXPECT_EQ(runGmaponet("teleport", tmp).code, 2);
+  EXPECT_EQ(runGmaponet("fly", tmp).code, 2);  // --out is required
 }
 
 TEST(Cli, PlanWritesPathAndSummary) {

@@ -102,12 +102,21 @@ uav,sortie,from,to,load_kg,length_m,depart_s,arrive_s,time_s,energy,F,status,val
 CSV
 
 /usr/bin/python3 "$plot" delivery "$tmp/delivery" --out "$tmp/delivery.png"
+cat >"$tmp/summary.csv" <<'CSV'
+planner,family,map,moving,deviation,episodes,infeasible,success_rate,success_lo,success_hi,collision_rate,collision_lo,collision_hi,near_miss_rate,near_miss_lo,near_miss_hi,mean_length_ratio,length_ratio_lo,length_ratio_hi,mean_time_ratio,mean_cost_ratio,median_step_ms,p99_step_ms,p99_step_lo,p99_step_hi,max_step_ms,mean_replans,budget_miss_rate
+gmaponet,16x16x6/m0/d0,16x16x6,0,0,20,0,1,0.83,1,0,0,0.17,0,0,0.17,1.01,1.0,1.02,1.0,1.01,0.18,0.5,0.4,0.6,0.9,14,0
+gmaponet,16x16x6/m20/d0,16x16x6,20,0,20,0,0.9,0.7,0.97,0.1,0.03,0.3,0.5,0.3,0.7,1.02,1.0,1.04,1.0,1.02,0.18,0.6,0.5,0.7,1.0,14,0
+astar_replan,16x16x6/m0/d1,16x16x6,0,1,20,0,1,0.83,1,0,0,0.17,0,0,0.17,1,1,1,1,1,0.05,1.1,0.9,1.3,3,14,0
+astar_replan,32x32x8/m20/d1,32x32x8,20,1,20,1,0.95,0.76,0.99,0.05,0.01,0.24,0.6,0.4,0.8,1.0,1.0,1.0,1.0,1.0,0.5,9.0,7.0,12.0,20,25,0
+CSV
 /usr/bin/python3 "$plot" training "$tmp/run-a" "$tmp/run-b" --window 5 --out "$tmp/training.png"
 /usr/bin/python3 "$plot" study "$tmp/study" --table table2 --window 5 --out "$tmp/study.png"
 /usr/bin/python3 "$plot" study "$tmp/study" --table table3 --out "$tmp/study3.png"
 /usr/bin/python3 "$plot" bench "$tmp/rows.csv" --out "$tmp/bench.png"
 /usr/bin/python3 "$plot" trajectory "$tmp/flight" --out "$tmp/trajectory.png"
 for f in training bench trajectory study study-bars study3 delivery; do
+/usr/bin/python3 "$plot" fly "$tmp/summary.csv" --out "$tmp/fly.png"
+for f in training bench trajectory study study-bars study3 fly; do
   [[ -s "$tmp/$f.png" ]] || { echo "FAIL: $f.png not written"; exit 1; }
   [[ "$(head -c 4 "$tmp/$f.png" | od -An -tx1 | tr -d ' ')" == "89504e47" ]] || { echo "FAIL: $f.png is not a PNG"; exit 1; }
 done
@@ -129,6 +138,22 @@ cut -d, -f1-12 "$tmp/rows.csv" >"$tmp/short.csv"
 expect_bad "missing column 'length_ratio'" bench "$tmp/short.csv"
 sed 's/^5,50/5,fifty/' "$tmp/flight/trajectory.csv" >"$tmp/t.csv" && mkdir -p "$tmp/badflight" && mv "$tmp/t.csv" "$tmp/badflight/trajectory.csv"
 expect_bad "column 'x_m' has a non-number 'fifty'" trajectory "$tmp/badflight"
+cut -d, -f1-22 "$tmp/summary.csv" >"$tmp/short_summary.csv"
+expect_bad "missing column 'p99_step_ms'" fly "$tmp/short_summary.csv"
+expect_bad "no rows with deviation 0.5" fly "$tmp/summary.csv" --deviation 0.5
+# scripts/fly_table.py: one markdown table per family.
+fly_table="$(dirname "$plot")/fly_table.py"
+/usr/bin/python3 "$fly_table" "$tmp/summary.csv" >"$tmp/fly.md"
+for want in "**16x16x6/m20/d0** (20 episodes with a hindsight optimum, 0 without)" \
+  "| gmaponet | 0.90 [0.70, 0.97] | 0.10 [0.03, 0.30] | 0.50 [0.30, 0.70] | 1.020 [1.000, 1.040] | 0.180 | 0.60 | 14.0 | 0.0 % |"; do
+  grep -qF -- "$want" "$tmp/fly.md" || { echo "FAIL: fly_table.py output lacks '$want':"; cat "$tmp/fly.md"; exit 1; }
+done
+set +e
+/usr/bin/python3 "$fly_table" "$tmp/short_summary.csv" >"$tmp/out" 2>"$tmp/err"
+rc=$?
+set -e
+[[ $rc -eq 2 && ! -s "$tmp/out" ]] || { echo "FAIL: fly_table.py on a short summary: exit $rc"; exit 1; }
+grep -qF "missing column" "$tmp/err" || { echo "FAIL: message '$(cat "$tmp/err")'"; exit 1; }
 expect_bad "no rows of table 'fig9'" study "$tmp/study" --table fig9
 sed 's/^table2,paper-flight-coarse,paper,grpo,20,ar,0.5/table2,paper-flight-coarse,paper,grpo,20,ar,half/' "$tmp/study/results.csv" >"$tmp/r.csv"
 mkdir -p "$tmp/badstudy" && cp -r "$tmp/study/runs" "$tmp/study/runs.csv" "$tmp/badstudy/" && mv "$tmp/r.csv" "$tmp/badstudy/results.csv"
@@ -161,3 +186,4 @@ expect_bad "$tmp/baddelivery/fleet.csv: file not found" delivery "$tmp/baddelive
 cp "$tmp/delivery/fleet.csv" "$tmp/baddelivery/" && cut -d, -f1-4 "$tmp/delivery/sorties.csv" >"$tmp/baddelivery/sorties.csv"
 expect_bad "missing column 'return_s'" delivery "$tmp/baddelivery"
 echo "plot.py: all figures drawn, bad input rejected; study_tables.py: tables and claims, bad input rejected"
+echo "plot.py: all figures drawn, bad input rejected; study_tables.py, fly_table.py: tables, bad input rejected"

@@ -1,0 +1,400 @@
+#include "sim/campaign.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/hindsight.hpp"
+#include "sim/seeds.hpp"
+
+namespace gmaponet::sim {
+
+void CampaignSettings::validate() const {
+  if (planners.empty()) throw std::invalid_argument("campaign.planners must not be empty");
+  if (episodes < 1) throw std::invalid_argument("campaign.episodes must be >= 1");
+  if (!(noncooperative_share >= 0.0 && noncooperative_share <= 1.0)) {
+    throw std::invalid_argument("campaign.noncooperative_share must lie in [0, 1]");
+  }
+  pilots.validate();
+  flight.validate();
+}
+
+std::pair<double, double> wilson95(std::size_t k, std::size_t n) {
+  if (n == 0) return {0.0, 1.0};
+  constexpr double z = 1.959963984540054;
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(k) / nn;
+  const double denom = 1.0 + z * z / nn;
+  const double centre = (p + z * z / (2.0 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  const double pos = q * static_cast<double>(values.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, values.size() - 1);
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(lo), values.end());
+  const double a = values[lo];
+  if (hi == lo) return a;
+  const double b = *std::min_element(values.begin() + static_cast<std::ptrdiff_t>(lo) + 1, values.end());
+  return a + (b - a) * (pos - static_cast<double>(lo));
+}
+
+namespace {
+
+int hoverCount(const std::vector<core::Cell>& cells) {
+  int hovers = 0;
+  for (std::size_t i = 1; i < cells.size(); ++i) hovers += cells[i] == cells[i - 1] ? 1 : 0;
+  return hovers;
+}
+
+}  // namespace
+
+std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const CampaignSettings& settings,
+                                const CampaignProgress& progress) {
+  settings.validate();
+  std::vector<std::unique_ptr<Pilot>> pilots;
+  for (const auto& name : settings.planners) pilots.push_back(makePilot(name, settings.pilots));
+  std::vector<FlyRow> rows;
+  const std::size_t total = families.size() * static_cast<std::size_t>(settings.episodes) * pilots.size();
+  std::size_t done = 0;
+  for (const Family& family : families) {
+    const DeviationSettings deviation = DeviationSettings::fromLevel(family.deviation, settings.noncooperative_share);
+    for (int e = 0; e < settings.episodes; ++e) {
+      const auto [scenario, map_seed] = family.scenario(e);
+      const std::uint64_t traffic_seed = settings.seed + static_cast<std::uint64_t>(e);
+      const core::VoxelGrid& grid = scenario.world.grid();
+      const int max_steps = settings.flight.maxStepsFor(grid);
+      const Traffic traffic = simulateTraffic(scenario.world, deviation, max_steps, traffic_seed);
+      const Mission mission{scenario.name, &scenario.world, scenario.start, scenario.goal};
+      const HindsightOptimum best =
+          hindsightOptimum(mission, traffic, settings.flight.connectivityFor(grid), max_steps);
+      for (auto& pilot : pilots) {
+        const FlightResult f = fly(mission, traffic, *pilot, settings.flight, mixSeed(traffic_seed, 0x70696c6f74ULL));
+        FlyRow r;
+        r.planner = pilot->name();
+        r.family = family.label;
+        r.map = family.map;
+        r.moving = family.moving;
+        r.deviation = family.deviation;
+        r.episode = e;
+        r.map_seed = map_seed;
+        r.traffic_seed = traffic_seed;
+        r.end = toString(f.end);
+        r.feasible = best.status == core::PlanStatus::Success;
+        r.success = f.success();
+        if (f.end == FlightEnd::StaticCollision) r.collided_with = "static";
+        if (f.end == FlightEnd::LeftMap) r.collided_with = "left_map";
+        if (f.end == FlightEnd::MoverCollision)
+          r.collided_with = f.collided_cooperative ? "mover" : "noncooperative_mover";
+        r.end_step = f.end_step;
+        r.steps = f.steps;
+        r.length_m = f.length_m;
+        r.flight_time_s = f.timeS(scenario.world.timeStep());
+        r.optimal_length_m = best.length_m;
+        r.optimal_steps = best.steps;
+        r.cell_size_m = grid.cellSize();
+        r.hovers = hoverCount(f.cells);
+        r.optimal_hovers = hoverCount(best.cells);
+        r.near_miss_steps = f.near_miss_steps;
+        r.min_separation_cells = f.min_separation_m / grid.cellSize();
+        r.decisions = static_cast<int>(f.records.size());
+        r.replans = f.replans;
+        r.budget_misses = f.budget_misses;
+        r.planner_failures = f.planner_failures;
+        r.vetoes = f.vetoes;
+        r.records = f.records;
+        if (settings.record_paths) r.cells = f.cells;
+        rows.push_back(std::move(r));
+        if (progress) progress(++done, total);
+      }
+    }
+  }
+  return rows;
+}
+
+namespace {
+
+struct Interval {
+  double mean = 0.0;
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+Interval meanInterval(const std::vector<double>& v) {
+  Interval out;
+  if (v.empty()) return out;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  out.mean = sum / static_cast<double>(v.size());
+  double ss = 0.0;
+  for (double x : v) ss += (x - out.mean) * (x - out.mean);
+  const double n = static_cast<double>(v.size());
+  const double se = v.size() > 1 ? std::sqrt(ss / (n - 1.0) / n) : 0.0;
+  out.lo = out.mean - 1.959963984540054 * se;
+  out.hi = out.mean + 1.959963984540054 * se;
+  return out;
+}
+
+std::vector<double> cpuTimes(const FlyRow& r) {
+  std::vector<double> t;
+  t.reserve(r.records.size());
+  for (const StepRecord& s : r.records) t.push_back(s.cpu_ms);
+  return t;
+}
+
+// 95 % percentile-bootstrap interval of the pooled p99 over resampled episodes.
+std::pair<double, double> bootstrapP99(const std::vector<const FlyRow*>& rows) {
+  constexpr int kResamples = 500;
+  if (rows.empty()) return {0.0, 0.0};
+  std::vector<std::vector<double>> times;
+  for (const FlyRow* r : rows) times.push_back(cpuTimes(*r));
+  std::mt19937_64 rng(0x626f6f74ULL);
+  std::uniform_int_distribution<std::size_t> pick(0, rows.size() - 1);
+  std::vector<double> estimates;
+  estimates.reserve(kResamples);
+  std::vector<double> pooled;
+  for (int b = 0; b < kResamples; ++b) {
+    pooled.clear();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& t = times[pick(rng)];
+      pooled.insert(pooled.end(), t.begin(), t.end());
+    }
+    estimates.push_back(quantile(pooled, 0.99));
+  }
+  return {quantile(estimates, 0.025), quantile(estimates, 0.975)};
+}
+
+FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
+  FlySummary s;
+  std::vector<const FlyRow*> rows;
+  for (const FlyRow* r : all) {
+    if (r->feasible) {
+      rows.push_back(r);
+    } else {
+      ++s.infeasible;
+    }
+  }
+  s.collisions = {{"static", 0}, {"left_map", 0}, {"mover", 0}, {"noncooperative_mover", 0}};
+  std::size_t success = 0, collided = 0, near = 0, step_limit = 0;
+  std::vector<double> length_ratio, time_ratio, cost_ratio, near_counts, replans, cpu, wall;
+  for (const FlyRow* r : rows) {
+    success += r->success ? 1 : 0;
+    step_limit += r->end == "step_limit" ? 1 : 0;
+    if (!r->collided_with.empty()) {
+      ++collided;
+      ++s.collisions[r->collided_with];
+    }
+    near += r->near_miss_steps > 0 ? 1 : 0;
+    near_counts.push_back(r->near_miss_steps);
+    replans.push_back(r->replans);
+    if (r->success && r->optimal_length_m > 0.0) {
+      length_ratio.push_back(r->length_m / r->optimal_length_m);
+      time_ratio.push_back(static_cast<double>(r->steps) / r->optimal_steps);
+      cost_ratio.push_back((r->length_m / r->cell_size_m + r->hovers) /
+                           (r->optimal_length_m / r->cell_size_m + r->optimal_hovers));
+    }
+    for (const StepRecord& st : r->records) {
+      cpu.push_back(st.cpu_ms);
+      wall.push_back(st.wall_ms);
+    }
+    s.decisions += static_cast<std::size_t>(r->decisions);
+    s.budget_misses += static_cast<std::size_t>(r->budget_misses);
+    s.planner_failures += static_cast<std::size_t>(r->planner_failures);
+    s.vetoes += static_cast<std::size_t>(r->vetoes);
+  }
+  s.episodes = rows.size();
+  const auto rate = [&](std::size_t k) { return s.episodes ? static_cast<double>(k) / s.episodes : 0.0; };
+  s.success_rate = rate(success);
+  s.success_ci95 = wilson95(success, s.episodes);
+  s.collision_rate = rate(collided);
+  s.collision_ci95 = wilson95(collided, s.episodes);
+  s.step_limit_rate = rate(step_limit);
+  s.near_miss_rate = rate(near);
+  s.near_miss_ci95 = wilson95(near, s.episodes);
+  s.mean_near_misses = meanInterval(near_counts).mean;
+  const Interval lr = meanInterval(length_ratio);
+  s.mean_length_ratio = lr.mean;
+  s.length_ratio_ci95 = {lr.lo, lr.hi};
+  const Interval tr = meanInterval(time_ratio);
+  s.mean_time_ratio = tr.mean;
+  s.time_ratio_ci95 = {tr.lo, tr.hi};
+  s.mean_cost_ratio = meanInterval(cost_ratio).mean;
+  s.median_step_ms = quantile(cpu, 0.5);
+  s.p99_step_ms = quantile(cpu, 0.99);
+  s.p99_step_ci95 = bootstrapP99(rows);
+  s.max_step_ms = cpu.empty() ? 0.0 : *std::max_element(cpu.begin(), cpu.end());
+  s.median_step_wall_ms = quantile(wall, 0.5);
+  s.p99_step_wall_ms = quantile(wall, 0.99);
+  s.mean_replans = meanInterval(replans).mean;
+  s.budget_miss_rate = s.decisions ? static_cast<double>(s.budget_misses) / s.decisions : 0.0;
+  return s;
+}
+
+nlohmann::json toJson(const FlySummary& s) {
+  const auto pair = [](const std::pair<double, double>& p) { return nlohmann::json::array({p.first, p.second}); };
+  return {
+      {"episodes", s.episodes},
+      {"infeasible", s.infeasible},
+      {"success_rate", s.success_rate},
+      {"success_rate_ci95", pair(s.success_ci95)},
+      {"collision_rate", s.collision_rate},
+      {"collision_rate_ci95", pair(s.collision_ci95)},
+      {"collisions", s.collisions},
+      {"step_limit_rate", s.step_limit_rate},
+      {"near_miss_rate", s.near_miss_rate},
+      {"near_miss_rate_ci95", pair(s.near_miss_ci95)},
+      {"mean_near_misses", s.mean_near_misses},
+      {"mean_length_ratio", s.mean_length_ratio},
+      {"mean_length_ratio_ci95", pair(s.length_ratio_ci95)},
+      {"mean_time_ratio", s.mean_time_ratio},
+      {"mean_time_ratio_ci95", pair(s.time_ratio_ci95)},
+      {"mean_cost_ratio", s.mean_cost_ratio},
+      {"median_step_ms", s.median_step_ms},
+      {"p99_step_ms", s.p99_step_ms},
+      {"p99_step_ms_ci95", pair(s.p99_step_ci95)},
+      {"max_step_ms", s.max_step_ms},
+      {"median_step_wall_ms", s.median_step_wall_ms},
+      {"p99_step_wall_ms", s.p99_step_wall_ms},
+      {"step_clock", "thread_cpu"},
+      {"decisions", s.decisions},
+      {"mean_replans", s.mean_replans},
+      {"budget_misses", s.budget_misses},
+      {"budget_miss_rate", s.budget_miss_rate},
+      {"planner_failures", s.planner_failures},
+      {"vetoes", s.vetoes},
+  };
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<FlySummary> summarize(const std::vector<FlyRow>& rows) {
+  std::vector<std::string> planners;
+  std::vector<std::string> families;
+  std::map<std::string, std::vector<const FlyRow*>> by_planner;
+  std::map<std::pair<std::string, std::string>, std::vector<const FlyRow*>> by_cell;
+  for (const FlyRow& r : rows) {
+    if (by_planner.find(r.planner) == by_planner.end()) planners.push_back(r.planner);
+    if (std::find(families.begin(), families.end(), r.family) == families.end()) families.push_back(r.family);
+    by_planner[r.planner].push_back(&r);
+    by_cell[{r.planner, r.family}].push_back(&r);
+  }
+  std::vector<FlySummary> out;
+  for (const auto& p : planners) {
+    out.push_back(summarizeRows(by_planner[p]));
+    out.back().planner = p;
+    for (const auto& f : families) {
+      const auto& cell = by_cell[{p, f}];
+      if (cell.empty()) continue;
+      out.push_back(summarizeRows(cell));
+      FlySummary& s = out.back();
+      s.planner = p;
+      s.family = f;
+      s.map = cell.front()->map;
+      s.moving = cell.front()->moving;
+      s.deviation = cell.front()->deviation;
+    }
+  }
+  return out;
+}
+
+nlohmann::json campaignJson(const std::vector<FlySummary>& summaries) {
+  std::size_t families = 0;
+  for (const FlySummary& s : summaries) families += !s.family.empty() && s.planner == summaries.front().planner ? 1 : 0;
+  nlohmann::json j = nlohmann::json::object();
+  for (const FlySummary& s : summaries) {
+    if (s.family.empty()) {
+      j[s.planner] = toJson(s);
+    } else if (families > 1) {
+      j[s.planner]["by_family"][s.family] = toJson(s);
+    }
+  }
+  return j;
+}
+
+std::string summaryCsv(const std::vector<FlySummary>& summaries) {
+  std::ostringstream os;
+  os << "planner,family,map,moving,deviation,episodes,infeasible,success_rate,success_lo,success_hi,collision_rate,"
+        "collision_lo,collision_hi,near_miss_rate,near_miss_lo,near_miss_hi,mean_length_ratio,length_ratio_lo,"
+        "length_ratio_hi,mean_time_ratio,mean_cost_ratio,median_step_ms,p99_step_ms,p99_step_lo,p99_step_hi,"
+        "max_step_ms,mean_replans,budget_miss_rate\n";
+  for (const FlySummary& s : summaries) {
+    if (s.family.empty()) continue;
+    os << s.planner << ',' << s.family << ',' << s.map << ',' << s.moving << ',' << number(s.deviation) << ','
+       << s.episodes << ',' << s.infeasible << ',' << number(s.success_rate) << ',' << number(s.success_ci95.first)
+       << ',' << number(s.success_ci95.second) << ',' << number(s.collision_rate) << ','
+       << number(s.collision_ci95.first) << ',' << number(s.collision_ci95.second) << ',' << number(s.near_miss_rate)
+       << ',' << number(s.near_miss_ci95.first) << ',' << number(s.near_miss_ci95.second) << ','
+       << number(s.mean_length_ratio) << ',' << number(s.length_ratio_ci95.first) << ','
+       << number(s.length_ratio_ci95.second) << ',' << number(s.mean_time_ratio) << ',' << number(s.mean_cost_ratio)
+       << ',' << number(s.median_step_ms) << ',' << number(s.p99_step_ms) << ',' << number(s.p99_step_ci95.first) << ','
+       << number(s.p99_step_ci95.second) << ',' << number(s.max_step_ms) << ',' << number(s.mean_replans) << ','
+       << number(s.budget_miss_rate) << '\n';
+  }
+  return os.str();
+}
+
+std::string flightsCsv(const std::vector<FlyRow>& rows) {
+  std::ostringstream os;
+  os << "planner,family,map,moving,deviation,episode,map_seed,traffic_seed,end,feasible,success,collided_with,"
+        "end_step,steps,length_m,flight_time_s,optimal_length_m,optimal_steps,length_ratio,time_ratio,"
+        "near_miss_steps,min_separation_cells,decisions,replans,budget_misses,planner_failures,vetoes,"
+        "median_step_ms,p99_step_ms,max_step_ms,median_step_wall_ms,max_step_wall_ms\n";
+  for (const FlyRow& r : rows) {
+    const bool ratio = r.success && r.optimal_length_m > 0.0;
+    std::vector<double> cpu = cpuTimes(r);
+    std::vector<double> wall;
+    for (const StepRecord& s : r.records) wall.push_back(s.wall_ms);
+    const auto max_of = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    };
+    os << r.planner << ',' << r.family << ',' << r.map << ',' << r.moving << ',' << number(r.deviation) << ','
+       << r.episode << ',' << r.map_seed << ',' << r.traffic_seed << ',' << r.end << ',' << (r.feasible ? 1 : 0) << ','
+       << (r.success ? 1 : 0) << ',' << r.collided_with << ',' << r.end_step << ',' << r.steps << ','
+       << number(r.length_m) << ',' << number(r.flight_time_s) << ',' << number(r.optimal_length_m) << ','
+       << r.optimal_steps << ',' << (ratio ? number(r.length_m / r.optimal_length_m) : "") << ','
+       << (ratio && r.optimal_steps > 0 ? number(static_cast<double>(r.steps) / r.optimal_steps) : "") << ','
+       << r.near_miss_steps << ',' << number(r.min_separation_cells) << ',' << r.decisions << ',' << r.replans << ','
+       << r.budget_misses << ',' << r.planner_failures << ',' << r.vetoes << ',' << number(quantile(cpu, 0.5)) << ','
+       << number(quantile(cpu, 0.99)) << ',' << number(max_of(cpu)) << ',' << number(quantile(wall, 0.5)) << ','
+       << number(max_of(wall)) << '\n';
+  }
+  return os.str();
+}
+
+std::string pathsCsv(const std::vector<FlyRow>& rows) {
+  std::ostringstream os;
+  os << "planner,family,episode,step,x,y,z,cpu_ms,wall_ms,replanned,status,budget_miss,vetoed\n";
+  for (const FlyRow& r : rows) {
+    for (std::size_t k = 0; k < r.cells.size(); ++k) {
+      const core::Cell& c = r.cells[k];
+      os << r.planner << ',' << r.family << ',' << r.episode << ',' << k << ',' << c.x << ',' << c.y << ',' << c.z;
+      if (k < r.records.size()) {
+        const StepRecord& s = r.records[k];
+        os << ',' << number(s.cpu_ms) << ',' << number(s.wall_ms) << ',' << (s.replanned ? 1 : 0) << ','
+           << (s.replanned ? core::toString(s.status) : "") << ',' << (s.budget_miss ? 1 : 0) << ','
+           << (s.vetoed ? 1 : 0) << '\n';
+      } else {
+        os << ",,,,,,\n";
+      }
+    }
+  }
+  return os.str();
+}
+
+}  // namespace gmaponet::sim

@@ -1,0 +1,243 @@
+#include "sim/flight.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/reachability.hpp"
+#include "sim/pilots.hpp"
+#include "sim/prediction.hpp"
+#include "sim/seeds.hpp"
+
+namespace gmaponet::sim {
+
+using core::Cell;
+using core::Vec3;
+
+void FlightSettings::validate() const {
+  sensing.validate();
+  if (max_steps < 0) throw std::invalid_argument("flight.max_steps must be >= 0");
+  if (!(time_per_step_ms >= 0.0) || !std::isfinite(time_per_step_ms)) {
+    throw std::invalid_argument("flight.time_per_step_ms must be >= 0");
+  }
+  if (!(safety_radius_cells >= 0.0) || !std::isfinite(safety_radius_cells)) {
+    throw std::invalid_argument("flight.safety_radius_cells must be >= 0");
+  }
+  if (prediction_horizon_steps < 0) throw std::invalid_argument("flight.prediction_horizon_steps must be >= 0");
+}
+
+int FlightSettings::maxStepsFor(const core::VoxelGrid& grid) const {
+  return max_steps > 0 ? max_steps : 4 * (grid.nx() + grid.ny() + grid.nz());
+}
+
+core::Connectivity FlightSettings::connectivityFor(const core::VoxelGrid& grid) const {
+  return connectivity.value_or(core::defaultConnectivity(grid));
+}
+
+std::string toString(FlightEnd end) {
+  switch (end) {
+    case FlightEnd::Goal:
+      return "goal";
+    case FlightEnd::StaticCollision:
+      return "static_collision";
+    case FlightEnd::LeftMap:
+      return "left_map";
+    case FlightEnd::MoverCollision:
+      return "mover_collision";
+    case FlightEnd::StepLimit:
+      return "step_limit";
+  }
+  return "?";
+}
+
+double closestApproach(const Vec3& a0, const Vec3& a1, const Vec3& c0, const Vec3& c1, const Vec3& half_extent_m) {
+  const auto distance = [&](double s) {
+    const Vec3 offset = (a0 - c0) + ((a1 - a0) - (c1 - c0)) * s;
+    return (offset.cwiseAbs() - half_extent_m).cwiseMax(0.0).norm();
+  };
+  // Golden-section search of the convex distance over s in [0, 1].
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = 0.0;
+  double hi = 1.0;
+  double x1 = hi - kInvPhi * (hi - lo);
+  double x2 = lo + kInvPhi * (hi - lo);
+  double f1 = distance(x1);
+  double f2 = distance(x2);
+  while (hi - lo > 1e-9) {
+    if (f1 <= f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo);
+      f1 = distance(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo);
+      f2 = distance(x2);
+    }
+  }
+  return std::min({distance(0.0), distance(1.0), f1, f2});
+}
+
+namespace {
+
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+// The mover that makes the move collide by the rule of core::moveCollidesWithMovers: one whose box
+// covers the target or a bounding-box cell at arrival, else one that swaps cells with the vehicle.
+std::size_t moverHit(const Traffic& traffic, const core::World& world, const Cell& from, const core::Move& move,
+                     double t0_s) {
+  const double cs = world.cellSize();
+  const double t1 = t0_s + world.timeStep();
+  const Cell to{from.x + move.dx, from.y + move.dy, from.z + move.dz};
+  for (std::size_t i = 0; i < traffic.movers.size(); ++i) {
+    const Vec3 at1 = traffic.positionAt(i, t1);
+    const Vec3& h = traffic.movers[i].half_extent_m;
+    bool hit = core::boxOverlapsCell(at1, h, to, cs);
+    for (const auto& o : move.box_offsets)
+      hit = hit || core::boxOverlapsCell(at1, h, {from.x + o[0], from.y + o[1], from.z + o[2]}, cs);
+    if (hit) return i;
+  }
+  for (std::size_t i = 0; i < traffic.movers.size(); ++i) {
+    if (core::boxOverlapsCell(traffic.positionAt(i, t0_s), traffic.movers[i].half_extent_m, to, cs)) return i;
+  }
+  return 0;
+}
+
+void checkPlan(const std::vector<Cell>& plan, const Cell& agent, core::Connectivity conn, const std::string& pilot) {
+  if (plan.empty() || plan.front() != agent) {
+    throw std::invalid_argument("pilot " + pilot + " handed over a plan that does not start at the UAV's cell");
+  }
+  for (std::size_t i = 0; i + 1 < plan.size(); ++i) {
+    if (moveBetween(plan[i], plan[i + 1], conn) == nullptr) {
+      throw std::invalid_argument("pilot " + pilot + " handed over a plan with a step that is not a single move");
+    }
+  }
+}
+
+}  // namespace
+
+FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
+                 std::uint64_t seed, const FlightObserver& observer) {
+  settings.validate();
+  const core::World& truth = *mission.world;
+  const core::VoxelGrid& grid = truth.grid();
+  const core::Connectivity conn = settings.connectivityFor(grid);
+  if (grid.is2D() != core::isPlanar(conn)) throw std::invalid_argument("flight connectivity does not fit the grid");
+  const int max_steps = settings.maxStepsFor(grid);
+  const int horizon = settings.prediction_horizon_steps > 0 ? settings.prediction_horizon_steps : max_steps;
+  if (!grid.inBounds(mission.start) || grid.occupied(mission.start))
+    throw std::invalid_argument("mission start is not free");
+  if (!grid.inBounds(mission.goal) || grid.occupied(mission.goal))
+    throw std::invalid_argument("mission goal is not free");
+  if (traffic.movers.size() != truth.movers().size()) throw std::invalid_argument("traffic has a track per mover");
+  for (const auto& t : traffic.movers) {
+    if (t.lastStep() < max_steps) throw std::invalid_argument("traffic tracks end before the step limit");
+  }
+  const double dt = truth.timeStep();
+  const double cs = grid.cellSize();
+  const double safety_m = settings.safety_radius_cells * cs;
+  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+
+  Sensor sensor(truth, traffic, settings.sensing);
+  core::MoverTimeline real = traffic.timeline(truth);
+  pilot.reset();
+  FlightResult result;
+  result.min_separation_m = std::numeric_limits<double>::infinity();
+  result.cells = {mission.start};
+  Cell agent = mission.start;
+  std::vector<Cell> plan{agent};
+  bool ended = false;
+  for (int k = 0; k < max_steps && !ended; ++k) {
+    const Vec3 uav = grid.center(agent);
+    const bool changed = sensor.sense(k, uav);
+    const core::World seen = predictedWorld(sensor.knownGrid(), sensor.movers(), dt, horizon, truth.origin());
+    PilotInput in;
+    in.world = &seen;
+    in.agent = agent;
+    in.goal = mission.goal;
+    in.step = k;
+    in.max_steps = max_steps;
+    in.held_plan = &plan;
+    in.map_changed = changed;
+    in.budget_ms = settings.time_per_step_ms;
+    in.seed = mixSeed(seed, static_cast<std::uint64_t>(k));
+    const double cpu0 = threadCpuMs();
+    const auto wall0 = std::chrono::steady_clock::now();
+    PilotDecision d = pilot.decide(in);
+    StepRecord rec;
+    rec.cpu_ms = threadCpuMs() - cpu0;
+    rec.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    if (observer) observer(k, in, d);
+    rec.replanned = d.replanned;
+    rec.vetoed = d.vetoed;
+    rec.status = d.status;
+    rec.budget_miss = settings.time_per_step_ms > 0.0 && (rec.cpu_ms > settings.time_per_step_ms ||
+                                                          (d.replanned && d.status == core::PlanStatus::Timeout));
+    rec.planner_failed = d.replanned && !rec.budget_miss && d.status != core::PlanStatus::Success;
+    if (!d.keep && !rec.budget_miss) {
+      checkPlan(d.plan, agent, conn, pilot.name());
+      plan = std::move(d.plan);
+    }
+    const Cell next = plan.size() > 1 ? plan[1] : agent;
+    rec.decided = next;
+    const core::Move& move = *moveBetween(agent, next, conn);
+    if (!grid.inBounds(next)) {
+      result.end = FlightEnd::LeftMap;
+    } else if (!core::moveLegal(agent, move, blocked)) {
+      result.end = FlightEnd::StaticCollision;
+    } else if (core::moveCollidesWithMovers(real, agent, move, k * dt)) {
+      result.end = FlightEnd::MoverCollision;
+      const std::size_t hit = moverHit(traffic, truth, agent, move, k * dt);
+      result.collided_mover = hit;
+      result.collided_cooperative = traffic.movers[hit].cooperative;
+    }
+    if (isCollision(result.end)) {
+      result.end_step = k;
+      result.records.push_back(rec);
+      ended = true;
+      break;
+    }
+    double separation = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < traffic.movers.size(); ++i) {
+      const MoverTrack& t = traffic.movers[i];
+      separation = std::min(separation, closestApproach(uav, grid.center(next), t.at(k), t.at(k + 1), t.half_extent_m));
+    }
+    rec.min_separation_m = separation;
+    result.near_miss_steps += separation < safety_m ? 1 : 0;
+    result.min_separation_m = std::min(result.min_separation_m, separation);
+    result.records.push_back(rec);
+    agent = next;
+    if (plan.size() > 1) plan.erase(plan.begin());
+    result.cells.push_back(agent);
+    result.length_m += move.length_cells * cs;
+    ++result.steps;
+    if (agent == mission.goal) {
+      result.end = FlightEnd::Goal;
+      result.end_step = k;
+      ended = true;
+    }
+  }
+  if (!ended) {
+    result.end = FlightEnd::StepLimit;
+    result.end_step = max_steps - 1;
+  }
+  for (const StepRecord& r : result.records) {
+    result.replans += r.replanned ? 1 : 0;
+    result.budget_misses += r.budget_miss ? 1 : 0;
+    result.planner_failures += r.planner_failed ? 1 : 0;
+    result.vetoes += r.vetoed ? 1 : 0;
+  }
+  return result;
+}
+
+}  // namespace gmaponet::sim

@@ -1,0 +1,127 @@
+#pragma once
+/// @file One closed-loop flight: the UAV flies a mission step by step, a pilot deciding every move
+/// from what the UAV knows, against the realised traffic.
+///
+/// At every step k (time k · timeStep() from the start):
+/// 1. sense (sim/sensing.hpp): the known static map and the movers' broadcast or sensed states;
+/// 2. predict (sim/prediction.hpp): the world the pilot sees, its clock starting now;
+/// 3. decide: the pilot keeps the plan being flown or hands over a new one. The time of the call is
+///    measured as CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID; wall time is recorded
+///    beside it): on a shared machine the thread's CPU time does not count the time other processes
+///    hold the core, so the budget measures the planner, not the load. With a per-step budget, a
+///    decision that took longer, or whose planner ran out of its own budget (Timeout), is discarded:
+///    the plan being flown is held for this step (a budget miss);
+/// 4. move one grid move along the plan (hover when the plan has no next cell) and judge the move
+///    against the truth with the rule of exact A* and the training environment: leaving the map,
+///    a statically blocked cell or bounding-box cell (StaticCollision), or
+///    core::moveCollidesWithMovers on the realised tracks (MoverCollision) ends the flight at this
+///    step; otherwise the closest approach to every mover box during the move (both linear over the
+///    step) is measured, and one below the safety radius is a near miss.
+/// The flight ends at the goal, on a collision, or at the step limit.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/grid_moves.hpp"
+#include "core/world.hpp"
+#include "sim/pilot.hpp"
+#include "sim/sensing.hpp"
+#include "sim/traffic.hpp"
+
+namespace gmaponet::sim {
+
+/// A mission: the true world (static map; its movers are the announced motion) and the two ends.
+struct Mission {
+  std::string name;
+  const core::World* world = nullptr;
+  core::Cell start;
+  core::Cell goal;
+};
+
+/// How a flight is run.
+struct FlightSettings {
+  SensingSettings sensing;
+  std::optional<core::Connectivity> connectivity;  ///< the UAV's moves; empty: 8 in 2D, 26 in 3D
+  int max_steps = 0;                               ///< step limit; 0: 4 · (nx + ny + nz), the training environment's
+  double time_per_step_ms = 0.0;                   ///< per-step decision budget, thread CPU time (0: none)
+  double safety_radius_cells = 1.0;                ///< closest approach to a mover box below this is a near miss
+  /// Predictions reach this many steps ahead; 0: the step limit.
+  int prediction_horizon_steps = 0;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+  int maxStepsFor(const core::VoxelGrid& grid) const;
+  core::Connectivity connectivityFor(const core::VoxelGrid& grid) const;
+};
+
+/// How a flight ended.
+enum class FlightEnd {
+  Goal,
+  StaticCollision,  ///< moved into a static obstacle or across a blocked bounding-box cell
+  LeftMap,
+  MoverCollision,
+  StepLimit,
+};
+
+/// "goal", "static_collision", "left_map", "mover_collision", "step_limit".
+std::string toString(FlightEnd end);
+inline bool isCollision(FlightEnd e) {
+  return e == FlightEnd::StaticCollision || e == FlightEnd::LeftMap || e == FlightEnd::MoverCollision;
+}
+
+/// One step of a flight.
+struct StepRecord {
+  core::Cell decided;           ///< the cell the UAV was sent to (the decision of this step)
+  double cpu_ms = 0.0;          ///< thread CPU time of the decision
+  double wall_ms = 0.0;         ///< wall time of the decision
+  bool replanned = false;       ///< the pilot ran its planner
+  bool budget_miss = false;     ///< over budget (or its own budget ran out): the held plan was flown
+  bool planner_failed = false;  ///< the planner ran and found nothing usable (NoPath, Failed, …)
+  bool vetoed = false;          ///< a safety check changed the move
+  core::PlanStatus status = core::PlanStatus::Success;  ///< of the planner run, when it ran
+  double min_separation_m = 0.0;  ///< closest approach to a mover box during the move (∞ without movers)
+};
+
+/// A whole flight.
+struct FlightResult {
+  FlightEnd end = FlightEnd::StepLimit;
+  int end_step = 0;  ///< the step whose move ended the flight (collision: the move that collided)
+  std::optional<std::size_t> collided_mover;  ///< MoverCollision: the mover hit (index into World::movers())
+  bool collided_cooperative = true;           ///< MoverCollision: whether that mover broadcasts
+  std::vector<core::Cell> cells;              ///< start first, one cell per completed move
+  double length_m = 0.0;                      ///< flown, metres
+  int steps = 0;                              ///< moves completed
+  std::vector<StepRecord> records;            ///< one per decision (also the one whose move collided)
+  int replans = 0;
+  int budget_misses = 0;
+  int planner_failures = 0;
+  int vetoes = 0;
+  int near_miss_steps = 0;        ///< collision-free moves whose closest approach was below the safety radius
+  double min_separation_m = 0.0;  ///< over the collision-free moves (∞ without movers)
+
+  bool success() const { return end == FlightEnd::Goal; }
+  /// Flight time, seconds (moves completed × time step).
+  double timeS(double time_step_s) const { return steps * time_step_s; }
+};
+
+/// Called after each decision with what the pilot saw and decided (tests and diagnostics).
+using FlightObserver = std::function<void(int step, const PilotInput& input, const PilotDecision& decision)>;
+
+/// Flies the mission against `traffic` (which must hold a track per mover of mission.world, sampled
+/// at least to the step limit). `seed` seeds randomised pilots (mixed with the step). Throws
+/// std::invalid_argument on invalid settings, a start or goal that is not statically free, or a
+/// pilot that hands over a plan whose first cell is not the UAV's or whose steps are not single moves.
+FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
+                 std::uint64_t seed, const FlightObserver& observer = {});
+
+/// Closest distance, over one step, between a point moving linearly from a0 to a1 and a box moving
+/// linearly from c0 to c1 (half extents h), metres. Exact up to 1e-9 of the step: the distance from
+/// a point to a box is convex, and the offset between them is affine in time.
+double closestApproach(const core::Vec3& a0, const core::Vec3& a1, const core::Vec3& c0, const core::Vec3& c1,
+                       const core::Vec3& half_extent_m);
+
+}  // namespace gmaponet::sim

@@ -1,0 +1,56 @@
+#pragma once
+/// @file A planner in the closed loop: at every step it sees what the UAV knows and decides what to
+/// fly next, by keeping the plan being flown or handing over a new one.
+///
+/// The simulator (sim/flight.hpp) owns the plan being flown, so that a decision it discards (one
+/// over the per-step budget) leaves nothing behind in the pilot: a pilot may cache what depends only
+/// on the known static map and the goal (a geodesic field, a static path), never a plan of its own.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/planner.hpp"
+#include "core/world.hpp"
+
+namespace gmaponet::sim {
+
+/// What a pilot sees at one step.
+struct PilotInput {
+  /// The known static map and the predicted movers (sim/prediction.hpp); time 0 is now.
+  const core::World* world = nullptr;
+  core::Cell agent;
+  core::Cell goal;
+  int step = 0;       ///< steps flown so far
+  int max_steps = 0;  ///< the flight's step limit
+  /// The plan being flown: held_plan[0] is the agent's cell, then one cell per step (a repeated
+  /// cell is a hover). Size 1 when there is none.
+  const std::vector<core::Cell>* held_plan = nullptr;
+  bool map_changed = false;  ///< the known static map changed at this step
+  double budget_ms = 0.0;    ///< the per-step budget (0: none), for planners that take a budget
+  std::uint64_t seed = 1;    ///< for randomised planners: differs per episode and step
+};
+
+/// What a pilot decided.
+struct PilotDecision {
+  bool keep = true;              ///< fly on with the held plan
+  std::vector<core::Cell> plan;  ///< when !keep: the new plan (plan[0] the agent's cell, one cell per step)
+  bool replanned = false;        ///< the pilot ran its planner at this step (a search, or a policy decision)
+  core::PlanStatus status = core::PlanStatus::Success;  ///< of that run (Timeout: its own budget ran out)
+  bool vetoed = false;  ///< a safety check changed the move the plan or the policy wanted
+};
+
+/// A planner in the loop. Deterministic given its inputs (seeds come in PilotInput).
+class Pilot {
+ public:
+  virtual ~Pilot() = default;
+  /// The planner's name in tables ("gmaponet", "astar_replan", …).
+  virtual std::string name() const = 0;
+  /// Forgets caches of the previous flight; called before each flight.
+  virtual void reset() {}
+  /// Decides one step. Never throws for an expected planning outcome.
+  virtual PilotDecision decide(const PilotInput& input) = 0;
+};
+
+}  // namespace gmaponet::sim

@@ -1,0 +1,107 @@
+// `gmaponet fly` end to end: outputs, JSON keys, exit codes and bad options.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/cli_runner.hpp"
+
+namespace gmaponet {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runGmaponet;
+
+std::string policyDir() {
+  return std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
+}
+
+std::size_t lines(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n' ? 1 : 0;
+  return n;
+}
+
+TEST(FlyCli, EveryPlannerFliesAndTheSummaryIsKeyedByPlanner) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("fly");
+  const auto r = runGmaponet(
+      "fly --procedural 12x12x4 --moving 6 --count 2 --deviation 0,1 --noncooperative 0.3 "
+      "--planners gmaponet,gmaponet_shield,astar_replan,astar_static,apf,rrtstar "
+      "--rrt-budget-ms 5 --policy " +
+          policyDir() + " --out " + out,
+      tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* p : {"gmaponet", "gmaponet_shield", "astar_replan", "astar_static", "apf", "rrtstar"}) {
+    ASSERT_TRUE(j.contains(p)) << p;
+    for (const char* key : {"episodes", "success_rate", "collision_rate", "near_miss_rate", "mean_length_ratio",
+                            "median_step_ms", "p99_step_ms", "max_step_ms", "mean_replans", "budget_misses"}) {
+      EXPECT_TRUE(j[p].contains(key)) << p << " " << key;
+    }
+    EXPECT_TRUE(j[p]["by_family"].contains("12x12x4/m6/d0")) << p;
+    EXPECT_TRUE(j[p]["by_family"].contains("12x12x4/m6/d1")) << p;
+  }
+  EXPECT_EQ(nlohmann::json::parse(test::readAll(out + "/summary.json")), j);
+  const std::string rows = test::readAll(out + "/flights.csv");
+  EXPECT_EQ(lines(rows), 1u + 6 * 2 * 2);
+  EXPECT_EQ(rows.rfind("planner,family,map,moving,deviation,episode,", 0), 0u);
+  const std::string paths = test::readAll(out + "/paths.csv");
+  EXPECT_EQ(paths.rfind("planner,family,episode,step,x,y,z,cpu_ms,wall_ms,replanned,status,budget_miss,vetoed\n", 0),
+            0u);
+  EXPECT_GT(lines(paths), 24u);
+}
+
+TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
+  test::TempDir tmp;
+  const std::string ok = " --out " + tmp.file("out");
+  const std::string base = "fly --procedural 10x10x3 --moving 2 --count 1 --planners astar_replan";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {base + " --deviation 1.5" + ok, "--deviation"},
+      {base + " --deviation x" + ok, "--deviation"},
+      {"fly --procedural 10x --planners astar_replan" + ok, "--procedural"},
+      {"fly --procedural 10x10x3 --density 0.9 --planners astar_replan" + ok, "--procedural"},
+      {"fly --procedural 10x10x3 --planners astar_replan,teleport" + ok, "--planners"},
+      {"fly --procedural 10x10x3 --planners gmaponet" + ok, "--policy"},
+      {"fly --procedural 10x10x3 --planners gmaponet --policy " + tmp.file("nowhere") + ok, "policy.pt"},
+      {base + " --time-per-step-ms -1" + ok, "--time-per-step-ms"},
+      {base + " --replan sometimes" + ok, "--replan"},
+      {base + " --map-knowledge psychic" + ok, "--map-knowledge"},
+      {base + " --sensing-radius-cells 1" + ok, "--sensing-radius-cells"},
+      {base + " --count 0" + ok, "--count"},
+      {"fly --procedural 10x10x3 --moving -1 --planners astar_replan" + ok, "--moving"},
+      {base + " --noncooperative 2" + ok, "--noncooperative"},
+      {base + " --connectivity 8" + ok, "--connectivity"},
+      {base + " --rrt-budget-ms 0" + ok, "--rrt-budget-ms"},
+      {"fly --builtin paper-4d --planners astar_replan" + ok, "--builtin"},
+      {"fly --builtin paper-3d --moving 3 --planners astar_replan" + ok, "--moving"},
+      {"fly --planners astar_replan" + ok, "--procedural"},
+      {base, "--out"},
+  };
+  for (const auto& [args, option] : cases) {
+    const auto r = runGmaponet(args, tmp);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(tmp.file("out"))) << args;
+  }
+}
+
+TEST(FlyCli, BuiltinScenarioWithABudgetCountsMisses) {
+  test::TempDir tmp;
+  const auto r = runGmaponet(
+      "fly --builtin paper-3d --count 3 --deviation 0.5 --planners astar_replan,astar_static "
+      "--time-per-step-ms 0.000001 --out " +
+          tmp.file("b"),
+      tmp);
+  ASSERT_NE(r.code, 2) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["astar_replan"]["budget_misses"].get<int>(), 0);
+  EXPECT_DOUBLE_EQ(j["astar_replan"]["budget_miss_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["astar_replan"]["success_rate"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace gmaponet
