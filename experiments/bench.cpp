@@ -100,6 +100,7 @@ std::string cellText(const core::Cell& c) {
 std::string optionalText(const std::optional<double>& v) {
   if (!v) return "";
   std::ostringstream os;
+  os.precision(10);  // as the table's other numbers: a length at a checkpoint must compare with `length`
   os << *v;
   return os.str();
 }
@@ -459,15 +460,15 @@ std::vector<std::pair<std::string, std::string>> benchOmplLogs(const std::vector
     setup << "gmaponet bench\nmap: " << p.map << "\nstart cell: " << cellText(p.start)
           << "\ngoal cell: " << cellText(p.goal) << "\ncell size: " << number(p.world->cellSize()) << " m\n";
     e.parameters["problem INTEGER"] = std::to_string(pi);
-    e.parameters["straight line REAL"] =
+    e.parameters["straight_line REAL"] =
         number((p.world->grid().center(p.goal) - p.world->grid().center(p.start)).norm());
     for (const auto& name : settings.planners) {
       baselines::OmplLogPlanner planner;
       planner.name = name;
       planner.common = common[name];
       for (const BenchRow* r : by_run[{pi, name}]) {
-        if (r->optimal_length_m > 0.0 && e.parameters.count("optimal length REAL") == 0) {
-          e.parameters["optimal length REAL"] = number(r->optimal_length_m);
+        if (r->optimal_length_m > 0.0 && e.parameters.count("optimal_length REAL") == 0) {
+          e.parameters["optimal_length REAL"] = number(r->optimal_length_m);
           setup << "optimal length: " << number(r->optimal_length_m) << " m (" << r->optimum_source << ")\n";
         }
         e.total_duration_s += r->time_ms / 1000.0;

@@ -31,9 +31,9 @@ TEST_P(BenchStop, WritesTheProblemsDoneMarkedIncompleteAndExits128PlusTheSignal)
   const int signal = GetParam();
   test::TempDir tmp;
   const std::string csv = tmp.file("rows.csv");
-  // 12 procedural problems with movers, A* and RRT* (about 1 s per problem here): longer than the test waits.
+  // 48 procedural problems with movers, A* and RRT* (about 0.15 s of CPU per problem here): longer than the test waits.
   const auto b =
-      test::startGmaponet("bench --procedural 40x40x4 --moving 4 --count 12 --planners astar,rrtstar --out " + csv, tmp);
+      test::startGmaponet("bench --procedural 40x40x4 --moving 4 --count 48 --planners astar,rrtstar --out " + csv, tmp);
   ASSERT_GT(b.pid, 0);
   ASSERT_TRUE(test::waitUntilCatching(b, signal, 120.0)) << "bench never installed its handler";
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
@@ -45,9 +45,9 @@ TEST_P(BenchStop, WritesTheProblemsDoneMarkedIncompleteAndExits128PlusTheSignal)
   const auto json = nlohmann::json::parse(r.out);
   ASSERT_TRUE(json.contains("incomplete")) << r.out;
   EXPECT_EQ(json["incomplete"]["stopped_by"], name);
-  EXPECT_EQ(json["incomplete"]["problems"], 12);
+  EXPECT_EQ(json["incomplete"]["problems"], 48);
   const std::size_t done = json["incomplete"]["problems_done"];
-  EXPECT_LT(done, 12u);
+  EXPECT_LT(done, 48u);
   // Every problem done has both planners' rows, and nothing else is in the CSV.
   EXPECT_EQ(csvRows(test::readAll(csv)), 2 * done);
   if (done > 0) {

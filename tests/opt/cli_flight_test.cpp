@@ -237,7 +237,7 @@ TEST(SmoothingFailureRule, BenchCountsTheRunAsNotSolved) {
   EXPECT_EQ(j["astar"]["smoothing_failed"], 1);
   EXPECT_EQ(j["astar"]["invalid"], 0);  // the planner's path itself passed
   const std::string csv = test::readAll(rows);
-  EXPECT_NE(csv.find(",smoother_status,flight,F,smooth_ms\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",smoother_status,flight,F,smooth_ms,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",no_corridor,fallback-as-planned,"), std::string::npos) << csv;
   // The path alone (no trajectory stage) is solved; a smoothable scenario is solved with its F.
   const auto plain = runGmaponet("bench --scenario " + f + " --planners astar", tmp);

@@ -114,9 +114,8 @@ CSV
 /usr/bin/python3 "$plot" study "$tmp/study" --table table3 --out "$tmp/study3.png"
 /usr/bin/python3 "$plot" bench "$tmp/rows.csv" --out "$tmp/bench.png"
 /usr/bin/python3 "$plot" trajectory "$tmp/flight" --out "$tmp/trajectory.png"
-for f in training bench trajectory study study-bars study3 delivery; do
 /usr/bin/python3 "$plot" fly "$tmp/summary.csv" --out "$tmp/fly.png"
-for f in training bench trajectory study study-bars study3 fly; do
+for f in training bench trajectory study study-bars study3 delivery fly; do
   [[ -s "$tmp/$f.png" ]] || { echo "FAIL: $f.png not written"; exit 1; }
   [[ "$(head -c 4 "$tmp/$f.png" | od -An -tx1 | tr -d ' ')" == "89504e47" ]] || { echo "FAIL: $f.png is not a PNG"; exit 1; }
 done
@@ -185,5 +184,4 @@ mkdir -p "$tmp/baddelivery" && cp "$tmp/delivery/"*.csv "$tmp/baddelivery/" && r
 expect_bad "$tmp/baddelivery/fleet.csv: file not found" delivery "$tmp/baddelivery"
 cp "$tmp/delivery/fleet.csv" "$tmp/baddelivery/" && cut -d, -f1-4 "$tmp/delivery/sorties.csv" >"$tmp/baddelivery/sorties.csv"
 expect_bad "missing column 'return_s'" delivery "$tmp/baddelivery"
-echo "plot.py: all figures drawn, bad input rejected; study_tables.py: tables and claims, bad input rejected"
-echo "plot.py: all figures drawn, bad input rejected; study_tables.py, fly_table.py: tables, bad input rejected"
+echo "plot.py: all figures drawn, bad input rejected; study_tables.py (tables and claims), fly_table.py: tables, bad input rejected"
