@@ -3,6 +3,7 @@ add_executable(gmaponet
   cmd_bench.cpp
   cmd_eval.cpp
   cmd_experiment.cpp
+  cmd_merge.cpp
   cmd_export.cpp
   cmd_fly.cpp
   cmd_plan.cpp

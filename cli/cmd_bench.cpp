@@ -19,6 +19,8 @@
 #include "core/output_files.hpp"
 #include "core/stop_request.hpp"
 #include "experiments/bench.hpp"
+#include "experiments/bench_sweep.hpp"
+#include "experiments/sweep.hpp"
 
 namespace gmaponet::cli {
 
@@ -40,7 +42,34 @@ struct BenchOptions {
   std::string out_csv;
   std::string ompl_log_dir;
   std::vector<double> checkpoints_ms{10.0, 100.0, 1000.0};
+  // Units of work (experiments/bench_sweep.hpp).
+  std::string out_dir;
+  std::string shard;
+  bool list_units = false;
 };
+
+// The options that decide the problems and the runs, as given: a bench sweep's fingerprint.
+nlohmann::json sweepOptions(const BenchOptions& o) {
+  const auto& p = o.planner_options;
+  return {{"scen", o.scen_files},
+          {"map_dir", o.map_dir},
+          {"builtin", o.builtins},
+          {"scenario", o.scenario_files},
+          {"procedural", o.procedural.procedural_size},
+          {"count", o.count},
+          {"density", o.procedural.density},
+          {"moving", o.procedural.moving},
+          {"map_seed", o.procedural.map_seed},
+          {"max_problems", o.max_problems},
+          {"sample_seed", o.sample_seed},
+          {"connectivity", p.connectivity},
+          {"time_budget_ms", p.time_budget_ms},
+          {"seed", p.seed},
+          {"ignore_movers", p.ignore_movers},
+          {"policy", p.policy_dir},
+          {"observation", p.observation},
+          {"checkpoints_ms", o.checkpoints_ms}};
+}
 
 std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
   std::vector<experiments::BenchProblem> problems;
@@ -94,6 +123,21 @@ int runBenchCommand(const BenchOptions& o) {
   for (const auto& name : settings.planners) (void)experiments::makePlanner(name, settings.planner_options);
   const auto problems = collectProblems(o);
   for (const auto& p : problems) o.planner_options.checkFits(p.world->grid(), p.map);
+  const std::vector<experiments::BenchUnit> units = experiments::benchUnits(problems, settings);
+  experiments::Shard shard;
+  if (!o.shard.empty()) {
+    try {
+      shard = experiments::parseShard(o.shard);
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError("command line", "--shard", e.what());
+    }
+    if (o.out_dir.empty() && !o.list_units)
+      throw core::InputError("command line", "--shard", "needs --out-dir DIR (the folder the shards share)");
+  }
+  if (o.list_units) {
+    for (std::size_t i : experiments::shardUnits(units.size(), shard)) std::cout << i << '\t' << units[i].id << '\n';
+    return 0;
+  }
 
   if (!o.ompl_log_dir.empty()) {
     std::error_code ec;
@@ -106,26 +150,45 @@ int runBenchCommand(const BenchOptions& o) {
   // From here on SIGINT / SIGTERM stop after the problem at hand; the results so far are written, marked incomplete.
   core::installStopHandlers();
   Progress progress("bench");
-  const auto rows = experiments::runBench(problems, settings,
-                                          [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+  const auto show = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
+  std::vector<experiments::BenchRow> rows;
+  if (o.out_dir.empty()) {
+    rows = experiments::runBench(problems, settings, show);
+  } else {
+    const auto sweep = experiments::benchFingerprint(sweepOptions(o), problems, settings, units);
+    const auto run = experiments::runBenchSweep(problems, settings, units, sweep, shard, o.out_dir, show);
+    rows = run.rows;
+    if (core::stopRequested() && run.finished < run.units) {
+      // The units finished so far are in DIR/units; run the same command again for the rest.
+      std::cout << nlohmann::json{{"out", o.out_dir},
+                                  {"incomplete",
+                                   {{"stopped_by", core::stopSignalName()},
+                                    {"units_done", run.finished},
+                                    {"units", run.units}}}}
+                       .dump()
+                << std::endl;
+      std::cerr << "gmaponet: bench stopped by " << core::stopSignalName() << " after " << run.finished << " of "
+                << run.units << " units: run it again to finish\n";
+      return core::stoppedExitCode();
+    }
+    if (!o.shard.empty()) {
+      // A shard writes its units only; `gmaponet merge DIR` writes bench.csv and summary.json.
+      std::cout << nlohmann::json{{"out", o.out_dir},         {"shard", shard.toString()}, {"units", run.units},
+                                  {"of_units", units.size()}, {"executed", run.executed},  {"sweep", sweep.hash()}}
+                       .dump()
+                << std::endl;
+      return 0;
+    }
+    experiments::writeBenchReport(rows, o.out_dir);
+  }
   const auto summaries = experiments::summarize(rows);
-  nlohmann::json out = experiments::benchJson(summaries);
+  nlohmann::json out = experiments::benchSummaryJson(rows);
   const std::size_t per_problem = settings.planners.size() * static_cast<std::size_t>(settings.repeats);
   const std::size_t problems_done = rows.size() / per_problem;
   const bool stopped = core::stopRequested() && problems_done < problems.size();
   if (stopped) {
     out["incomplete"] = {
         {"stopped_by", core::stopSignalName()}, {"problems_done", problems_done}, {"problems", problems.size()}};
-  }
-  // Per map as well, inside each planner's entry.
-  std::map<std::string, std::vector<experiments::BenchRow>> by_map;
-  for (const auto& r : rows) by_map[r.map].push_back(r);
-  if (by_map.size() > 1) {
-    for (const auto& [map, map_rows] : by_map) {
-      for (const auto& s : experiments::summarize(map_rows)) {
-        out[s.planner]["by_map"][map] = experiments::benchJson({s})[s.planner];
-      }
-    }
   }
   if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::benchCsv(rows));
   if (!o.ompl_log_dir.empty()) {
@@ -175,6 +238,13 @@ CommandFn addBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--ompl-log", o->ompl_log_dir,
                   "Folder for OMPL benchmark logs, one per problem (ompl_benchmark_statistics reads them)");
+  cmd->add_option("--out-dir", o->out_dir,
+                  "Run as units of work (one map x planner x repeat each) in DIR/units/<id>/, reusing finished ones; "
+                  "writes DIR/bench.csv and DIR/summary.json (unless --shard)");
+  cmd->add_option("--shard", o->shard,
+                  "With --out-dir: run only the units whose index is I modulo N (I/N); `gmaponet merge DIR` then "
+                  "writes the reports");
+  cmd->add_flag("--list-units", o->list_units, "Print the units (index, tab, id; the shard's with --shard) and exit");
   return [o] { return runBenchCommand(*o); };
 }
 

@@ -33,6 +33,9 @@ struct ExperimentOptions {
   int episodes = 0;
   int eval_episodes = 20;
   bool list = false;
+  bool list_units = false;
+  std::string shard;
+  int resume_every = 50;
   std::string out_dir;
 };
 
@@ -106,8 +109,17 @@ experiments::StudySpec studySpec(const ExperimentOptions& o) {
 int runExperiment(const ExperimentOptions& o) {
   const experiments::StudySpec spec = studySpec(o);
   const std::vector<experiments::RunSpec> runs = experiments::expandRuns(spec);
+  experiments::StudyRunOptions run_options;
+  if (!o.shard.empty()) run_options.shard = option("--shard", [&] { return experiments::parseShard(o.shard); });
+  if (o.resume_every < 0) throw core::InputError("command line", "--resume-every", "must be >= 0");
+  run_options.resume_every_episodes = o.resume_every;
   if (o.list) {
     for (const auto& r : runs) std::cout << r.id() << '\n';
+    return 0;
+  }
+  if (o.list_units) {
+    for (std::size_t i : experiments::shardUnits(runs.size(), run_options.shard))
+      std::cout << i << '\t' << runs[i].id() << '\n';
     return 0;
   }
   if (o.out_dir.empty()) throw core::InputError("command line", "--out", "is required (the study folder)");
@@ -123,15 +135,26 @@ int runExperiment(const ExperimentOptions& o) {
     }
     progress->update(static_cast<std::size_t>(episodes), static_cast<std::size_t>(total));
   };
-  const std::vector<experiments::RunRow> rows = experiments::runStudy(spec, out, show);
+  const experiments::StudyRun done = experiments::runStudy(spec, out, run_options, show);
   progress.reset();
-  experiments::writeStudyReport(spec, rows, out);
+  nlohmann::json resumed = nlohmann::json::object();  // run id -> episodes its earlier attempt had trained
+  for (const auto& [id, episodes] : done.resumed) resumed[id] = episodes;
   nlohmann::json summary = {{"out", out.string()},
-                            {"runs", runs.size()},
-                            {"executed", index},
+                            {"runs", done.runs},
+                            {"executed", done.executed},
+                            {"resumed", resumed},
                             {"observation", rl::toString(spec.observation)},
                             {"seeds", spec.seeds}};
-  for (const auto& c : experiments::evaluateClaims(spec, rows)) summary["claims"][c.claim.id] = toString(c.verdict);
+  if (!o.shard.empty()) {
+    // A shard writes its runs only; `gmaponet merge` writes the study's reports from all shards.
+    summary["shard"] = run_options.shard.toString();
+    summary["of_runs"] = runs.size();
+    std::cout << summary.dump() << std::endl;
+    return 0;
+  }
+  experiments::writeStudyReport(spec, done.rows, out);
+  for (const auto& c : experiments::evaluateClaims(spec, done.rows))
+    summary["claims"][c.claim.id] = toString(c.verdict);
   std::cout << summary.dump() << std::endl;
   return 0;
 }
@@ -144,7 +167,7 @@ CommandFn addExperimentCommand(CLI::App& app) {
       "experiment",
       "Regenerate the paper's tables and figures over seeds: --preset table1,table2,table3,fig9,fig10 (or a custom "
       "--env/--algos study); writes DIR/runs/<run>/, DIR/runs.csv, results.csv, results.md and claims.md. Runs "
-      "already finished in DIR are reused.");
+      "already finished in DIR are reused; a run killed mid-training resumes from its last saved state.");
   cmd->add_option("--preset", o->presets,
                   "table1 (ablation), table2 (RL algorithms), table3 (FRV/OASR vs APF) on paper-flight-coarse; fig9 "
                   "/ fig10 (attention variants on paper-2d / paper-3d); a comma-separated list runs several");
@@ -162,6 +185,15 @@ CommandFn addExperimentCommand(CLI::App& app) {
                   "Greedy evaluation episodes per checkpoint (a fixed map: later and later start times)")
       ->capture_default_str();
   cmd->add_flag("--list", o->list, "Print the run list (one id per line) and exit");
+  cmd->add_flag("--list-units", o->list_units,
+                "Print the units of work (index, tab, run id; only the shard's with --shard) and exit");
+  cmd->add_option("--shard", o->shard,
+                  "Run only the units whose index is I modulo N (I/N, 0 <= I < N), into a folder shards may share; "
+                  "`gmaponet merge DIR` then writes the reports");
+  cmd->add_option("--resume-every", o->resume_every,
+                  "Save a training run's state every this many episodes, so that a killed run resumes there (0: at "
+                  "its checkpoints only)")
+      ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Study folder (required unless --list)");
   return [o] { return runExperiment(*o); };
 }

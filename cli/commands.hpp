@@ -19,5 +19,6 @@ CommandFn addTrainCommand(CLI::App& app);
 CommandFn addEvalCommand(CLI::App& app);
 CommandFn addExperimentCommand(CLI::App& app);
 CommandFn addFlyCommand(CLI::App& app);
+CommandFn addMergeCommand(CLI::App& app);
 
 }  // namespace gmaponet::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   add("eval", &cli::addEvalCommand);
   add("experiment", &cli::addExperimentCommand);
   add("fly", &cli::addFlyCommand);
+  add("merge", &cli::addMergeCommand);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -37,3 +37,17 @@ target_link_libraries(gmaponet_core
 target_compile_features(gmaponet_core PUBLIC cxx_std_17)
 set_target_properties(gmaponet_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 gmaponet_warnings(gmaponet_core)
+
+# The code version (git commit) recorded in sweep fingerprints: regenerated at every build, rewritten
+# only when it changes (cmake/GmaponetBuildInfo.cmake).
+set(GMAPONET_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(gmaponet_build_info_file
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${GMAPONET_BUILD_INFO_CPP}
+          -DPROJECT_VERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GmaponetBuildInfo.cmake
+  BYPRODUCTS ${GMAPONET_BUILD_INFO_CPP}
+  COMMENT "Code version for sweep fingerprints")
+add_library(gmaponet_build_info STATIC ${GMAPONET_BUILD_INFO_CPP})
+add_library(gmaponet::build_info ALIAS gmaponet_build_info)
+add_dependencies(gmaponet_build_info gmaponet_build_info_file)
+target_include_directories(gmaponet_build_info PUBLIC ${PROJECT_SOURCE_DIR})
+set_target_properties(gmaponet_build_info PROPERTIES POSITION_INDEPENDENT_CODE ON)

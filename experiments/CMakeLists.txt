@@ -6,6 +6,7 @@ configure_file(paper_reference_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/paper_ref
 
 add_library(gmaponet_experiments
   bench.cpp
+  bench_sweep.cpp
   leg.cpp
   delivery.cpp
   evaluate.cpp
@@ -18,7 +19,9 @@ add_library(gmaponet_experiments
   study_runner.cpp
   study_stats.cpp
   routing.cpp
+  sweep.cpp
 )
 add_library(gmaponet::experiments ALIAS gmaponet_experiments)
-target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::rl gmaponet::opt)
+target_link_libraries(gmaponet_experiments PUBLIC gmaponet::core gmaponet::baselines gmaponet::logistics gmaponet::rl gmaponet::opt
+  PRIVATE gmaponet::build_info)
 gmaponet_warnings(gmaponet_experiments)

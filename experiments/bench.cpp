@@ -4,7 +4,9 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
@@ -105,6 +107,15 @@ std::string optionalText(const std::optional<double>& v) {
   return os.str();
 }
 
+std::string pathSafe(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+    out += keep ? c : '-';
+  }
+  return out.empty() || out[0] == '.' ? "m" + out : out;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -125,77 +136,134 @@ std::optional<double> lengthAt(const std::vector<core::ProgressSample>& progress
 
 std::vector<BenchRow> runBench(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
                                const BenchProgress& progress) {
+  return runBenchUnits(problems, settings, benchUnits(problems, settings), progress);
+}
+
+std::vector<BenchUnit> benchUnits(const std::vector<BenchProblem>& problems, const BenchSettings& settings) {
+  settings.validate();
+  std::vector<std::string> maps;
+  std::map<std::string, std::vector<std::size_t>> by_map;
+  for (std::size_t pi = 0; pi < problems.size(); ++pi) {
+    auto& list = by_map[problems[pi].map];
+    if (list.empty()) maps.push_back(problems[pi].map);
+    list.push_back(pi);
+  }
+  std::vector<BenchUnit> units;
+  std::set<std::string> ids;
+  for (const std::string& map : maps) {
+    for (std::size_t k = 0; k < settings.planners.size(); ++k) {
+      for (int run = 0; run < settings.repeats; ++run) {
+        BenchUnit u{map, k, run, by_map[map], pathSafe(map) + "." + settings.planners[k] + ".r" + std::to_string(run)};
+        // Two maps whose names differ only in characters a path cannot hold: number the later one.
+        for (int n = 2; !ids.insert(u.id).second; ++n)
+          u.id = pathSafe(map) + "~" + std::to_string(n) + "." + settings.planners[k] + ".r" + std::to_string(run);
+        units.push_back(std::move(u));
+      }
+    }
+  }
+  return units;
+}
+
+std::vector<BenchRow> runBenchUnits(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
+                                    const std::vector<BenchUnit>& units, const BenchProgress& progress,
+                                    const BenchUnitDone& done_unit) {
   settings.validate();
   const std::unique_ptr<opt::Smoother> smoother =
       settings.smoother == "none" ? nullptr : opt::makeSmoother(settings.smoother);
   LegStages stages;
   stages.fly = smoother != nullptr;
   stages.smoother = smoother.get();
-  // One planner object per (planner, run), built once: planners keep search memory between queries.
-  std::vector<std::vector<std::unique_ptr<core::Planner>>> planners(settings.planners.size());
-  for (std::size_t k = 0; k < settings.planners.size(); ++k) {
-    for (int run = 0; run < settings.repeats; ++run) {
-      PlannerOptions o = settings.planner_options;
-      o.seed = settings.planner_options.seed + static_cast<std::uint64_t>(run);
-      planners[k].push_back(makePlanner(settings.planners[k], o));
-    }
+  // Problem by problem (so that a stop leaves whole problems), each with the units that hold it in
+  // unit order (planner, then run). A unit's planner object sees its problems in ascending order
+  // either way, so a unit gives the same rows whether it runs here with others or alone.
+  std::vector<std::vector<std::size_t>> units_of(problems.size());
+  std::size_t total = 0;
+  for (std::size_t ui = 0; ui < units.size(); ++ui) {
+    for (std::size_t pi : units[ui].problems) units_of.at(pi).push_back(ui);
+    total += units[ui].problems.size();
   }
+  std::vector<std::unique_ptr<core::Planner>> planners(units.size());
+  std::vector<std::vector<BenchRow>> unit_rows(units.size());
   std::vector<BenchRow> rows;
-  const std::size_t total = problems.size() * settings.planners.size() * static_cast<std::size_t>(settings.repeats);
   std::size_t done = 0;
   for (std::size_t pi = 0; pi < problems.size(); ++pi) {
+    if (units_of[pi].empty()) continue;
     if (core::stopRequested()) break;  // SIGINT / SIGTERM: every problem done so far has all its rows
     const BenchProblem& p = problems[pi];
     const Optimum opt = optimumFor(p, settings.planner_options);
-    for (std::size_t k = 0; k < settings.planners.size(); ++k) {
-      const std::string& name = settings.planners[k];
-      for (int run = 0; run < settings.repeats; ++run) {
-        const LegResult leg = flyLeg(*p.world, p.uav, *planners[k][static_cast<std::size_t>(run)],
-                                     {p.start, p.goal, 0.0, p.load_kg}, stages);
-        const core::PlanResult& r = leg.plan;
-        BenchRow row;
-        row.planner = name;
-        row.map = p.map;
-        row.problem = pi;
-        row.run = run;
-        row.start = p.start;
-        row.goal = p.goal;
-        row.optimal_length_m = opt.exists ? opt.length_m : 0.0;
-        row.optimum_source = opt.exists ? opt.source : "none";
-        row.status = core::toString(r.status);
-        row.time_ms = r.planning_ms;
-        if (r) {
-          row.valid = leg.path_validation.ok();
-          row.solved = row.valid && leg.valid();
-          row.length_m = r.length_m;
-          row.min_clearance_m = leg.path_validation.min_static_clearance_m;
-        }
-        if (leg.smooth) {
-          row.smoother_status = opt::toString(leg.smooth->status);
-          row.flight = toString(leg.source);
-          row.F = leg.terms.total();
-          row.smooth_ms = leg.smooth->setup_ms + leg.smooth->solve_ms;
-        }
-        const auto counter = [&](const char* key) -> std::optional<double> {
-          const auto it = r.counters.find(key);
-          return it == r.counters.end() ? std::nullopt : std::optional<double>(it->second);
-        };
-        row.iterations = counter("iterations");
-        row.tree_size = counter("tree_size");
-        row.expansions = counter("expansions");
-        row.seed = settings.planner_options.seed + static_cast<std::uint64_t>(run);
-        if (row.solved) {
-          row.progress =
-              r.progress.empty() ? std::vector<core::ProgressSample>{{r.planning_ms, r.length_m}} : r.progress;
-          row.first_solution_ms = row.progress.front().time_ms;
-        }
-        for (const double t : settings.checkpoints_ms) row.length_at.push_back({t, lengthAt(row.progress, t)});
-        rows.push_back(std::move(row));
-        if (progress) progress(++done, total);
+    for (std::size_t ui : units_of[pi]) {
+      const BenchUnit& unit = units[ui];
+      const std::string& name = settings.planners.at(unit.planner);
+      const int run = unit.run;
+      if (!planners[ui]) {
+        // One planner object per unit: planners keep search memory between queries.
+        PlannerOptions o = settings.planner_options;
+        o.seed = settings.planner_options.seed + static_cast<std::uint64_t>(run);
+        planners[ui] = makePlanner(name, o);
       }
+      const LegResult leg = flyLeg(*p.world, p.uav, *planners[ui], {p.start, p.goal, 0.0, p.load_kg}, stages);
+      const core::PlanResult& r = leg.plan;
+      BenchRow row;
+      row.planner = name;
+      row.map = p.map;
+      row.problem = pi;
+      row.run = run;
+      row.start = p.start;
+      row.goal = p.goal;
+      row.optimal_length_m = opt.exists ? opt.length_m : 0.0;
+      row.optimum_source = opt.exists ? opt.source : "none";
+      row.status = core::toString(r.status);
+      row.time_ms = r.planning_ms;
+      if (r) {
+        row.valid = leg.path_validation.ok();
+        row.solved = row.valid && leg.valid();
+        row.length_m = r.length_m;
+        row.min_clearance_m = leg.path_validation.min_static_clearance_m;
+      }
+      if (leg.smooth) {
+        row.smoother_status = opt::toString(leg.smooth->status);
+        row.flight = toString(leg.source);
+        row.F = leg.terms.total();
+        row.smooth_ms = leg.smooth->setup_ms + leg.smooth->solve_ms;
+      }
+      const auto counter = [&](const char* key) -> std::optional<double> {
+        const auto it = r.counters.find(key);
+        return it == r.counters.end() ? std::nullopt : std::optional<double>(it->second);
+      };
+      row.iterations = counter("iterations");
+      row.tree_size = counter("tree_size");
+      row.expansions = counter("expansions");
+      row.seed = settings.planner_options.seed + static_cast<std::uint64_t>(run);
+      if (row.solved) {
+        row.progress = r.progress.empty() ? std::vector<core::ProgressSample>{{r.planning_ms, r.length_m}} : r.progress;
+        row.first_solution_ms = row.progress.front().time_ms;
+      }
+      for (const double t : settings.checkpoints_ms) row.length_at.push_back({t, lengthAt(row.progress, t)});
+      unit_rows[ui].push_back(row);
+      rows.push_back(std::move(row));
+      if (progress) progress(++done, total);
+    }
+    for (std::size_t ui : units_of[pi]) {
+      if (units[ui].problems.back() != pi) continue;
+      planners[ui].reset();
+      if (done_unit) done_unit(units[ui], unit_rows[ui]);
+      unit_rows[ui].clear();
     }
   }
   return rows;
+}
+
+void orderBenchRows(std::vector<BenchRow>& rows, const std::vector<std::string>& planners) {
+  const auto rank = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(planners.begin(), planners.end(), name) - planners.begin());
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const BenchRow& a, const BenchRow& b) {
+    if (a.problem != b.problem) return a.problem < b.problem;
+    const std::size_t ra = rank(a.planner);
+    const std::size_t rb = rank(b.planner);
+    if (ra != rb) return ra < rb;
+    return a.run < b.run;
+  });
 }
 
 std::vector<BenchSummary> summarize(const std::vector<BenchRow>& rows) {
@@ -480,6 +548,136 @@ std::vector<std::pair<std::string, std::string>> benchOmplLogs(const std::vector
     out.emplace_back(logFileName(pi, p.map), baselines::omplBenchmarkLog(e));
   }
   return out;
+}
+
+nlohmann::json benchSummaryJson(const std::vector<BenchRow>& rows) {
+  nlohmann::json out = benchJson(summarize(rows));
+  // Per map as well, inside each planner's entry.
+  std::map<std::string, std::vector<BenchRow>> by_map;
+  for (const auto& r : rows) by_map[r.map].push_back(r);
+  if (by_map.size() > 1) {
+    for (const auto& [map, map_rows] : by_map) {
+      for (const auto& s : summarize(map_rows)) out[s.planner]["by_map"][map] = benchJson({s})[s.planner];
+    }
+  }
+  return out;
+}
+
+std::string benchProblemsDigest(const std::vector<BenchProblem>& problems) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const BenchProblem& p : problems) {
+    const core::VoxelGrid& g = p.world->grid();
+    j.push_back({p.map,
+                 {p.start.x, p.start.y, p.start.z},
+                 {p.goal.x, p.goal.y, p.goal.z},
+                 p.published_optimum_m ? nlohmann::json(*p.published_optimum_m) : nlohmann::json(nullptr),
+                 {g.nx(), g.ny(), g.nz()},
+                 g.cellSize(),
+                 p.world->hasMovers(),
+                 p.load_kg});
+  }
+  std::uint64_t h = 14695981039346656037ULL;
+  for (unsigned char c : j.dump()) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+namespace {
+
+nlohmann::json cellJson(const core::Cell& c) {
+  return {c.x, c.y, c.z};
+}
+
+core::Cell cellFromJson(const nlohmann::json& j) {
+  return {j.at(0).get<int>(), j.at(1).get<int>(), j.at(2).get<int>()};
+}
+
+nlohmann::json optionalJson(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::optional<double> optionalFromJson(const nlohmann::json& j) {
+  return j.is_null() ? std::nullopt : std::optional<double>(j.get<double>());
+}
+
+nlohmann::json lengthAtJson(const std::vector<BenchRow::LengthAt>& at) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& a : at) j.push_back({a.time_ms, optionalJson(a.length_m)});
+  return j;
+}
+
+nlohmann::json progressJson(const std::vector<core::ProgressSample>& progress) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& s : progress) j.push_back({s.time_ms, s.length_m});
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json benchRowToJson(const BenchRow& r) {
+  return {{"planner", r.planner},
+          {"map", r.map},
+          {"problem", r.problem},
+          {"run", r.run},
+          {"start", cellJson(r.start)},
+          {"goal", cellJson(r.goal)},
+          {"optimal_length_m", r.optimal_length_m},
+          {"optimum_source", r.optimum_source},
+          {"status", r.status},
+          {"solved", r.solved},
+          {"valid", r.valid},
+          {"length_m", r.length_m},
+          {"time_ms", r.time_ms},
+          {"min_clearance_m", r.min_clearance_m},
+          {"iterations", optionalJson(r.iterations)},
+          {"tree_size", optionalJson(r.tree_size)},
+          {"expansions", optionalJson(r.expansions)},
+          {"smoother_status", r.smoother_status},
+          {"flight", r.flight},
+          {"F", r.F},
+          {"smooth_ms", r.smooth_ms},
+          {"first_solution_ms", optionalJson(r.first_solution_ms)},
+          {"length_at", lengthAtJson(r.length_at)},
+          {"progress", progressJson(r.progress)},
+          {"seed", r.seed}};
+}
+
+BenchRow benchRowFromJson(const nlohmann::json& j) {
+  BenchRow r;
+  try {
+    r.planner = j.at("planner").get<std::string>();
+    r.map = j.at("map").get<std::string>();
+    r.problem = j.at("problem").get<std::size_t>();
+    r.run = j.at("run").get<int>();
+    r.start = cellFromJson(j.at("start"));
+    r.goal = cellFromJson(j.at("goal"));
+    r.optimal_length_m = j.at("optimal_length_m").get<double>();
+    r.optimum_source = j.at("optimum_source").get<std::string>();
+    r.status = j.at("status").get<std::string>();
+    r.solved = j.at("solved").get<bool>();
+    r.valid = j.at("valid").get<bool>();
+    r.length_m = j.at("length_m").get<double>();
+    r.time_ms = j.at("time_ms").get<double>();
+    r.min_clearance_m = j.at("min_clearance_m").get<double>();
+    r.iterations = optionalFromJson(j.at("iterations"));
+    r.tree_size = optionalFromJson(j.at("tree_size"));
+    r.expansions = optionalFromJson(j.at("expansions"));
+    r.smoother_status = j.at("smoother_status").get<std::string>();
+    r.flight = j.at("flight").get<std::string>();
+    r.F = j.at("F").get<double>();
+    r.smooth_ms = j.at("smooth_ms").get<double>();
+    r.first_solution_ms = optionalFromJson(j.at("first_solution_ms"));
+    for (const auto& a : j.at("length_at")) r.length_at.push_back({a.at(0).get<double>(), optionalFromJson(a.at(1))});
+    for (const auto& s : j.at("progress")) r.progress.push_back({s.at(0).get<double>(), s.at(1).get<double>()});
+    r.seed = j.at("seed").get<std::uint64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("bench row: ") + e.what());
+  }
+  return r;
 }
 
 }  // namespace gmaponet::experiments

@@ -153,5 +153,45 @@ std::vector<std::pair<std::string, std::string>> benchOmplLogs(const std::vector
                                                                const std::vector<BenchRow>& rows,
                                                                const BenchSettings& settings,
                                                                double progress_period_ms = 10.0);
+// --- Units of work (experiments/sweep.hpp): sharded benchmarks -------------------------------------
+
+/// One unit of a benchmark: run `run` (seed + run) of one planner on every problem of one map, with
+/// one planner object (as in runBench, planners keep search memory between a unit's queries).
+struct BenchUnit {
+  std::string map;
+  std::size_t planner = 0;            ///< index into BenchSettings::planners
+  int run = 0;                        ///< 0 .. repeats-1
+  std::vector<std::size_t> problems;  ///< indices into the problem list, ascending
+  std::string id;                     ///< "<map>.<planner>.r<run>", path-safe; unique in the list
+};
+
+/// The units, in order: maps in the order they first appear among the problems, then planners in
+/// settings order, then runs ascending. Throws std::invalid_argument when the settings are invalid.
+std::vector<BenchUnit> benchUnits(const std::vector<BenchProblem>& problems, const BenchSettings& settings);
+
+/// Called after each unit with its rows.
+using BenchUnitDone = std::function<void(const BenchUnit&, const std::vector<BenchRow>&)>;
+
+/// Runs `units` in order in this process (each problem's optimum computed once), calling `done`
+/// after each; returns their rows in benchmark order (orderBenchRows). runBench is this over every
+/// unit, so a benchmark gives the same rows whole or split into units across processes.
+std::vector<BenchRow> runBenchUnits(const std::vector<BenchProblem>& problems, const BenchSettings& settings,
+                                    const std::vector<BenchUnit>& units, const BenchProgress& progress = {},
+                                    const BenchUnitDone& done = {});
+
+/// Sorts rows by problem, then planner in `planners` order, then run: the order of benchCsv.
+void orderBenchRows(std::vector<BenchRow>& rows, const std::vector<std::string>& planners);
+
+/// The summary bench prints: benchJson of every planner, and per map inside each planner's entry
+/// ("by_map") when the rows cover more than one map.
+nlohmann::json benchSummaryJson(const std::vector<BenchRow>& rows);
+
+/// A digest of the problem list (maps, starts, goals, published optima, grid sizes), 16 hex digits:
+/// part of a benchmark sweep's fingerprint, so that changed input files make another sweep.
+std::string benchProblemsDigest(const std::vector<BenchProblem>& problems);
+
+nlohmann::json benchRowToJson(const BenchRow& row);
+/// Throws std::invalid_argument on a malformed record.
+BenchRow benchRowFromJson(const nlohmann::json& j);
 
 }  // namespace gmaponet::experiments

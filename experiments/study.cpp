@@ -169,6 +169,37 @@ void StudySpec::validate() const {
   }
 }
 
+nlohmann::json StudySpec::toJson() const {
+  nlohmann::json names = nlohmann::json::array();
+  for (Preset p : presets) names.push_back(toString(p));
+  nlohmann::json j = {{"presets", names},
+                      {"seeds", seeds},
+                      {"observation", rl::toString(observation)},
+                      {"ne", ne},
+                      {"eval_episodes", eval_episodes},
+                      {"custom_source", custom_source ? custom_source->toJson() : nlohmann::json(nullptr)},
+                      {"custom_algorithms", custom_algorithms}};
+  return j;
+}
+
+StudySpec StudySpec::fromJson(const nlohmann::json& j) {
+  StudySpec s;
+  try {
+    s.presets.clear();
+    for (const auto& name : j.at("presets")) s.presets.push_back(parsePreset(name.get<std::string>()));
+    s.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    s.observation = rl::parseObservationMode(j.at("observation").get<std::string>());
+    s.ne = j.at("ne").get<std::vector<int>>();
+    s.eval_episodes = j.at("eval_episodes").get<int>();
+    if (!j.at("custom_source").is_null()) s.custom_source = rl::EpisodeSource::fromJson(j.at("custom_source"));
+    s.custom_algorithms = j.at("custom_algorithms").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(std::string("study: ") + e.what());
+  }
+  s.validate();
+  return s;
+}
+
 std::string RunSpec::id() const {
   return pathSafe(source.describe()) + "." + rl::toString(observation) + "." + algorithm + ".s" + std::to_string(seed);
 }

@@ -68,6 +68,10 @@ struct StudySpec {
 
   /// Throws std::invalid_argument naming the field ("seeds", "ne", …).
   void validate() const;
+  /// Every field (the options of a sweep's fingerprint, experiments/sweep.hpp).
+  nlohmann::json toJson() const;
+  /// Throws std::invalid_argument on a malformed or invalid record.
+  static StudySpec fromJson(const nlohmann::json& j);
 };
 
 /// One unit of work: a training run evaluated at its checkpoints, or the APF benchmark on one seed.

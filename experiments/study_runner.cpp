@@ -75,18 +75,83 @@ nlohmann::json runRecord(const RunSpec& spec, const std::vector<RunRow>& rows) {
   return j;
 }
 
-std::vector<RunRow> executeTraining(const RunSpec& spec, const std::filesystem::path& folder,
-                                    const RunProgress& progress) {
-  rl::Trainer trainer(spec.trainerSettings(), spec.source);
-  const int total = spec.checkpoints.back();
+constexpr const char* kProgressFile = "progress.json";
+constexpr const char* kResumeFile = "resume.pt";
+
+// The file a checkpoint NE is saved as: the last one as policy.pt (what eval and plan load).
+std::filesystem::path checkpointFile(const RunSpec& spec, const std::filesystem::path& folder, int ne) {
+  return folder / (ne == spec.checkpoints.back() ? std::string(rl::kPolicyFile) : checkpointName(ne));
+}
+
+// The rows of the checkpoints an earlier attempt in `staging` evaluated; empty (and the folder
+// cleared) when it was another spec's, holds no progress.json (written before anything else) or
+// cannot be read.
+std::vector<RunRow> stagedRows(const RunSpec& spec, const std::filesystem::path& staging) {
+  const std::filesystem::path file = staging / kProgressFile;
   std::vector<RunRow> rows;
-  for (int ne : spec.checkpoints) {
+  if (std::filesystem::is_regular_file(file)) {
+    try {
+      std::ifstream in(file);
+      const nlohmann::json j = nlohmann::json::parse(in);
+      if (j.at("spec") == spec.toJson()) {
+        for (const auto& r : j.at("rows")) rows.push_back(RunRow::fromJson(r));
+        if (rows.size() <= spec.checkpoints.size()) return rows;
+      }
+    } catch (const std::exception&) {
+    }
+    rows.clear();
+  }
+  // No record of this spec: whatever is there (another spec's attempt) goes.
+  std::filesystem::remove_all(staging);
+  std::filesystem::create_directories(staging);
+  return rows;
+}
+
+// The trainer an attempt continues with: the newest saved state between the last evaluated
+// checkpoint and the next one (resume.pt, else that checkpoint's file), else a fresh one.
+rl::Trainer resumeTrainer(const RunSpec& spec, const std::filesystem::path& staging, std::vector<RunRow>& rows,
+                          int& resumed_from) {
+  const int done_ne = rows.empty() ? 0 : rows.back().ne;
+  const int next_ne = rows.size() < spec.checkpoints.size() ? spec.checkpoints[rows.size()] : done_ne;
+  std::vector<std::filesystem::path> candidates = {staging / kResumeFile};
+  if (done_ne > 0) candidates.push_back(checkpointFile(spec, staging, done_ne));
+  for (const auto& file : candidates) {
+    if (!std::filesystem::is_regular_file(file)) continue;
+    try {
+      rl::Trainer t = rl::Trainer::resume(file);
+      if (t.episodes() >= done_ne && t.episodes() <= next_ne && t.source().toJson() == spec.source.toJson()) {
+        resumed_from = t.episodes();
+        return t;
+      }
+    } catch (const core::InputError&) {
+      // A state cut short by the kill: try the next one.
+    }
+  }
+  rows.clear();
+  return rl::Trainer(spec.trainerSettings(), spec.source);
+}
+
+std::vector<RunRow> executeTraining(const RunSpec& spec, const std::filesystem::path& staging,
+                                    const StudyRunOptions& options, const RunProgress& progress, int& resumed_from) {
+  std::vector<RunRow> rows = stagedRows(spec, staging);
+  rl::Trainer trainer = resumeTrainer(spec, staging, rows, resumed_from);
+  // The spec first: a state saved later in this folder is known to be this run's.
+  core::writeFileAtomic(staging / kProgressFile, runRecord(spec, rows).dump(1) + "\n");
+  const int total = spec.checkpoints.back();
+  int last_save = trainer.episodes();
+  for (std::size_t k = rows.size(); k < spec.checkpoints.size(); ++k) {
+    const int ne = spec.checkpoints[k];
     trainer.train(ne, [&](const std::vector<rl::EpisodeRecord>&) {
       if (progress) progress(spec, trainer.episodes(), total);
+      const int e = trainer.episodes();
+      if (options.resume_every_episodes > 0 && e < ne && e - last_save >= options.resume_every_episodes) {
+        trainer.save(staging / kResumeFile);
+        last_save = e;
+      }
     });
-    trainer.save(folder / (ne == total ? std::string(rl::kPolicyFile) : checkpointName(ne)));
+    trainer.save(checkpointFile(spec, staging, ne));
     const EvalSummary eval = evaluatePolicy(trainer.policy(), spec.source, spec.eval_episodes, spec.seed);
-    core::writeFileAtomic(folder / ("eval-" + std::to_string(ne) + ".csv"), evalCsv(eval));
+    core::writeFileAtomic(staging / ("eval-" + std::to_string(ne) + ".csv"), evalCsv(eval));
     RunRow row = baseRow(spec);
     row.ne = ne;
     writeTrainingMetrics(trainer.records(), ne, row);
@@ -94,9 +159,12 @@ std::vector<RunRow> executeTraining(const RunSpec& spec, const std::filesystem::
     row.env_steps = trainer.envSteps();
     row.wall_s = trainer.wallSeconds();
     rows.push_back(row);
+    core::writeFileAtomic(staging / kProgressFile, runRecord(spec, rows).dump(1) + "\n");
   }
-  core::writeFileAtomic(folder / "episodes.csv", rl::episodesCsv(trainer.records()));
-  core::writeFileAtomic(folder / "config.json", trainer.policy().config().toJson().dump(1) + "\n");
+  core::writeFileAtomic(staging / "episodes.csv", rl::episodesCsv(trainer.records()));
+  core::writeFileAtomic(staging / "config.json", trainer.policy().config().toJson().dump(1) + "\n");
+  std::filesystem::remove(staging / kResumeFile);
+  std::filesystem::remove(staging / kProgressFile);
   return rows;
 }
 
@@ -245,13 +313,24 @@ std::filesystem::path runFolder(const std::filesystem::path& out, const RunSpec&
   return out / "runs" / spec.id();
 }
 
-std::vector<RunRow> executeRun(const RunSpec& spec, const std::filesystem::path& folder, const RunProgress& progress) {
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
-  std::vector<RunRow> rows = spec.isApf() ? executeApf(spec, folder) : executeTraining(spec, folder, progress);
-  core::writeFileAtomic(folder / kRunFile, runRecord(spec, rows).dump(1) + "\n");
+ExecutedRun executeRun(const RunSpec& spec, const std::filesystem::path& folder, const UnitStamp& stamp,
+                       const StudyRunOptions& options, const RunProgress& progress) {
+  const std::filesystem::path staging = stagingFolder(folder);
+  ExecutedRun out;
+  if (spec.isApf()) {
+    std::filesystem::remove_all(staging);
+    std::filesystem::create_directories(staging);
+    out.rows = executeApf(spec, staging);
+  } else {
+    std::filesystem::create_directories(staging);
+    out.rows = executeTraining(spec, staging, options, progress, out.resumed_from);
+  }
+  nlohmann::json record = runRecord(spec, out.rows);
+  stamp.addTo(record);
+  core::writeFileAtomic(staging / kRunFile, record.dump(1) + "\n");
+  commitUnitFolder(staging, folder);
   if (progress && spec.isApf()) progress(spec, 0, 0);
-  return rows;
+  return out;
 }
 
 std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::filesystem::path& folder) {
@@ -270,15 +349,55 @@ std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::files
   }
 }
 
-std::vector<RunRow> runStudy(const StudySpec& spec, const std::filesystem::path& out, const RunProgress& progress) {
-  std::vector<RunRow> all;
-  for (const RunSpec& run : expandRuns(spec)) {
+SweepFingerprint studyFingerprint(const StudySpec& spec) {
+  return SweepFingerprint::of("experiment", spec.toJson());
+}
+
+StudyRun runStudy(const StudySpec& spec, const std::filesystem::path& out, const StudyRunOptions& options,
+                  const RunProgress& progress) {
+  const std::vector<RunSpec> runs = expandRuns(spec);
+  const SweepFingerprint sweep = studyFingerprint(spec);
+  StudyRun result;
+  for (std::size_t i : shardUnits(runs.size(), options.shard)) {
+    const RunSpec& run = runs[i];
     const std::filesystem::path folder = runFolder(out, run);
+    ++result.runs;
     std::optional<std::vector<RunRow>> rows = loadRun(run, folder);
-    if (!rows) rows = executeRun(run, folder, progress);
-    all.insert(all.end(), rows->begin(), rows->end());
+    if (!rows) {
+      const ExecutedRun done = executeRun(run, folder, {sweep, i, run.id(), options.shard}, options, progress);
+      ++result.executed;
+      if (done.resumed_from >= 0) result.resumed.emplace_back(run.id(), done.resumed_from);
+      rows = done.rows;
+    }
+    result.rows.insert(result.rows.end(), rows->begin(), rows->end());
   }
-  return all;
+  return result;
+}
+
+std::pair<StudySpec, std::vector<RunRow>> mergeStudy(const std::vector<std::filesystem::path>& dirs) {
+  std::optional<StudySpec> spec;
+  std::vector<RunSpec> runs;
+  const std::vector<FoundUnit> units = collectSweep(dirs, "runs", kRunFile, [&](const SweepFingerprint& sweep) {
+    if (sweep.command != "experiment")
+      throw std::invalid_argument("the units are a '" + sweep.command + "' sweep, not an experiment");
+    spec = StudySpec::fromJson(sweep.options);
+    runs = expandRuns(*spec);
+    std::vector<std::string> ids;
+    for (const RunSpec& r : runs) ids.push_back(r.id());
+    return ids;
+  });
+  std::vector<RunRow> rows;
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    const std::filesystem::path file = units[i].folder / kRunFile;
+    try {
+      if (units[i].record.at("spec") != runs[i].toJson())
+        throw std::invalid_argument("its spec is not the one the sweep lists as unit " + std::to_string(i));
+      for (const auto& r : units[i].record.at("rows")) rows.push_back(RunRow::fromJson(r));
+    } catch (const std::exception& e) {
+      throw core::InputError(file.string(), "", e.what());
+    }
+  }
+  return {*spec, rows};
 }
 
 std::vector<core::Cell> gridCellsAlong(const std::vector<core::Vec3>& polyline_m, const core::VoxelGrid& grid,

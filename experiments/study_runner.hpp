@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "core/geometry.hpp"
 #include "core/planner.hpp"
 #include "experiments/study.hpp"
+#include "experiments/sweep.hpp"
 #include "rl/environment.hpp"
 
 namespace gmaponet::experiments {
@@ -60,14 +62,34 @@ std::string runsCsv(const std::vector<RunRow>& rows);
 /// Reports progress: the run, episodes trained so far and in total (0 / 0 for APF).
 using RunProgress = std::function<void(const RunSpec& run, int episodes, int total)>;
 
-/// Executes one run into `folder` (created; an unfinished earlier attempt there is replaced):
-/// a training run trains to each checkpoint in turn, saves it (ne-<NE>.pt; the last also as
+/// How a study's runs are executed.
+struct StudyRunOptions {
+  Shard shard;  ///< the runs of this shard only (default 0/1: every run)
+  /// A training run saves the state it could resume from (resume.pt in its staging folder) at the
+  /// first update at least this many episodes after the previous save; 0: at its checkpoints only.
+  int resume_every_episodes = 50;
+};
+
+/// What executing one run did.
+struct ExecutedRun {
+  std::vector<RunRow> rows;
+  int resumed_from = -1;  ///< episodes an unfinished earlier attempt had trained (-1: started afresh)
+};
+
+/// Executes one run into `folder`, working in stagingFolder(folder) (experiments/sweep.hpp) and
+/// renaming it to `folder` when complete, so that `folder` holds a finished run or nothing. A
+/// training run trains to each checkpoint in turn, saves it (ne-<NE>.pt; the last also as
 /// policy.pt, which eval and plan load), evaluates its greedy policy on spec.eval_episodes
 /// evaluation episodes (evaluationMap; eval-<NE>.csv), and finally writes episodes.csv,
-/// config.json and run.json (the spec and the rows) — run.json last, so that its presence marks a
-/// finished run. APF is scored by scoreApf on the same episodes (eval.csv, run.json).
-std::vector<RunRow> executeRun(const RunSpec& spec, const std::filesystem::path& folder,
-                               const RunProgress& progress = {});
+/// config.json and run.json (the spec, the rows and the unit's stamp). APF is scored by scoreApf on
+/// the same episodes (eval.csv, run.json).
+///
+/// A staging folder left by a killed attempt at the same spec is resumed: the checkpoints it
+/// evaluated are kept (progress.json) and training continues from its newest saved state (resume.pt,
+/// see StudyRunOptions, or the last checkpoint) — exactly as the uninterrupted run would have
+/// (rl::Trainer::resume). A staging folder of another spec, or one that cannot be read, is replaced.
+ExecutedRun executeRun(const RunSpec& spec, const std::filesystem::path& folder, const UnitStamp& stamp,
+                       const StudyRunOptions& options = {}, const RunProgress& progress = {});
 
 /// The rows of a finished run in `folder` whose run.json holds exactly this spec and the current
 /// record version (bumped when a code change alters what a unit's rows mean, so that a study
@@ -78,9 +100,28 @@ std::optional<std::vector<RunRow>> loadRun(const RunSpec& spec, const std::files
 /// The folder of a run inside a study's output folder: out/runs/<id>.
 std::filesystem::path runFolder(const std::filesystem::path& out, const RunSpec& spec);
 
-/// Runs every run of the study that `out` does not already hold finished (in expandRuns order) and
-/// returns all rows, in that order.
-std::vector<RunRow> runStudy(const StudySpec& spec, const std::filesystem::path& out, const RunProgress& progress = {});
+/// The sweep a study is: command "experiment", the study spec as options, this binary's version.
+SweepFingerprint studyFingerprint(const StudySpec& spec);
+
+/// What runStudy did.
+struct StudyRun {
+  std::vector<RunRow> rows;  ///< of the shard's runs, in expandRuns order
+  std::size_t runs = 0;      ///< runs of the shard
+  std::size_t executed = 0;  ///< of which executed now (the others were found finished)
+  /// Executed runs that resumed an unfinished attempt: id and the episodes that attempt had trained.
+  std::vector<std::pair<std::string, int>> resumed;
+};
+
+/// Runs every run of the study's shard that `out` does not already hold finished (in expandRuns
+/// order; a finished run of the same RunSpec is reused whichever sweep wrote it).
+StudyRun runStudy(const StudySpec& spec, const std::filesystem::path& out, const StudyRunOptions& options = {},
+                  const RunProgress& progress = {});
+
+/// The rows of a whole study from the unit folders in `dirs` (`<dir>/runs/<id>/run.json`, the
+/// shards' output), after collectSweep's checks; the study spec comes from the units' fingerprint.
+/// Throws core::InputError (one message) as collectSweep does, and when a unit's record does not
+/// hold the spec of its place in the list.
+std::pair<StudySpec, std::vector<RunRow>> mergeStudy(const std::vector<std::filesystem::path>& dirs);
 
 /// One APF episode scored in the RL environment.
 struct ApfEpisode {

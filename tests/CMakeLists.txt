@@ -1,16 +1,24 @@
 include(GoogleTest)
 
 # One test executable per library folder, mirroring the source tree. ENVIRONMENT: VAR=value pairs
-# set for every test of the suite.
+# set for every test of the suite; LABELS: ctest labels (ctest -L shard).
 function(gmaponet_test_suite name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;ENVIRONMENT;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE GMAPONET_DATA_DIR="${GMAPONET_DATA_DIR}"
                                              GMAPONET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gmaponet_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${ARG_ENVIRONMENT}")
+  # Only the properties given: gtest_discover_tests drops an empty value, shifting the next pair.
+  set(properties TIMEOUT 600)
+  if(ARG_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT "${ARG_ENVIRONMENT}")
+  endif()
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 gmaponet_test_suite(core_tests
@@ -104,6 +112,7 @@ gmaponet_test_suite(experiments_tests
     experiments/leg_test.cpp
     experiments/study_stats_test.cpp
     experiments/study_test.cpp
+    experiments/sweep_test.cpp
   LIBS gmaponet::experiments)
 
 gmaponet_test_suite(opt_tests
@@ -128,6 +137,14 @@ if(TARGET gmaponet)
   target_compile_definitions(cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>"
                                                OMPL_BENCHMARK_STATISTICS="${OMPL_BENCHMARK_STATISTICS}")
   add_dependencies(cli_tests gmaponet)
+
+  # Sharded sweeps, merge, resume of a killed run (issue 10).
+  gmaponet_test_suite(shard_cli_tests
+    SOURCES cli/shard_cli_test.cpp
+    LIBS gmaponet::core nlohmann_json::nlohmann_json
+    LABELS shard)
+  target_compile_definitions(shard_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
+  add_dependencies(shard_cli_tests gmaponet)
 
   gmaponet_test_suite(opt_cli_tests
     SOURCES opt/cli_flight_test.cpp

@@ -288,9 +288,9 @@ TEST(StudyRunner, StagedCheckpointsAreTheSeparateRuns) {
   RunSpec long_run = staged;
   long_run.checkpoints = {37};
   const test::TempDir dir;
-  const auto rows = executeRun(staged, dir.path() / "staged");
-  const auto short_rows = executeRun(short_run, dir.path() / "short");
-  const auto long_rows = executeRun(long_run, dir.path() / "long");
+  const auto rows = executeRun(staged, dir.path() / "staged", {}).rows;
+  const auto short_rows = executeRun(short_run, dir.path() / "short", {}).rows;
+  const auto long_rows = executeRun(long_run, dir.path() / "long", {}).rows;
   ASSERT_EQ(rows.size(), 2u);
   ASSERT_EQ(short_rows.size(), 1u);
   ASSERT_EQ(long_rows.size(), 1u);
