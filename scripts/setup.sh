@@ -24,6 +24,9 @@ packages=(
   python3 python3-matplotlib
   # The libFuzzer targets of fuzz/ (fuzz/run.sh, scripts/sanitize.sh): clang with its runtime.
   clang-14 libclang-rt-14-dev
+  # Sharded sweeps (scripts/slurm/, scripts/parallel/): a single-node Slurm on localhost for the
+  # Slurm end-to-end test (tests/scripts/slurm_test.sh), and GNU parallel for the local recipe.
+  slurm-wlm munge parallel
 )
 
 missing=()

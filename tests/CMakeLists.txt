@@ -153,6 +153,19 @@ if(TARGET gmaponet)
   add_dependencies(opt_cli_tests gmaponet)
 endif()
 
+# scripts/slurm/ against a real single-node Slurm on localhost (slurm-wlm and munge, installed by
+# scripts/setup.sh): a 4-task array and its merge job equal the local run (about 30 s, mostly Slurm's
+# scheduling; skipped, exit 77, when not root).
+if(TARGET gmaponet)
+  add_test(NAME SlurmLocalCluster.ArrayAndMergeJobEqualTheLocalRun
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_test.sh $<TARGET_FILE:gmaponet> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(SlurmLocalCluster.ArrayAndMergeJobEqualTheLocalRun
+                       PROPERTIES TIMEOUT 240 SKIP_RETURN_CODE 77 LABELS "shard;slurm")
+  add_test(NAME GnuParallel.ShardsAndMergeEqualTheLocalRun
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/parallel_test.sh $<TARGET_FILE:gmaponet> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(GnuParallel.ShardsAndMergeEqualTheLocalRun PROPERTIES TIMEOUT 120 LABELS shard)
+endif()
+
 # The figure script (Debian's python3-matplotlib, installed by scripts/setup.sh).
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
