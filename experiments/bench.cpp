@@ -21,6 +21,7 @@
 #include "core/stop_request.hpp"
 #include "core/validator.hpp"
 #include "experiments/leg.hpp"
+#include "experiments/sweep.hpp"
 #include "opt/smoother.hpp"
 
 namespace gmaponet::experiments {
@@ -576,14 +577,7 @@ std::string benchProblemsDigest(const std::vector<BenchProblem>& problems) {
                  p.world->hasMovers(),
                  p.load_kg});
   }
-  std::uint64_t h = 14695981039346656037ULL;
-  for (unsigned char c : j.dump()) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1aHex(j.dump());
 }
 
 namespace {

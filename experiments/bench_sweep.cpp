@@ -18,17 +18,6 @@ namespace {
 
 constexpr const char* kUnitFile = "unit.json";
 
-std::string digest(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 fs::path listFile(const fs::path& dir, const SweepFingerprint& sweep) {
   return dir / "units" / (".list-" + sweep.hash() + ".json");
 }
@@ -63,7 +52,7 @@ SweepFingerprint benchFingerprint(const nlohmann::json& cli_options, const std::
                                         {"problems", problems.size()},
                                         {"problems_digest", benchProblemsDigest(problems)},
                                         {"units", units.size()},
-                                        {"units_digest", digest(ids)}});
+                                        {"units_digest", fnv1aHex(ids)}});
 }
 
 BenchSweepRun runBenchSweep(const std::vector<BenchProblem>& problems, const BenchSettings& settings,

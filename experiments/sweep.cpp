@@ -108,9 +108,7 @@ SweepFingerprint SweepFingerprint::of(std::string command, nlohmann::json option
   return {std::move(command), std::move(options), core::codeVersion()};
 }
 
-std::string SweepFingerprint::hash() const {
-  const std::string text =
-      nlohmann::json{{"command", command}, {"options", options}, {"code_version", code_version}}.dump();
+std::string fnv1aHex(const std::string& text) {
   std::uint64_t h = 14695981039346656037ULL;
   for (unsigned char c : text) {
     h ^= c;
@@ -119,6 +117,10 @@ std::string SweepFingerprint::hash() const {
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
   return buf;
+}
+
+std::string SweepFingerprint::hash() const {
+  return fnv1aHex(nlohmann::json{{"command", command}, {"options", options}, {"code_version", code_version}}.dump());
 }
 
 nlohmann::json SweepFingerprint::toJson() const {

@@ -38,6 +38,9 @@ Shard parseShard(const std::string& text);
 /// The positions of `total` units that `shard` runs, ascending.
 std::vector<std::size_t> shardUnits(std::size_t total, const Shard& shard);
 
+/// 16 hex digits of the 64-bit FNV-1a hash of `text` (fingerprints and digests; not cryptographic).
+std::string fnv1aHex(const std::string& text);
+
 /// What makes units mergeable: the same command with the same options, run by the same code.
 struct SweepFingerprint {
   std::string command;       ///< "experiment" or "bench"
