@@ -5,6 +5,7 @@
 add_library(gmaponet_rl
   advantages.cpp
   algorithms/a3c.cpp
+  algorithms/actor_critic.cpp
   algorithms/algorithm.cpp
   algorithms/dqn.cpp
   algorithms/group_grpo.cpp

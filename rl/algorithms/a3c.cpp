@@ -3,10 +3,8 @@
 #include <torch/utils.h>
 
 #include "rl/advantages.hpp"
-#include "rl/algorithms/algorithm.hpp"
+#include "rl/algorithms/actor_critic.hpp"
 #include "rl/policy_model.hpp"
-#include "rl/policy_step.hpp"
-#include "rl/value_function.hpp"
 
 namespace gmaponet::rl {
 
@@ -27,13 +25,10 @@ namespace {
 /// collision), advantage R − V(s), one pass of shuffled minibatches. episodes.csv: policy_loss the
 /// mean actor loss, value_loss the value net's MSE, kl KL(π_old ‖ π_new) after the update,
 /// rollback never.
-class A3c final : public Algorithm {
+class A3c final : public ActorCritic {
  public:
   A3c(const A3cSettings& s, AlgorithmContext ctx)
-      : s_(s),
-        ctx_(std::move(ctx)),
-        value_(ctx_.model->config.network, *ctx_.model->window, s.value_lr),
-        step_(ctx_.model->net, s.policy_step, s.policy_lr, s.norm_constant) {}
+      : ActorCritic(std::move(ctx), s.policy_step, s.policy_lr, s.value_lr, s.norm_constant), s_(s) {}
 
   double discount() const override { return s_.discount; }
 
@@ -83,23 +78,8 @@ class A3c final : public Algorithm {
     return st;
   }
 
-  void save(torch::serialize::OutputArchive& archive) const override {
-    value_.save(archive);
-    step_.save(archive);
-  }
-  void load(torch::serialize::InputArchive& archive) override {
-    value_.load(archive);
-    step_.load(archive);
-  }
-  void appendParameterBytes(std::vector<TensorBytes>& out) const override {
-    appendModuleBytes("value/", value_.module(), out);
-  }
-
  private:
   A3cSettings s_;
-  AlgorithmContext ctx_;
-  ValueFunction value_;
-  PolicyOptimizer step_;
 };
 
 }  // namespace

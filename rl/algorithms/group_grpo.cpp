@@ -1,7 +1,7 @@
 #include "rl/algorithms/group_grpo.hpp"
 
 #include "rl/advantages.hpp"
-#include "rl/algorithms/algorithm.hpp"
+#include "rl/algorithms/actor_critic.hpp"
 #include "rl/policy_model.hpp"
 #include "rl/policy_step.hpp"
 
@@ -47,13 +47,9 @@ class GroupGrpo final : public Algorithm {
         adv[static_cast<std::size_t>(b.step_base[e] + k)] = static_cast<float>(group_adv[e]);
       }
     }
-    ClippedUpdateSettings u;
-    u.clip = s_.clip;
-    u.epochs = s_.policy_epochs;
-    u.minibatch = s_.minibatch;
+    ClippedUpdateSettings u = clippedUpdateSettingsOf(s_);
     u.kl_threshold = s_.kl_threshold;
     u.rollback = s_.rollback;
-    u.entropy_coef = s_.entropy_coef;
     u.k3_coef = s_.kl_coef;
     return clippedRatioUpdate(ctx_.model->net, step_, b, floatTensor(adv), u, *ctx_.rng);
   }

@@ -1,10 +1,8 @@
 #include "rl/algorithms/ppo.hpp"
 
 #include "rl/advantages.hpp"
-#include "rl/algorithms/algorithm.hpp"
+#include "rl/algorithms/actor_critic.hpp"
 #include "rl/policy_model.hpp"
-#include "rl/policy_step.hpp"
-#include "rl/value_function.hpp"
 
 namespace gmaponet::rl {
 
@@ -26,13 +24,10 @@ namespace {
 
 /// episodes.csv: policy_loss the mean clipped-surrogate loss (with the entropy bonus), value_loss
 /// the value net's MSE, kl the last KL(π_old ‖ π_new) measured, rollback never.
-class Ppo final : public Algorithm {
+class Ppo final : public ActorCritic {
  public:
   Ppo(const PpoSettings& s, AlgorithmContext ctx)
-      : s_(s),
-        ctx_(std::move(ctx)),
-        value_(ctx_.model->config.network, *ctx_.model->window, s.value_lr),
-        step_(ctx_.model->net, s.policy_step, s.policy_lr, s.norm_constant) {}
+      : ActorCritic(std::move(ctx), s.policy_step, s.policy_lr, s.value_lr, s.norm_constant), s_(s) {}
 
   double discount() const override { return s_.discount; }
 
@@ -40,33 +35,11 @@ class Ppo final : public Algorithm {
     const Batch b = makeBatch(episodes, *ctx_.model->window);
     const BatchAdvantages g = gaeOverBatch(episodes, b, value_.values(b), s_.discount, s_.gae_lambda, s_.norm_constant,
                                            ValueTargets::LambdaReturn);
-    ClippedUpdateSettings u;
-    u.clip = s_.clip;
-    u.epochs = s_.policy_epochs;
-    u.minibatch = s_.minibatch;
-    u.entropy_coef = s_.entropy_coef;
-    UpdateStats st = clippedRatioUpdate(ctx_.model->net, step_, b, g.advantages, u, *ctx_.rng);
-    st.value_loss = value_.fit(b, g.targets, s_.value_epochs, s_.minibatch, *ctx_.rng);
-    return st;
-  }
-
-  void save(torch::serialize::OutputArchive& archive) const override {
-    value_.save(archive);
-    step_.save(archive);
-  }
-  void load(torch::serialize::InputArchive& archive) override {
-    value_.load(archive);
-    step_.load(archive);
-  }
-  void appendParameterBytes(std::vector<TensorBytes>& out) const override {
-    appendModuleBytes("value/", value_.module(), out);
+    return clippedUpdateThenFit(b, g, clippedUpdateSettingsOf(s_), s_.value_epochs, s_.minibatch);
   }
 
  private:
   PpoSettings s_;
-  AlgorithmContext ctx_;
-  ValueFunction value_;
-  PolicyOptimizer step_;
 };
 
 }  // namespace

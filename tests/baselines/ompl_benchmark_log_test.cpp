@@ -5,6 +5,7 @@
 
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "baselines/ompl_benchmark_log.hpp"
@@ -115,18 +116,19 @@ TEST(OmplBenchmarkLog, StatusCodesAreOmplsPlannerStatusOrder) {
 }
 
 TEST(OmplBenchmarkLog, RejectsWhatOmplsWriterCannotRepresent) {
-  OmplLogExperiment none = experiment();
-  none.planners.clear();
-  EXPECT_THROW(baselines::omplBenchmarkLog(none), std::invalid_argument);
-  OmplLogExperiment no_time = experiment();
-  no_time.planners[0].runs[1].progress[0].erase("time REAL");
-  EXPECT_THROW(baselines::omplBenchmarkLog(no_time), std::invalid_argument);
-  OmplLogExperiment other_keys = experiment();
-  other_keys.planners[0].runs[1].progress[1]["iterations INTEGER"] = "5";
-  EXPECT_THROW(baselines::omplBenchmarkLog(other_keys), std::invalid_argument);
-  OmplLogExperiment missing = experiment();
-  missing.planners[0].runs[1].progress.clear();
-  EXPECT_THROW(baselines::omplBenchmarkLog(missing), std::invalid_argument);
+  const std::vector<std::pair<const char*, void (*)(OmplLogExperiment&)>> cases = {
+      {"no planner", [](OmplLogExperiment& e) { e.planners.clear(); }},
+      {"a progress sample without time",
+       [](OmplLogExperiment& e) { e.planners[0].runs[1].progress[0].erase("time REAL"); }},
+      {"progress keys that differ between samples",
+       [](OmplLogExperiment& e) { e.planners[0].runs[1].progress[1]["iterations INTEGER"] = "5"; }},
+      {"progress in some runs only", [](OmplLogExperiment& e) { e.planners[0].runs[1].progress.clear(); }},
+  };
+  for (const auto& [what, mutate] : cases) {
+    OmplLogExperiment e = experiment();
+    mutate(e);
+    EXPECT_THROW(baselines::omplBenchmarkLog(e), std::invalid_argument) << what;
+  }
   // No progress at all is fine: the section is left out.
   OmplLogExperiment without = experiment();
   for (auto& r : without.planners[0].runs) r.progress.clear();
