@@ -2,7 +2,8 @@
 # The README's "Scaling out" measurements: one sweep of 8 training units unsharded, as 2 shards under
 # GNU parallel and as a 4-task array on a throw-away local Slurm (3 alternating rounds, wall and CPU
 # seconds, load average); 16 one-unit APF tasks under Slurm vs parallel; a task cancelled mid-run and
-# resubmitted alone. Needs root (local_cluster.sh). Run niced: nice -n 10 scripts/slurm/measure.sh OUT
+# resubmitted alone. Needs root (local_cluster.sh). On a shared machine run it ahead of the others
+# (nice -n -10) or niced behind them (nice -n 10); the README says which.
 #   GMAPONET=build/cli/gmaponet scripts/slurm/measure.sh /tmp/shard-measure
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -35,6 +36,16 @@ for r in 1 2 3; do
 done
 scontrol show job -o | grep -o "JobId=[0-9]* \|ArrayTaskId=[0-9]*\|StartTime=[^ ]*\|EndTime=[^ ]*" | paste -sd' ' |
   sed 's/JobId=/\nJobId=/g' | tail -n 6
+# The same sweep with 5x longer units (NE 500): process start-up (about 1.5 CPU s per process, LibTorch)
+# no longer dominates the units.
+B=(experiment --env paper-2d --algos grpo,ppo --ne 500 --seeds 1-4 --eval-episodes 5)
+for r in 1 2; do
+  l=$(cut -d' ' -f1 /proc/loadavg)
+  a=$({ time "$G" "${B[@]}" --out "$M/bu$r" >/dev/null 2>&1; } 2>&1)
+  b=$({ time "$src/scripts/parallel/run_shards.sh" --shards 2 --jobs 2 --out "$M/bp$r" --gmaponet "$G" -- "${B[@]}" >/dev/null 2>&1; } 2>&1)
+  cmp -s "$M/bu$r/results.csv" "$M/bp$r/results.csv" && same=yes || same=no
+  echo "ne500 round $r load1=$l unsharded(wall user sys)=$a parallel2=$b identical=$same"
+done
 A=(experiment --env paper-2d --algos apf --seeds 1-16 --eval-episodes 1)
 for r in 1 2; do
   p=$({ time "$src/scripts/parallel/run_shards.sh" --shards 16 --jobs 2 --out "$M/ap$r" --gmaponet "$G" -- "${A[@]}" >/dev/null 2>&1; } 2>&1)
@@ -49,7 +60,7 @@ aj=$(job_of array <<<"$out")
 mj=$(job_of merge <<<"$out")
 part="$M/kill/runs/.paper-2d.paper.ppo.s2.partial"
 for _ in $(seq 3000); do [[ -f $part/resume.pt ]] && break; sleep 0.1; done
-sleep 3
+sleep 0.5  # cancel soon after the first resume state: a quiet machine finishes the unit in seconds
 scancel "${aj}_1"
 echo "cancelled task 1; its staging folder holds: $(ls "$part" | tr '\n' ' ')"
 echo "first merge job: $(wait_job "$mj")"
