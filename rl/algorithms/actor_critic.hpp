@@ -6,6 +6,7 @@
 /// Internal to rl/ (torch types).
 
 #include "rl/algorithms/algorithm.hpp"
+#include "rl/algorithms/common_settings.hpp"
 #include "rl/policy_step.hpp"
 #include "rl/value_function.hpp"
 
@@ -13,10 +14,9 @@ namespace gmaponet::rl {
 
 struct BatchAdvantages;
 
-/// The clip, epochs, minibatch and entropy fields a method's settings share with the clipped
-/// update; methods with the eq 12 rollback (GRPO) add kl_threshold and rollback themselves.
-template <class Settings>
-ClippedUpdateSettings clippedUpdateSettingsOf(const Settings& s) {
+/// The clipped update's settings from the fields GRPO, group GRPO and PPO share; the methods with
+/// the eq 12 rollback or the k3 penalty add those themselves.
+inline ClippedUpdateSettings clippedUpdateSettingsOf(const ClippedPolicySettings& s) {
   ClippedUpdateSettings u;
   u.clip = s.clip;
   u.epochs = s.policy_epochs;

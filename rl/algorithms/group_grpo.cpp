@@ -9,14 +9,9 @@ namespace gmaponet::rl {
 
 void GroupGrpoSettings::validate() const {
   const char* o = "group_grpo";
-  require(clip > 0.0 && clip < 1.0, o, "clip", "must lie in (0, 1)");
-  require(policy_lr > 0.0 && policy_lr < 10.0, o, "policy_lr", "must lie in (0, 10)");
-  require(norm_constant > 0.0, o, "norm_constant", "must be > 0");
+  validateClippedPolicy(o);
   require(kl_threshold >= 0.0, o, "kl_threshold", "must be >= 0");
   require(rollback > 0.0 && rollback <= 1.0, o, "rollback", "must lie in (0, 1]");
-  require(policy_epochs >= 1, o, "policy_epochs", "must be >= 1");
-  require(minibatch >= 1, o, "minibatch", "must be >= 1");
-  require(entropy_coef >= 0.0, o, "entropy_coef", "must be >= 0");
   require(group_size >= 2, o, "group_size", "must be >= 2");
   require(kl_coef >= 0.0, o, "kl_coef", "must be >= 0");
 }

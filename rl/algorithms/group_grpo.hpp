@@ -13,33 +13,20 @@ namespace gmaponet::rl {
 class Algorithm;
 struct AlgorithmContext;
 
-struct GroupGrpoSettings {
-  double clip = 0.2;  ///< ratio clip
-  PolicyStep policy_step = PolicyStep::Adam;
-  double policy_lr = 1e-3;
-  double norm_constant = 1e-8;  ///< C of the group normalisation and of eq 11
-  double kl_threshold = 0.05;   ///< δ of the eq 12 rollback; 0 disables it
-  double rollback = 0.5;        ///< η of eq 12
-  int policy_epochs = 4;
-  int minibatch = 256;
-  double entropy_coef = 0.01;
-  int group_size = 8;     ///< rollouts per start; the trainer's episodes per update must be >= it
-  double kl_coef = 0.04;  ///< β of the k3 KL penalty
+struct GroupGrpoSettings : ClippedPolicySettings {
+  double kl_threshold = 0.05;  ///< δ of the eq 12 rollback; 0 disables it
+  double rollback = 0.5;       ///< η of eq 12
+  int group_size = 8;          ///< rollouts per start; the trainer's episodes per update must be >= it
+  double kl_coef = 0.04;       ///< β of the k3 KL penalty
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
   /// Every field once, as v("name", s.name) (JSON: settingsToJson, settingsFromJson).
   template <class Self, class Visit>
   static void visit(Self& s, Visit&& v) {
-    v("clip", s.clip);
-    v("policy_step", s.policy_step);
-    v("policy_lr", s.policy_lr);
-    v("norm_constant", s.norm_constant);
+    visitClippedPolicy(s, v);
     v("kl_threshold", s.kl_threshold);
     v("rollback", s.rollback);
-    v("policy_epochs", s.policy_epochs);
-    v("minibatch", s.minibatch);
-    v("entropy_coef", s.entropy_coef);
     v("group_size", s.group_size);
     v("kl_coef", s.kl_coef);
   }

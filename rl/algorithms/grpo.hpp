@@ -14,39 +14,26 @@ class Algorithm;
 struct AlgorithmContext;
 
 /// Paper defaults (Sections 3.2.3, 4.1): lr 1e-3 (policy and value), discount 0.95, clip 0.2.
-struct GrpoSettings {
-  double discount = 0.95;    ///< ε of eqs 5 and 13
-  double gae_lambda = 0.95;  ///< l of eq 6
-  double clip = 0.2;         ///< ratio clip of eqs 8–9
-  PolicyStep policy_step = PolicyStep::Adam;
-  double policy_lr = 1e-3;      ///< γ of eq 11 (or Adam's step size)
-  double value_lr = 1e-3;       ///< γ of eq 15 (Adam's step size)
-  double norm_constant = 1e-8;  ///< C of eqs 7 and 11
-  double kl_threshold = 0.05;   ///< δ of eq 12; 0 disables the rollback
-  double rollback = 0.5;        ///< η of eq 12: θ ← θ − η (θ − θ_old)
-  int policy_epochs = 4;        ///< passes over a batch per update
+struct GrpoSettings : ClippedPolicySettings {
+  double discount = 0.95;      ///< ε of eqs 5 and 13
+  double gae_lambda = 0.95;    ///< l of eq 6
+  double value_lr = 1e-3;      ///< γ of eq 15 (Adam's step size)
+  double kl_threshold = 0.05;  ///< δ of eq 12; 0 disables the rollback
+  double rollback = 0.5;       ///< η of eq 12: θ ← θ − η (θ − θ_old)
   int value_epochs = 4;
-  int minibatch = 256;         ///< transitions per gradient step (policy and value)
-  double entropy_coef = 0.01;  ///< entropy bonus (exploration; 0 turns it off)
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
   /// Every field once, as v("name", s.name) (JSON: settingsToJson, settingsFromJson).
   template <class Self, class Visit>
   static void visit(Self& s, Visit&& v) {
+    visitClippedPolicy(s, v);
     v("discount", s.discount);
     v("gae_lambda", s.gae_lambda);
-    v("clip", s.clip);
-    v("policy_step", s.policy_step);
-    v("policy_lr", s.policy_lr);
     v("value_lr", s.value_lr);
-    v("norm_constant", s.norm_constant);
     v("kl_threshold", s.kl_threshold);
     v("rollback", s.rollback);
-    v("policy_epochs", s.policy_epochs);
     v("value_epochs", s.value_epochs);
-    v("minibatch", s.minibatch);
-    v("entropy_coef", s.entropy_coef);
   }
 };
 

@@ -8,16 +8,11 @@ namespace gmaponet::rl {
 
 void PpoSettings::validate() const {
   const char* o = "ppo";
+  validateClippedPolicy(o);
   require(discount > 0.0 && discount <= 1.0, o, "discount", "must lie in (0, 1]");
   require(gae_lambda >= 0.0 && gae_lambda <= 1.0, o, "gae_lambda", "must lie in [0, 1]");
-  require(clip > 0.0 && clip < 1.0, o, "clip", "must lie in (0, 1)");
-  require(policy_lr > 0.0 && policy_lr < 10.0, o, "policy_lr", "must lie in (0, 10)");
   require(value_lr > 0.0 && value_lr < 10.0, o, "value_lr", "must lie in (0, 10)");
-  require(norm_constant > 0.0, o, "norm_constant", "must be > 0");
-  require(policy_epochs >= 1, o, "policy_epochs", "must be >= 1");
   require(value_epochs >= 1, o, "value_epochs", "must be >= 1");
-  require(minibatch >= 1, o, "minibatch", "must be >= 1");
-  require(entropy_coef >= 0.0, o, "entropy_coef", "must be >= 0");
 }
 
 namespace {

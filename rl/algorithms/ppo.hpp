@@ -12,35 +12,22 @@ namespace gmaponet::rl {
 class Algorithm;
 struct AlgorithmContext;
 
-struct PpoSettings {
+struct PpoSettings : ClippedPolicySettings {
   double discount = 0.95;
   double gae_lambda = 0.95;
-  double clip = 0.2;
-  PolicyStep policy_step = PolicyStep::Adam;
-  double policy_lr = 1e-3;
   double value_lr = 1e-3;
-  double norm_constant = 1e-8;  ///< C of the advantage normalisation and of eq 11
-  int policy_epochs = 4;
   int value_epochs = 4;
-  int minibatch = 256;
-  double entropy_coef = 0.01;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
   /// Every field once, as v("name", s.name) (JSON: settingsToJson, settingsFromJson).
   template <class Self, class Visit>
   static void visit(Self& s, Visit&& v) {
+    visitClippedPolicy(s, v);
     v("discount", s.discount);
     v("gae_lambda", s.gae_lambda);
-    v("clip", s.clip);
-    v("policy_step", s.policy_step);
-    v("policy_lr", s.policy_lr);
     v("value_lr", s.value_lr);
-    v("norm_constant", s.norm_constant);
-    v("policy_epochs", s.policy_epochs);
     v("value_epochs", s.value_epochs);
-    v("minibatch", s.minibatch);
-    v("entropy_coef", s.entropy_coef);
   }
 };
 
