@@ -28,6 +28,7 @@ struct SolveOptions {
   std::string planner = "astar";
   std::string smoother = "ipopt";
   PlannerCliOptions planner_options;
+  std::string router = "hgs";
   int restarts = 32;
   int ruin_iterations = 3000;
   std::uint64_t router_seed = 1;
@@ -65,6 +66,11 @@ int runSolve(const SolveOptions& o) {
   experiments::DeliverySettings s;
   s.planner = o.planner;
   s.smoother = o.smoother;
+  try {
+    s.router.method = logistics::routerMethodFromString(o.router);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--router", e.what());
+  }
   s.router.restarts = o.restarts;
   s.router.ruin_iterations = o.ruin_iterations;
   s.router.seed = o.router_seed;
@@ -119,8 +125,17 @@ int runSolve(const SolveOptions& o) {
   for (const auto& sortie : report.sorties) exported += sortie.exported() ? 1 : 0;
   std::cout << instance.name << ": " << toString(report.status) << ", " << instance.customers.size() << " customers in "
             << report.sorties.size() << " sorties on " << instance.fleet.count << " UAVs, F = " << report.total.total()
-            << " (time " << report.total.time_s << " s, energy " << report.total.energy << "), distance "
-            << report.distance_m << " m, makespan " << report.makespan_s << " s, validation "
+            << " (time " << report.total.time_s << " s, energy " << report.total.energy << ")";
+  if (report.timeliness.with_deadline > 0) {
+    std::cout << ", MTCR " << report.timeliness.mtcr << " (" << report.timeliness.on_time << "/"
+              << report.timeliness.with_deadline << " by their deadline, " << report.timeliness.lateness_s
+              << " s late in all)";
+  }
+  if (report.timeliness.with_window > 0) {
+    std::cout << ", windows " << report.timeliness.with_window - report.timeliness.window_violations << "/"
+              << report.timeliness.with_window << " kept";
+  }
+  std::cout << ", distance " << report.distance_m << " m, makespan " << report.makespan_s << " s, validation "
             << (report.all_valid ? "ok" : "FAILED") << "\n  fleet (" << toString(s.deconfliction)
             << "): min separation " << report.separation.min_separation_m << " m, "
             << report.separation.conflicts.size() << " conflicts";
@@ -145,8 +160,11 @@ CommandFn addSolveCommand(CLI::App& app) {
   cmd->add_option("--smooth", o->smoother, "Trajectory stage of every leg: ipopt, nlopt or none")
       ->capture_default_str();
   o->planner_options.addOptions(*cmd);
-  cmd->add_option("--restarts", o->restarts, "Router: savings restarts")->capture_default_str();
-  cmd->add_option("--ruin-iterations", o->ruin_iterations, "Router: ruin-and-recreate iterations")
+  cmd->add_option("--router", o->router,
+                  "Router: hgs (hybrid genetic search) or construction (savings + ruin-and-recreate)")
+      ->capture_default_str();
+  cmd->add_option("--restarts", o->restarts, "Router (construction): savings restarts")->capture_default_str();
+  cmd->add_option("--ruin-iterations", o->ruin_iterations, "Router (construction): ruin-and-recreate iterations")
       ->capture_default_str();
   cmd->add_option("--router-seed", o->router_seed, "Router: seed")->capture_default_str();
   cmd->add_option("--turnaround-s", o->turnaround_s, "Reload time between sorties, s")->capture_default_str();

@@ -88,6 +88,8 @@ std::string toString(DeliveryStatus status) {
       return "leg_failed";
     case DeliveryStatus::SeparationViolated:
       return "separation_violated";
+    case DeliveryStatus::WindowViolated:
+      return "window_violated";
   }
   return "leg_failed";
 }
@@ -120,6 +122,14 @@ struct Candidate {
   bool flown = true;    // every leg planned (and smoothed when asked)
   std::string message;  // the first leg failure
   double cost = kInf;
+  std::vector<double> window_latest;  // per drop (parallel to sortie.drop_s): its window's end, +inf when none
+
+  // Drops after their window's end (a UAV early for a window waits, so none is before its start).
+  int windowBreaks() const {
+    int n = 0;
+    for (std::size_t k = 0; k < window_latest.size(); ++k) n += sortie.drop_s[k] > window_latest[k] + 1e-9 ? 1 : 0;
+    return n;
+  }
 };
 
 // Everything the sortie planner needs that does not change between sorties.
@@ -130,8 +140,9 @@ struct FleetContext {
   const std::vector<std::string>& names;
   core::Planner& planner;
   const LegStages& stages;
-  core::Vec3 depot_m;  // centre of the depot cell
-  core::Vec3 pad_m;    // the pad: the ground under it
+  core::Vec3 depot_m;                // centre of the depot cell
+  core::Vec3 pad_m;                  // the pad: the ground under it
+  const logistics::VrpProblem& vrp;  // the routed problem (windows per stop)
 };
 
 // Appends `piece` (starting where `flight` ends) to `flight`.
@@ -226,7 +237,16 @@ Candidate flySortie(const FleetContext& fc, const core::World& world, const Rout
       s.terms.energy += leg.leg.terms.energy;
     }
     if (stop != 0) {
+      // Early for a window: hover at the drop point until it opens (a hold of its own, before the
+      // drop, so that a mission releases the parcel after it). Not priced by eq 32 (flight time).
+      const logistics::TimeWindow window = fc.vrp.windowOf(stop);
+      if (now < window.earliest) {
+        appendHold(s.flight, window.earliest - now);
+        now = window.earliest;
+      }
       s.customers.push_back(fc.names[static_cast<std::size_t>(stop)]);
+      s.drop_s.push_back(now);
+      c.window_latest.push_back(window.latest);
       if (!s.flight.positions_m.empty()) s.drops.push_back(s.flight.positions_m.size() - 1);
       appendHold(s.flight, fc.settings.drop_hold_s);
       now += fc.settings.drop_hold_s;
@@ -264,6 +284,7 @@ Candidate shifted(const Candidate& c, double shift, const core::World& world, co
   SortieReport& s = out.sortie;
   s.depart_s += shift;
   s.return_s += shift;
+  move(s.drop_s);
   move(s.flight.times_s);
   move(s.track.times_s);
   return out;
@@ -320,10 +341,12 @@ double landingShift(const SortieReport& s, const std::vector<SortieReport>& comm
 }
 
 // Acceptable for the fleet: every leg flown and valid, the holds clear of the world's movers, eq 36,
-// the pad free at its take-off and landing, and clear of every committed sortie of the other UAVs.
+// no more drops after their window than `window_breaks` (those of the sortie planned alone: a remedy
+// may not break a window the plan alone keeps), the pad free at its take-off and landing, and clear
+// of every committed sortie of the other UAVs.
 bool acceptable(const Candidate& c, const core::World& world, const core::UavParams& uav,
-                const std::vector<SortieReport>& committed, const DeliverySettings& settings) {
-  if (!c.flown || !c.sortie.within_flight_time) return false;
+                const std::vector<SortieReport>& committed, const DeliverySettings& settings, int window_breaks) {
+  if (!c.flown || !c.sortie.within_flight_time || c.windowBreaks() > window_breaks) return false;
   for (const LegReport& l : c.legs) {
     if (!l.valid()) return false;
   }
@@ -420,21 +443,34 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   vrp.max_route_distance = settings.range_margin * uav.max_flight_time_s * speed;
   vrp.cost.speed_mps = speed;
   vrp.cost.energy_coeff = uav.energy_coeff;
+  logistics::addTimes(d, vrp);
+  if (vrp.timed()) {
+    // The router's clock: each drop holds the UAV drop_hold_s (its service time).
+    vrp.service.assign(n + 1, settings.drop_hold_s);
+    vrp.service[0] = 0.0;
+  }
   try {
     vrp.validate();
   } catch (const std::invalid_argument& e) {
-    throw core::InputError(d.name, "customers", e.what());
+    throw core::InputError(d.source.empty() ? d.name : d.source, "customers", e.what());
   }
   const logistics::VrpSolution routes = logistics::solveVrp(vrp, settings.router);
   report.routing_estimate = routes.cost;
   report.routing_ms = msSince(t0);
 
-  // 3. Sorties to UAVs: longest first onto the UAV that is free earliest.
+  // 3. Sorties to UAVs: longest first onto the UAV that is free earliest; with deadlines or windows,
+  // the most urgent first (earliest deadline or window end of its customers).
   std::vector<std::size_t> order(routes.routes.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return logistics::routeDistance(vrp, routes.routes[a]) > logistics::routeDistance(vrp, routes.routes[b]);
   });
+  if (vrp.timed()) {
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return logistics::routeUrgency(vrp, routes.routes[a]) < logistics::routeUrgency(vrp, routes.routes[b]);
+    });
+  }
+  std::vector<double> drop_time(n, 0.0);  // per customer, as flown
   std::vector<double> clock(static_cast<std::size_t>(d.fleet.count), 0.0);
   std::vector<int> sorties_of(static_cast<std::size_t>(d.fleet.count), 0);
 
@@ -447,7 +483,8 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   stages.smoother = smoother.get();
   const core::Vec3 depot_m = world.grid().center(d.depot);
   const FleetContext fc{d,        settings, stops,   names,
-                        *planner, stages,   depot_m, core::Vec3(depot_m.x(), depot_m.y(), world.terrainAt(depot_m))};
+                        *planner, stages,   depot_m, core::Vec3(depot_m.x(), depot_m.y(), world.terrainAt(depot_m)),
+                        vrp};
   for (std::size_t k : order) {
     const logistics::Route& r = routes.routes[k];
     RouteStops route;
@@ -467,7 +504,8 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
     const double ready = clock[u];
     const Candidate alone = flySortie(fc, world, route, uav_id, sorties_of[u], ready, ready);
     std::optional<Candidate> chosen;
-    if (settings.deconfliction == Deconfliction::None || acceptable(alone, world, uav, report.sorties, settings)) {
+    if (settings.deconfliction == Deconfliction::None ||
+        acceptable(alone, world, uav, report.sorties, settings, alone.windowBreaks())) {
       chosen = alone;
     } else if (alone.flown) {
       std::optional<Candidate> delayed;
@@ -476,7 +514,7 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
         for (double step = 1.0; step * settings.delay_step_s <= settings.max_delay_s + 1e-9; step += 1.0) {
           const double shift = step * settings.delay_step_s;
           Candidate c = shifted(alone, shift, world, uav);
-          if (acceptable(c, world, uav, report.sorties, settings)) {
+          if (acceptable(c, world, uav, report.sorties, settings, alone.windowBreaks())) {
             c.sortie.method = SortieMethod::Delayed;
             c.cost = c.sortie.terms.total() + settings.delay_cost * shift;
             delayed = std::move(c);
@@ -493,7 +531,7 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
           const double lower_bound = alone.sortie.terms.total() + settings.delay_cost * (*depart - ready);
           if (delayed && lower_bound >= delayed->cost) break;  // cannot beat the delay any more
           Candidate c = flySortie(fc, traffic, route, uav_id, sorties_of[u], ready, *depart);
-          if (acceptable(c, world, uav, report.sorties, settings)) {
+          if (acceptable(c, world, uav, report.sorties, settings, alone.windowBreaks())) {
             c.sortie.method = SortieMethod::Rerouted;
             c.cost = c.sortie.terms.total() + settings.delay_cost * (*depart - ready);
             rerouted = std::move(c);
@@ -519,6 +557,9 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
       report.message = c.message;
     }
     SortieReport& sortie = c.sortie;
+    for (std::size_t v = 0; v < sortie.drop_s.size(); ++v) {
+      drop_time[static_cast<std::size_t>(route.visits[v] - 1)] = sortie.drop_s[v];
+    }
     sortie.flyable = sortie.flyable && holdsClear(world, sortie.flight, uav.safety_radius_m);
     sortie.first_leg = report.legs.size();
     sortie.leg_count = c.legs.size();
@@ -575,6 +616,17 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
                        " overlapping uses of the depot pad";
     }
   }
+
+  // 6. Timeliness of the drops as flown; a broken hard window makes the plan invalid.
+  report.timeliness = logistics::measureTimeliness(d, drop_time);
+  if (report.timeliness.window_violations > 0) {
+    report.all_valid = false;
+    if (report.status == DeliveryStatus::Solved) {
+      report.status = DeliveryStatus::WindowViolated;
+      report.message = std::to_string(report.timeliness.window_violations) + " of " +
+                       std::to_string(report.timeliness.with_window) + " drops outside their time window";
+    }
+  }
   return report;
 }
 
@@ -592,6 +644,7 @@ nlohmann::json toJson(const DeliveryReport& r, const logistics::DeliveryInstance
     sorties.push_back({{"uav", s.uav},
                        {"sortie", s.index},
                        {"customers", s.customers},
+                       {"drop_s", s.drop_s},
                        {"ready_s", s.ready_s},
                        {"depart_s", s.depart_s},
                        {"return_s", s.return_s},
@@ -650,6 +703,8 @@ nlohmann::json toJson(const DeliveryReport& r, const logistics::DeliveryInstance
           {"F", r.total.total()},
           {"time_s", r.total.time_s},
           {"energy", r.total.energy},
+          {"mtcr", r.timeliness.mtcr},
+          {"timeliness", logistics::toJson(r.timeliness)},
           {"routing_estimate_F", r.routing_estimate},
           {"distance_m", r.distance_m},
           {"makespan_s", r.makespan_s},

@@ -129,6 +129,8 @@ struct SortieReport {
   double depart_s = 0.0;               ///< leaves the depot cell (the take-off ends)
   double return_s = 0.0;               ///< back at the depot cell (the landing starts)
   double load_kg = 0.0;                ///< total payload at take-off
+  /// When each customer's parcel is released (after any wait for its window), parallel to customers.
+  std::vector<double> drop_s;
   core::ObjectiveTerms terms;
   bool within_flight_time = true;  ///< eq 36: return − depart ≤ T_max
   SortieMethod method = SortieMethod::Independent;
@@ -150,8 +152,8 @@ struct SortieReport {
   std::string folder() const;
 };
 
-enum class DeliveryStatus { Solved, LegFailed, SeparationViolated };
-/// "solved", "leg_failed", "separation_violated".
+enum class DeliveryStatus { Solved, LegFailed, SeparationViolated, WindowViolated };
+/// "solved", "leg_failed", "separation_violated", "window_violated".
 std::string toString(DeliveryStatus status);
 
 /// Everything the solve produced.
@@ -163,8 +165,11 @@ struct DeliveryReport {
   core::ObjectiveTerms total;     ///< eq 32 over all legs (the paper's F)
   double routing_estimate = 0.0;  ///< the router's eq 32 value on A* distances at grid speed
   double distance_m = 0.0;
-  double makespan_s = 0.0;            ///< last UAV back at the depot cell
-  bool all_valid = true;              ///< every leg passed the validator, every sortie eq 36, the fleet its separation
+  double makespan_s = 0.0;  ///< last UAV back at the depot cell
+  /// Every leg passed the validator, every sortie eq 36, the fleet its separation, every window kept.
+  bool all_valid = true;
+  /// MTCR and lateness of the drops as flown (after any wait for a window).
+  logistics::Timeliness timeliness;
   core::SeparationReport separation;  ///< every pair of sorties of different UAVs (their tracks)
   std::size_t pad_conflicts = 0;      ///< pairs of take-offs / landings of different UAVs that overlap in time
   double matrix_ms = 0.0;

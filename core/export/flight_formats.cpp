@@ -51,15 +51,21 @@ std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSet
   const std::size_t n = track.points.size();
   std::size_t i = 0;
   while (i < n) {
-    // Consecutive hover segments (speed 0, same place) become one waypoint with a hold time.
+    // Consecutive hover segments (speed 0, same place) become one waypoint with a hold time. A drop
+    // point inside such a run starts a waypoint of its own: a wait for a delivery window before it
+    // stays a separate hold, so that the parcel is not released before the wait is over.
+    const auto isDrop = [&](std::size_t k) {
+      return std::binary_search(actions.drops.begin(), actions.drops.end(), k);
+    };
     std::size_t j = i;
     double hold_s = 0.0;
-    while (j + 1 < n && track.points[j].speed_mps == 0.0) {
+    while (j + 1 < n && track.points[j].speed_mps == 0.0 && (j == i || !isDrop(j))) {
       hold_s += track.points[j + 1].t_s - track.points[j].t_s;
       ++j;
     }
+    const bool cut_at_drop = j > i && isDrop(j);  // the hold goes on at the drop point j
     const TrackPoint& p = track.points[i];
-    const bool drop = std::binary_search(actions.drops.begin(), actions.drops.end(), i);
+    const bool drop = isDrop(i);
     if (i == 0 && actions.takeoff) {
       items.push_back(positioned(kMavCmdNavTakeoff, p, track));
       if (hold_s > 0.0) items.push_back(waypoint(p, track, hold_s, radius));
@@ -76,7 +82,8 @@ std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSet
       items.push_back(waypoint(p, track, hold_s, radius));
     }
     const double leg_speed = track.points[j].speed_mps;
-    if (j + 1 < n && (commanded < 0.0 || std::abs(leg_speed - commanded) > settings.speed_change_threshold_mps)) {
+    if (j + 1 < n && !cut_at_drop &&
+        (commanded < 0.0 || std::abs(leg_speed - commanded) > settings.speed_change_threshold_mps)) {
       MissionItem speed;
       speed.frame = kMavFrameMission;
       speed.command = kMavCmdDoChangeSpeed;
@@ -86,7 +93,7 @@ std::vector<MissionItem> missionItems(const FlightTrack& track, const MissionSet
       items.push_back(speed);
       commanded = leg_speed;
     }
-    i = j + 1;
+    i = cut_at_drop ? j : j + 1;
   }
   if (actions.land) {
     TrackPoint home_point;

@@ -457,6 +457,49 @@ TEST(FlightExports, SortieMissionTakesOffReleasesAtTheDropPointAndLands) {
             0);
 }
 
+// A UAV early for a delivery window hovers before the drop: the wait stays a hold of its own before
+// the drop waypoint (merged into the drop's hold, ArduPilot would release as the wait starts), and no
+// speed change to 0 m/s is commanded between the two holds.
+TEST(FlightExports, AWaitBeforeADropStaysAHoldOfItsOwn) {
+  core::Trajectory t = sampleTrajectory();
+  const core::Vec3 p = t.positions_m[2];
+  t.positions_m.insert(t.positions_m.begin() + 3, p);  // points 2, 3, 4 at the drop point
+  t.speeds_mps.insert(t.speeds_mps.begin() + 2, 0.0);  // segments 2 (wait) and 3 (drop hold)
+  t.times_s = {3.0};
+  const double holds[] = {40.0, 2.5};
+  for (std::size_t i = 0, h = 0; i < t.speeds_mps.size(); ++i) {
+    t.times_s.push_back(t.times_s.back() +
+                        (t.speeds_mps[i] == 0.0 ? holds[h++] : t.segmentLength(i) / t.speeds_mps[i]));
+  }
+  FlightTrack track = makeFlightTrack(t, slopedWorld(), uav(), "wait");
+  track.actions.takeoff = true;
+  track.actions.land = true;
+  track.actions.drops = {3};  // the drop happens when the wait is over
+  const std::vector<MissionItem> items = missionItems(track);
+  std::size_t grip = 0;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    if (items[k].command == kMavCmdDoGripper) grip = k;
+    if (items[k].command == kMavCmdDoChangeSpeed) {
+      EXPECT_GT(items[k].params[1], 0.0) << "item " << k;
+    }
+  }
+  ASSERT_GE(grip, 3u);
+  const MissionItem& wait = items[grip - 3];
+  const MissionItem& arrive = items[grip - 2];
+  const MissionItem& hold = items[grip - 1];
+  for (const MissionItem* m : {&wait, &arrive, &hold}) {
+    EXPECT_EQ(m->command, kMavCmdNavWaypoint);
+    EXPECT_NEAR(m->lat, track.points[3].geo.latitude_deg, 1e-12);
+  }
+  EXPECT_NEAR(wait.params[0], 40.0, 1e-9);
+  EXPECT_EQ(arrive.params[0], 0.0);
+  EXPECT_NEAR(hold.params[0], 2.5, 1e-9);
+  // After the release the UAV is commanded to its next leg's speed.
+  ASSERT_LT(grip + 1, items.size());
+  EXPECT_EQ(items[grip + 1].command, kMavCmdDoChangeSpeed);
+  EXPECT_NEAR(items[grip + 1].params[1], 11.5, 1e-9);
+}
+
 void expectSameItems(const std::vector<MissionItem>& got, const std::vector<MissionItem>& want, const char* what) {
   ASSERT_EQ(got.size(), want.size()) << what;
   for (std::size_t k = 0; k < want.size(); ++k) {

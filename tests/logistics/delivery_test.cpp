@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "core/builtin_scenarios.hpp"
 #include "core/error.hpp"
+#include "core/export/flight_formats.hpp"
 #include "experiments/delivery.hpp"
 #include "logistics/delivery.hpp"
 #include "tests/test_util.hpp"
@@ -70,12 +73,16 @@ void expectConsistent(const experiments::DeliveryReport& r, const logistics::Del
     F += l.leg.terms.total();
   }
   EXPECT_NEAR(F, r.total.total(), 1e-6 * F);
-  // Each leg starts where the previous leg of the sortie ended, when the drop hold there is over.
+  // Each leg starts where the previous leg of the sortie ended, when the drop hold there is over
+  // (after a wait for the customer's window to open, when the UAV was early).
   for (std::size_t i = 1; i < r.legs.size(); ++i) {
     if (r.legs[i].uav == r.legs[i - 1].uav && r.legs[i].sortie == r.legs[i - 1].sortie) {
       EXPECT_EQ(r.legs[i].from, r.legs[i - 1].to);
-      EXPECT_DOUBLE_EQ(r.legs[i].leg.flight.times_s.front(),
-                       r.legs[i - 1].leg.flight.times_s.back() + settings.drop_hold_s);
+      double drop = r.legs[i - 1].leg.flight.times_s.back();
+      for (const auto& c : d.customers) {
+        if (c.name == r.legs[i].from && c.window_s) drop = std::max(drop, c.window_s->earliest);
+      }
+      EXPECT_DOUBLE_EQ(r.legs[i].leg.flight.times_s.front(), drop + settings.drop_hold_s);
       EXPECT_LE(r.legs[i].load_kg, r.legs[i - 1].load_kg);
     }
   }
@@ -117,6 +124,158 @@ TEST(Delivery, CvrplibInstanceOnThePaperFlightArea) {
   EXPECT_GE(r.makespan_s, 0.0);
   // Same settings, same answer.
   EXPECT_DOUBLE_EQ(experiments::solveDelivery(d, s).total.total(), r.total.total());
+}
+
+// Deadlines and windows in the delivery JSON: round trip, and each bad value names its field.
+TEST(DeliveryJson, DeadlinesAndWindows) {
+  nlohmann::json j = smallInstance();
+  j["customers"][0]["deadline_s"] = 40.0;
+  j["customers"][1]["window_s"] = {10.0, 200.0};
+  j["lateness_weight"] = 5.0;
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  ASSERT_TRUE(d.customers[0].deadline_s);
+  EXPECT_DOUBLE_EQ(*d.customers[0].deadline_s, 40.0);
+  ASSERT_TRUE(d.customers[1].window_s);
+  EXPECT_DOUBLE_EQ(d.customers[1].window_s->latest, 200.0);
+  EXPECT_DOUBLE_EQ(d.lateness_weight, 5.0);
+  const auto again = logistics::deliveryFromJson(logistics::toJson(d), "again.json");
+  EXPECT_DOUBLE_EQ(*again.customers[0].deadline_s, 40.0);
+  EXPECT_DOUBLE_EQ(again.customers[1].window_s->earliest, 10.0);
+  EXPECT_DOUBLE_EQ(again.lateness_weight, 5.0);
+  EXPECT_FALSE(again.customers[2].deadline_s);
+  struct Bad {
+    nlohmann::json value;
+    const char* key;
+    const char* field;
+    const char* says;
+  };
+  for (const Bad& b :
+       {Bad{-1.0, "deadline_s", "customers[0].deadline_s", ">= 0"},
+        Bad{nlohmann::json::array({50.0, 10.0}), "window_s", "customers[0].window_s", "after latest"},
+        Bad{nlohmann::json::array({1.0}), "window_s", "customers[0].window_s", "[earliest, latest]"},
+        // 5 cells of 1 m from the depot cannot be reached by 0.01 s at any speed.
+        Bad{nlohmann::json::array({0.0, 0.01}), "window_s", "customers[0].window_s", "cannot be kept"}}) {
+    nlohmann::json k = smallInstance();
+    k["customers"][0][b.key] = b.value;
+    try {
+      (void)logistics::deliveryFromJson(k, "i.json");
+      ADD_FAILURE() << b.value;
+    } catch (const core::InputError& e) {
+      EXPECT_EQ(e.field(), b.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(b.says), std::string::npos) << e.what();
+    }
+  }
+  nlohmann::json k = smallInstance();
+  k["lateness_weight"] = -2;
+  EXPECT_THROW((void)logistics::deliveryFromJson(k, "i.json"), core::InputError);
+}
+
+// MTCR as solve reports it equals the on-time fraction recomputed here from the flown legs (without
+// windows a drop happens on arrival: the last sample time of the leg into the customer).
+TEST(Delivery, MtcrMatchesTheFlownArrivalTimes) {
+  nlohmann::json j = smallInstance();
+  j["fleet"]["count"] = 1;
+  j["customers"][0]["deadline_s"] = 0.001;  // unreachable: late whatever the order
+  j["customers"][2]["deadline_s"] = 1e4;    // always kept
+  j["customers"][3]["deadline_s"] = 60.0;
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  const experiments::DeliverySettings settings;
+  const auto r = experiments::solveDelivery(d, settings);
+  expectConsistent(r, d, settings);
+  int with = 0, on_time = 0;
+  double lateness = 0.0;
+  for (const auto& l : r.legs) {
+    for (const auto& c : d.customers) {
+      if (c.name != l.to || !c.deadline_s) continue;
+      ++with;
+      const double arrive = l.leg.flight.times_s.back();
+      if (arrive <= *c.deadline_s + 1e-9) {
+        ++on_time;
+      } else {
+        lateness += arrive - *c.deadline_s;
+      }
+    }
+  }
+  EXPECT_EQ(with, 3);
+  EXPECT_EQ(r.timeliness.with_deadline, 3);
+  EXPECT_EQ(r.timeliness.on_time, on_time);
+  EXPECT_NEAR(r.timeliness.lateness_s, lateness, 1e-9);
+  EXPECT_DOUBLE_EQ(r.timeliness.mtcr, on_time / 3.0);
+  ASSERT_FALSE(r.timeliness.late.empty());
+  EXPECT_EQ(r.timeliness.late.front(), "a");
+  const nlohmann::json j_out = experiments::toJson(r, d, settings);
+  EXPECT_DOUBLE_EQ(j_out.at("mtcr").get<double>(), r.timeliness.mtcr);
+  EXPECT_EQ(j_out.at("timeliness").at("on_time").get<int>(), on_time);
+  RecordProperty("mtcr", std::to_string(r.timeliness.mtcr));
+}
+
+// Hard windows: every drop happens inside its window, checked on the flight as flown (not on the
+// router's estimate): a UAV early for customer b's late-opening window hovers there until it opens,
+// the drop point of its track is at the window's start, and its mission holds before the release.
+TEST(Delivery, DropsKeepTheirWindows) {
+  nlohmann::json j = smallInstance();
+  j["fleet"]["count"] = 4;
+  j["customers"][1]["window_s"] = {400.0, 900.0};  // opens long after b can be reached
+  j["customers"][3]["window_s"] = {0.0, 600.0};
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  const experiments::DeliverySettings settings;
+  const auto r = experiments::solveDelivery(d, settings);
+  expectConsistent(r, d, settings);
+  EXPECT_EQ(r.timeliness.with_window, 2);
+  EXPECT_EQ(r.timeliness.window_violations, 0);
+  int waited = 0;
+  for (const auto& s : r.sorties) {
+    ASSERT_EQ(s.drop_s.size(), s.customers.size());
+    ASSERT_EQ(s.drops.size(), s.customers.size());
+    for (std::size_t k = 0; k < s.customers.size(); ++k) {
+      const double drop = s.flight.times_s[s.drops[k]];
+      EXPECT_DOUBLE_EQ(drop, s.drop_s[k]);
+      for (const auto& c : d.customers) {
+        if (c.name != s.customers[k] || !c.window_s) continue;
+        EXPECT_GE(drop, c.window_s->earliest - 1e-9) << c.name;
+        EXPECT_LE(drop, c.window_s->latest + 1e-9) << c.name;
+        // The leg into the customer ends before the drop point when the UAV had to wait.
+        const std::size_t arrival = s.drops[k] - 1;
+        if (s.flight.times_s[arrival] < c.window_s->earliest - 1e-9) {
+          ++waited;
+          EXPECT_EQ(s.flight.positions_m[arrival], s.flight.positions_m[s.drops[k]]);
+          const auto track = experiments::sortieTrack(s, d);
+          const auto items = core::io::missionItems(track, core::io::MissionSettings{});
+          // ... hold for the window, arrival waypoint, drop-hold waypoint, release.
+          std::size_t release = 0, seen = 0;  // the release of drop k: the (k+1)-th gripper command
+          for (; release < items.size(); ++release) {
+            if (items[release].command == core::io::kMavCmdDoGripper && seen++ == k) break;
+          }
+          ASSERT_LT(release, items.size());
+          ASSERT_GE(release, 3u);
+          EXPECT_NEAR(items[release - 1].params[0], settings.drop_hold_s, 1e-6);
+          EXPECT_DOUBLE_EQ(items[release - 2].params[0], 0.0);
+          EXPECT_NEAR(items[release - 3].params[0], c.window_s->earliest - s.flight.times_s[arrival], 1e-6);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(waited, 1);  // b
+}
+
+// A window the straight line at v_max can reach (so the file loads) but the A* distances at grid
+// speed cannot is rejected when solving, naming the customer.
+TEST(Delivery, ImpossibleWindowIsAnInputErrorNamingTheCustomer) {
+  nlohmann::json j = smallInstance();
+  const auto plain = logistics::deliveryFromJson(j, "i.json");
+  const core::Cell a = plain.customers[0].cell;
+  const double cell = plain.scenario.world.cellSize();
+  const double straight = cell * std::sqrt(static_cast<double>(a.x * a.x + a.y * a.y + a.z * a.z));
+  const double latest = 1.001 * straight / plain.scenario.uav.max_speed_mps;  // the wall is in the way
+  j["customers"][0]["window_s"] = {0.0, latest};
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  try {
+    (void)experiments::solveDelivery(d, experiments::DeliverySettings{});
+    ADD_FAILURE() << "window [0, " << latest << "] accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("i.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
