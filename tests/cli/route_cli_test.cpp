@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -104,6 +105,43 @@ TEST(RouteCli, BadInputExitsTwoNamingTheFileAndLineAndWritesNothing) {
     EXPECT_LT(r.err.size(), 400u) << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+}
+
+// `solve` on the delivery with deadlines in data/: MTCR is printed and written, and equals the
+// on-time fraction recomputed here from the drop times of the sorties and the file's deadlines.
+TEST(SolveCli, DeliveryWithDeadlinesReportsMtcrOfTheDropsAsFlown) {
+  test::TempDir tmp;
+  const std::string file = test::dataPath("vrp/delivery/A-n32-k5-deadlines.json");
+  const std::string out = tmp.file("d");
+  const auto r = runGmaponet("solve --instance " + file + " --smooth none --out " + out, tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(", MTCR "), std::string::npos) << r.out;
+  const auto instance = nlohmann::json::parse(test::readAll(file));
+  std::map<std::string, double> deadline;
+  for (const auto& c : instance["customers"]) {
+    if (c.contains("deadline_s")) deadline[c["name"].get<std::string>()] = c["deadline_s"].get<double>();
+  }
+  ASSERT_EQ(deadline.size(), 10u);
+  const auto j = nlohmann::json::parse(test::readAll(out + "/delivery.json"));
+  int on_time = 0, served = 0;
+  for (const auto& s : j["sorties"]) {
+    ASSERT_EQ(s["drop_s"].size(), s["customers"].size());
+    for (std::size_t k = 0; k < s["customers"].size(); ++k) {
+      const auto it = deadline.find(s["customers"][k].get<std::string>());
+      if (it == deadline.end()) continue;
+      ++served;
+      on_time += s["drop_s"][k].get<double>() <= it->second + 1e-9 ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(served, 10);
+  EXPECT_EQ(j["timeliness"]["customers_with_deadline"], 10);
+  EXPECT_EQ(j["timeliness"]["on_time"], on_time);
+  EXPECT_DOUBLE_EQ(j["mtcr"].get<double>(), on_time / 10.0);
+  // A bad router name is refused before anything is computed.
+  const auto bad = runGmaponet("solve --instance " + file + " --router savings --out " + tmp.file("bad"), tmp);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--router"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp.file("bad")));
 }
 
 }  // namespace

@@ -274,7 +274,8 @@ TEST(Delivery, ImpossibleWindowIsAnInputErrorNamingTheCustomer) {
     ADD_FAILURE() << "window [0, " << latest << "] accepted";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("i.json"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("a"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "customers");
+    EXPECT_NE(std::string(e.what()).find("customer 'a'"), std::string::npos) << e.what();
   }
 }
 
