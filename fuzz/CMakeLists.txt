@@ -7,10 +7,10 @@
 
 set(GMAPONET_FUZZ_TARGETS
   movingai_map movingai_scen movingai_3dmap movingai_3dscen octomap_bt
-  scenario_json delivery_json trajectory_json cvrplib_vrp cvrplib_sol cli_options)
+  scenario_json delivery_json trajectory_json cvrplib_vrp cvrplib_sol solomon cli_options)
 
 function(gmaponet_fuzz_libs name out)
-  if(name MATCHES "^(delivery_json|cvrplib_vrp|cvrplib_sol)$")
+  if(name MATCHES "^(delivery_json|cvrplib_vrp|cvrplib_sol|solomon)$")
     set(${out} gmaponet::logistics PARENT_SCOPE)
   else()
     set(${out} gmaponet::core PARENT_SCOPE)
@@ -24,6 +24,7 @@ set(GMAPONET_FUZZ_DATA_movingai_3dmap "movingai/3d/*.3dmap")
 set(GMAPONET_FUZZ_DATA_movingai_3dscen "movingai/3d/*.3dscen")
 set(GMAPONET_FUZZ_DATA_cvrplib_vrp "vrp/cvrp/*.vrp")
 set(GMAPONET_FUZZ_DATA_cvrplib_sol "vrp/cvrp/*.sol")
+set(GMAPONET_FUZZ_DATA_solomon "vrp/solomon/*.txt")
 
 foreach(name IN LISTS GMAPONET_FUZZ_TARGETS)
   gmaponet_fuzz_libs(${name} libs)

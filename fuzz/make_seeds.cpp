@@ -121,7 +121,14 @@ int main(int argc, char** argv) {
     d.name = "seed";
     d.scenario = core::builtinScenario("paper-3d");
     d.depot = {0, 0, 0};
-    d.customers = {{"a", {5, 5, 3}, 1.0}, {"b", {0, 5, 2}, 0.5}};
+    for (const auto& [name, cell, load] :
+         {std::tuple{"a", core::Cell{5, 5, 3}, 1.0}, {"b", core::Cell{0, 5, 2}, 0.5}}) {
+      logistics::Customer c;
+      c.name = name;
+      c.cell = cell;
+      c.load_kg = load;
+      d.customers.push_back(c);
+    }
     d.fleet = {2, 2.0};
     put(out / "delivery_json", "embedded.json", logistics::toJson(d).dump(1));
     const auto j = logistics::toJson(d);
@@ -129,6 +136,11 @@ int main(int argc, char** argv) {
     b.erase("scenario");
     b["builtin"] = "paper-3d";
     put(out / "delivery_json", "builtin.json", b.dump());
+    // With a deadline, a window and the lateness weight (docs/delivery-format.md).
+    b["customers"][0]["deadline_s"] = 300;
+    b["customers"][1]["window_s"] = {60, 600};
+    b["lateness_weight"] = 5;
+    put(out / "delivery_json", "timed.json", b.dump());
   }
 
   // trajectory.json: a short flight with a hover, over the built-in flight area.
@@ -151,6 +163,17 @@ int main(int argc, char** argv) {
   put(out / "cvrplib_vrp", "explicit.vrp",
       "NAME : x\nTYPE : CVRP\nDIMENSION : 3\nEDGE_WEIGHT_TYPE : EXPLICIT\nEDGE_WEIGHT_FORMAT : LOWER_ROW\n"
       "CAPACITY : 10\nEDGE_WEIGHT_SECTION\n4\n5 3\nDEMAND_SECTION\n1 0\n2 4\n3 5\nDEPOT_SECTION\n1\n-1\nEOF\n");
+
+  // Solomon VRPTW: the head of each shipped instance (the depot and 10 customers; CTest replays the
+  // whole files), and a tiny instance. Byte 0 (the name's first letter) picks the distance convention.
+  for (const char* name : {"C101.txt", "R101.txt"})
+    put(out / "solomon", name, head(data / "vrp" / "solomon" / name, 20));
+  put(out / "solomon", "tiny.txt",
+      "T1\n\nVEHICLE\nNUMBER     CAPACITY\n  2         10\n\nCUSTOMER\n"
+      "CUST NO.  XCOORD.   YCOORD.    DEMAND   READY TIME  DUE DATE   SERVICE   TIME\n\n"
+      "    0      0         0          0          0        100          0\n"
+      "    1      3         4          4          0         20          2\n"
+      "    2      6         8          5         10         40          2\n");
 
   // Command-line values: the first byte picks the parser (0 cell, 1 grid size, 2 format list).
   put(out / "cli_options", "cell2", std::string(1, '\0') + "3,4");

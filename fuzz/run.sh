@@ -28,7 +28,7 @@ while (($#)); do
 done
 out="${out:-${build}/runs/latest}"
 all=(movingai_map movingai_scen movingai_3dmap movingai_3dscen octomap_bt scenario_json delivery_json
-     trajectory_json cvrplib_vrp cvrplib_sol cli_options)
+     trajectory_json cvrplib_vrp cvrplib_sol solomon cli_options)
 ((${#targets[@]})) || targets=("${all[@]}")
 
 if ((do_build)); then

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/io/input_file.hpp"
+#include "core/resource_limits.hpp"
 #include "logistics/text_input.hpp"
 
 namespace gmaponet::logistics {
@@ -114,6 +115,11 @@ SolomonInstance parseSolomon(const std::string& text, const std::string& path, S
   if (part != Part::Rows) throw InputError(path, "", "incomplete file: no customer rows");
   if (rows.size() < 2) throw InputError(path, "CUSTOMER", "needs the depot and at least one customer");
   const std::size_t n = rows.size();
+  // The distance matrix is dense: check its size before it is allocated.
+  const std::string too_big =
+      core::memoryLimitProblem(8.0 * static_cast<double>(n) * static_cast<double>(n),
+                               "the " + std::to_string(n) + "x" + std::to_string(n) + " distance matrix");
+  if (!too_big.empty()) throw InputError(path, "CUSTOMER", too_big);
   VrpProblem& p = inst.problem;
   p.name = inst.name;
   p.capacity = capacity;
