@@ -1,5 +1,7 @@
 #include "cli/rl_env_options.hpp"
 
+#include <cmath>
+
 #include "cli/scenario_source.hpp"
 #include "core/error.hpp"
 
@@ -13,11 +15,38 @@ void RlEnvOptions::addOptions(CLI::App& app, bool env_required) {
   app.add_option("--size", size, "Procedural: map size WxH or WxHxD cells")->capture_default_str();
   app.add_option("--density", density, "Procedural: fraction of blocked cells")->capture_default_str();
   app.add_option("--moving", moving, "Procedural: moving obstacles per map")->capture_default_str();
+  app.add_flag("--closed-loop", closed_loop,
+               "Closed-loop episodes: the movers fly `gmaponet fly`'s stochastic traffic (fresh per episode) and "
+               "the policy sees only their broadcast or sensed positions and velocities, extrapolated at constant "
+               "velocity");
+  closed_loop_options = {
+      app.add_option("--deviation", deviation, "Closed loop: deviation level of the movers, [0, 1] (as in fly)")
+          ->capture_default_str(),
+      app.add_option("--noncooperative", noncooperative, "Closed loop: share of movers that broadcast nothing")
+          ->capture_default_str(),
+      app.add_option("--sensing-radius-cells", sensing_radius_cells,
+                     "Closed loop: radius within which silent movers are seen, cells (>= 2)")
+          ->capture_default_str()};
 }
 
 rl::EpisodeSource RlEnvOptions::resolve() const {
   using core::InputError;
   rl::EpisodeSource s;
+  for (const CLI::Option* opt : closed_loop_options) {
+    if (!closed_loop && opt->count() > 0) throw InputError("command line", opt->get_name(), "needs --closed-loop");
+  }
+  s.closed_loop.enabled = closed_loop;
+  s.closed_loop.deviation = deviation;
+  s.closed_loop.noncooperative_share = noncooperative;
+  s.closed_loop.sensing_radius_cells = sensing_radius_cells;
+  if (closed_loop) {
+    const auto check = [](bool ok, const std::string& option, const std::string& rule) {
+      if (!ok) throw InputError("command line", option, rule);
+    };
+    check(deviation >= 0.0 && deviation <= 1.0, "--deviation", "must lie in [0, 1]");
+    check(noncooperative >= 0.0 && noncooperative <= 1.0, "--noncooperative", "must lie in [0, 1]");
+    check(sensing_radius_cells >= 2.0 && std::isfinite(sensing_radius_cells), "--sensing-radius-cells", "must be >= 2");
+  }
   if (env == "paper-2d" || env == "paper-3d" || env == "paper-flight-coarse") {
     s.kind = rl::EpisodeSource::Kind::Builtin;
     s.builtin = env;

@@ -2,6 +2,7 @@
 /// @file The `--env` options shared by `train` and `eval`: a built-in paper scenario or procedural maps.
 
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -15,8 +16,15 @@ struct RlEnvOptions {
   std::string size = "16x16x4";  ///< procedural: WxH or WxHxD
   double density = 0.2;
   int moving = 0;
+  bool closed_loop = false;  ///< rl::ClosedLoopSource: the movers of `gmaponet fly`, seen as its planners see them
+  double deviation = 1.0;
+  double noncooperative = 0.2;
+  double sensing_radius_cells = 3.0;
+  /// The closed-loop options other than --closed-loop, to reject them without it.
+  std::vector<CLI::Option*> closed_loop_options;
 
-  /// Adds --env, --size, --density, --moving. `env_default` "" makes --env optional.
+  /// Adds --env, --size, --density, --moving, and --closed-loop with --deviation, --noncooperative
+  /// and --sensing-radius-cells. `env_required` false makes --env optional.
   void addOptions(CLI::App& app, bool env_required);
   bool given() const { return !env.empty(); }
   /// Throws core::InputError naming the option.

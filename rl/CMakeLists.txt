@@ -30,5 +30,5 @@ add_library(gmaponet_rl
   value_function.cpp
 )
 add_library(gmaponet::rl ALIAS gmaponet_rl)
-target_link_libraries(gmaponet_rl PUBLIC gmaponet::core PRIVATE torch)
+target_link_libraries(gmaponet_rl PUBLIC gmaponet::core gmaponet::traffic PRIVATE torch)
 gmaponet_warnings(gmaponet_rl)

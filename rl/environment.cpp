@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/prediction.hpp"
+
 namespace gmaponet::rl {
 
 void RewardSettings::validate() const {
@@ -72,7 +74,33 @@ void GridEnv::reset(std::shared_ptr<const EpisodeMap> map) {
     throw std::invalid_argument("episode map does not fit the policy's connectivity " +
                                 core::toString(window_->connectivity()));
   }
-  if (!map_ || map_->world != map->world) movers_ = std::make_unique<core::MoverTimeline>(*map->world);
+  if (map->closed_loop) {
+    const ClosedLoopEpisode& loop = *map->closed_loop;
+    if (map->start_time_s != 0.0) throw std::invalid_argument("closed-loop episodes start at time 0");
+    if (loop.sensing.map != sim::MapKnowledge::Known) {
+      throw std::invalid_argument("closed-loop episodes need a known static map");
+    }
+    if (loop.traffic.movers.size() != map->world->movers().size()) {
+      throw std::invalid_argument("closed-loop traffic must hold a track per mover of the world");
+    }
+    for (const sim::MoverTrack& t : loop.traffic.movers) {
+      if (t.lastStep() < settings_.maxStepsFor(map->world->grid())) {
+        throw std::invalid_argument("closed-loop traffic tracks end before the step limit");
+      }
+    }
+    if (!map_ || map_->closed_loop != map->closed_loop) {
+      movers_ = std::make_unique<core::MoverTimeline>(loop.traffic.timeline(*map->world));
+    }
+    sensor_ = std::make_unique<sim::Sensor>(*map->world, loop.traffic, loop.sensing);
+  } else {
+    if (!map_ || map_->world != map->world || map_->closed_loop) {
+      movers_ = std::make_unique<core::MoverTimeline>(*map->world);
+    }
+    sensor_.reset();
+  }
+  sensed_step_ = -1;
+  predicted_.reset();
+  predicted_movers_.reset();
   map_ = std::move(map);
   agent_ = map_->start;
   steps_ = 0;
@@ -146,7 +174,36 @@ StepResult GridEnv::step(int action) {
   return r;
 }
 
+void GridEnv::predictNow() {
+  if (sensed_step_ == steps_) return;
+  const core::World& world = *map_->world;
+  const core::VoxelGrid& grid = world.grid();
+  // The sensor is read once per step, in order, with the agent where it was at that step (after a
+  // collision the agent stayed put, and path_ holds no cell for the step after it).
+  for (int k = sensed_step_ + 1; k <= steps_; ++k) {
+    const core::Cell& at = static_cast<std::size_t>(k) < path_.size() ? path_[static_cast<std::size_t>(k)] : agent_;
+    sensor_->sense(k, grid.center(at));
+  }
+  sensed_step_ = steps_;
+  predicted_ = std::make_unique<core::World>(
+      sim::predictedWorld(sensor_->knownGrid(), sensor_->movers(), world.timeStep(), max_steps_, world.origin()));
+  predicted_movers_ = std::make_unique<core::MoverTimeline>(*predicted_);
+}
+
 void GridEnv::observe(const ObservationView& out) {
+  if (closedLoop()) {
+    // The predicted world's clock starts now: step steps_ of an episode that started at −steps_ · dt.
+    predictNow();
+    const double start = -steps_ * predicted_->timeStep();
+    if (settings_.observation.mode == ObservationMode::Paper) {
+      buildPaperObservation(*window_, *predicted_, *predicted_movers_, agent_, map_->goal, steps_, start,
+                            settings_.observation.sensor_range_cells, settings_.mask_static, out);
+    } else {
+      buildObservation(*window_, *predicted_, map_->field, *predicted_movers_, agent_, map_->goal, steps_, start,
+                       max_steps_, settings_.mask_static, out);
+    }
+    return;
+  }
   if (settings_.observation.mode == ObservationMode::Paper) {
     buildPaperObservation(*window_, *map_->world, *movers_, agent_, map_->goal, steps_, map_->start_time_s,
                           settings_.observation.sensor_range_cells, settings_.mask_static, out);
@@ -158,10 +215,15 @@ void GridEnv::observe(const ObservationView& out) {
 
 bool GridEnv::actionHitsMover(int action) {
   if (action < 0 || action >= window_->actionCount()) throw std::invalid_argument("GridEnv: bad action index");
+  const core::Move& m = window_->actionMove(action);
+  const auto blocked = [&](const core::Cell& c) { return map_->world->grid().occupied(c); };
+  if (closedLoop()) {
+    predictNow();
+    return predicted_->hasMovers() && core::moveLegal(agent_, m, blocked) &&
+           core::moveCollidesWithMovers(*predicted_movers_, agent_, m, 0.0);
+  }
   const core::World& world = *map_->world;
   if (!world.hasMovers()) return false;
-  const core::Move& m = window_->actionMove(action);
-  const auto blocked = [&](const core::Cell& c) { return world.grid().occupied(c); };
   return core::moveLegal(agent_, m, blocked) &&
          core::moveCollidesWithMovers(*movers_, agent_, m, map_->start_time_s + steps_ * world.timeStep());
 }

@@ -14,6 +14,8 @@
 #include "core/world.hpp"
 #include "rl/geodesic.hpp"
 #include "rl/observation.hpp"
+#include "sim/sensing.hpp"
+#include "sim/traffic.hpp"
 
 namespace gmaponet::rl {
 
@@ -61,6 +63,14 @@ struct EnvSettings {
   int maxStepsFor(const core::VoxelGrid& grid) const;
 };
 
+/// The closed loop of an episode (rl::ClosedLoopSource): what the movers really do, and how the agent
+/// senses them. The world's movers are then only their announcements (the traffic deviates from
+/// them); GridEnv reads them nowhere.
+struct ClosedLoopEpisode {
+  sim::Traffic traffic;          ///< the realised tracks, sampled at least to the step limit
+  sim::SensingSettings sensing;  ///< map Known only (the geodesic field is computed once per map)
+};
+
 /// One map of an episode: world, start, goal and the goal's geodesic field, shared by the
 /// environments that run on it.
 struct EpisodeMap {
@@ -70,6 +80,8 @@ struct EpisodeMap {
   double start_time_s = 0.0;  ///< world time of step 0
   core::Connectivity connectivity = core::Connectivity::TwentySix;
   GeodesicField field;
+  /// Null: the movers are the world's own and the observation reads them exactly (open loop).
+  std::shared_ptr<const ClosedLoopEpisode> closed_loop;
 };
 
 /// Builds the map of an episode (computes the geodesic field).
@@ -103,6 +115,14 @@ struct StepResult {
 /// One agent on one map. Step k happens at t = start_time + k · timeStep(); every move is checked
 /// with the same rule as the time-aware A* (core::moveCollidesWithMovers), so a path the
 /// environment accepts is one exact A* could have returned.
+///
+/// Closed loop (EpisodeMap::closed_loop set): moves are judged against the realised tracks, and the
+/// observation at step k is built exactly as sim::PolicyPilot builds it in `gmaponet fly`: the
+/// sensor's readings of steps 0…k (sim::Sensor, with the agent where it was at each step), turned
+/// into sim::predictedWorld (constant velocity, its clock starting at step k, horizon the step
+/// limit), and the observation of that world at its time 0. The shield's check
+/// (actionHitsMover) then asks the same predicted world, as the simulator's shielded policy does.
+/// Nothing after step k is read: the tracks are sampled by the sensor at steps k and k − 1 only.
 class GridEnv {
  public:
   /// `window` fixes the connectivity and the action set; maps must fit it (2D vs 3D).
@@ -115,8 +135,11 @@ class GridEnv {
   /// Writes the observation of the current state, in the settings' observation mode.
   void observe(const ObservationView& out);
   /// True when the action is a statically legal move that collides with a moving obstacle now
-  /// (core::moveCollidesWithMovers): the exact check of the safety shield, in either mode.
+  /// (core::moveCollidesWithMovers): the exact check of the safety shield, in either mode. Closed
+  /// loop: with the predicted movers (what the UAV knows), not the realised ones.
   bool actionHitsMover(int action);
+  /// True when the episode runs in the closed loop (EpisodeMap::closed_loop).
+  bool closedLoop() const { return map_ && map_->closed_loop != nullptr; }
 
   bool done() const { return done_; }
   int steps() const { return steps_; }
@@ -134,11 +157,18 @@ class GridEnv {
 
  private:
   double potential(const core::Cell& c) const;
+  /// Closed loop: senses every step up to the current one and predicts the world the agent sees now.
+  void predictNow();
 
   EnvSettings settings_;
   const WindowSpec* window_;
   std::shared_ptr<const EpisodeMap> map_;
-  std::unique_ptr<core::MoverTimeline> movers_;
+  std::unique_ptr<core::MoverTimeline> movers_;  ///< the truth: the world's movers, or the realised tracks
+  // Closed loop only: the sensor, the last step it sensed, and the world predicted at that step.
+  std::unique_ptr<sim::Sensor> sensor_;
+  int sensed_step_ = -1;
+  std::unique_ptr<core::World> predicted_;
+  std::unique_ptr<core::MoverTimeline> predicted_movers_;
   core::Cell agent_;
   int steps_ = 0;
   int max_steps_ = 0;

@@ -4,27 +4,60 @@
 #include <stdexcept>
 
 #include "core/builtin_scenarios.hpp"
+#include "sim/traffic.hpp"
 
 namespace gmaponet::rl {
 
+void ClosedLoopSource::validate() const {
+  if (!(deviation >= 0.0 && deviation <= 1.0)) throw std::invalid_argument("closed_loop.deviation must lie in [0, 1]");
+  if (!(noncooperative_share >= 0.0 && noncooperative_share <= 1.0)) {
+    throw std::invalid_argument("closed_loop.noncooperative_share must lie in [0, 1]");
+  }
+  sim::SensingSettings sensing;
+  sensing.radius_cells = sensing_radius_cells;
+  try {
+    sensing.validate();
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument("closed_loop.sensing_radius_cells must be >= 2");
+  }
+}
+
 std::string EpisodeSource::describe() const {
-  if (kind == Kind::Builtin) return builtin;
   std::ostringstream s;
-  s << "procedural " << procedural.nx << "x" << procedural.ny << "x" << procedural.nz << " density "
-    << procedural.density << " moving " << procedural.moving;
+  if (kind == Kind::Builtin) {
+    s << builtin;
+  } else {
+    s << "procedural " << procedural.nx << "x" << procedural.ny << "x" << procedural.nz << " density "
+      << procedural.density << " moving " << procedural.moving;
+  }
+  if (closed_loop.enabled) {
+    s << ", closed loop deviation " << closed_loop.deviation << " noncooperative " << closed_loop.noncooperative_share
+      << " sensing " << closed_loop.sensing_radius_cells;
+  }
   return s.str();
 }
 
 nlohmann::json EpisodeSource::toJson() const {
-  if (kind == Kind::Builtin) return {{"kind", "builtin"}, {"name", builtin}};
-  return {{"kind", "procedural"},
-          {"size", {procedural.nx, procedural.ny, procedural.nz}},
-          {"cell_size_m", procedural.cell_size_m},
-          {"density", procedural.density},
-          {"moving", procedural.moving},
-          {"mover_min_cells_per_step", procedural.mover_min_cells_per_step},
-          {"mover_max_cells_per_step", procedural.mover_max_cells_per_step},
-          {"min_start_goal_fraction", procedural.min_start_goal_fraction}};
+  nlohmann::json j;
+  if (kind == Kind::Builtin) {
+    j = {{"kind", "builtin"}, {"name", builtin}};
+  } else {
+    j = {{"kind", "procedural"},
+         {"size", {procedural.nx, procedural.ny, procedural.nz}},
+         {"cell_size_m", procedural.cell_size_m},
+         {"density", procedural.density},
+         {"moving", procedural.moving},
+         {"mover_min_cells_per_step", procedural.mover_min_cells_per_step},
+         {"mover_max_cells_per_step", procedural.mover_max_cells_per_step},
+         {"min_start_goal_fraction", procedural.min_start_goal_fraction}};
+  }
+  // Written only when on, so that open-loop sources keep the form every earlier checkpoint has.
+  if (closed_loop.enabled) {
+    j["closed_loop"] = {{"deviation", closed_loop.deviation},
+                        {"noncooperative_share", closed_loop.noncooperative_share},
+                        {"sensing_radius_cells", closed_loop.sensing_radius_cells}};
+  }
+  return j;
 }
 
 EpisodeSource EpisodeSource::fromJson(const nlohmann::json& j) {
@@ -50,6 +83,14 @@ EpisodeSource EpisodeSource::fromJson(const nlohmann::json& j) {
     } else {
       throw std::invalid_argument("source.kind must be builtin or procedural, got '" + kind + "'");
     }
+    if (j.contains("closed_loop")) {
+      const auto& c = j.at("closed_loop");
+      s.closed_loop.enabled = true;
+      s.closed_loop.deviation = c.at("deviation").get<double>();
+      s.closed_loop.noncooperative_share = c.at("noncooperative_share").get<double>();
+      s.closed_loop.sensing_radius_cells = c.at("sensing_radius_cells").get<double>();
+      s.closed_loop.validate();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(std::string("source: ") + e.what());
   }
@@ -66,7 +107,13 @@ std::uint64_t mapSeed(std::uint64_t seed, MapStream stream, std::uint64_t index)
   return mix(mix(mix(seed) ^ static_cast<std::uint64_t>(stream)) ^ index);
 }
 
-EpisodeMaps::EpisodeMaps(EpisodeSource source, const EnvSettings& env) : source_(std::move(source)) {
+std::uint64_t trafficSeed(std::uint64_t seed, MapStream stream, std::uint64_t index) {
+  constexpr std::uint64_t kTraffic = 0x74726166666963ULL;  // "traffic"
+  return mapSeed(seed ^ kTraffic, stream, index);
+}
+
+EpisodeMaps::EpisodeMaps(EpisodeSource source, const EnvSettings& env) : source_(std::move(source)), env_(env) {
+  if (source_.closed_loop.enabled) source_.closed_loop.validate();
   bool planar = false;
   if (source_.kind == EpisodeSource::Kind::Builtin) {
     fixed_scenario_ = std::make_shared<const core::Scenario>(core::builtinScenario(source_.builtin));
@@ -95,10 +142,27 @@ core::Scenario EpisodeMaps::scenario(std::uint64_t seed, MapStream stream, std::
 }
 
 std::shared_ptr<const EpisodeMap> EpisodeMaps::map(std::uint64_t seed, MapStream stream, std::uint64_t index) const {
-  if (fixed_map_) return fixed_map_;
-  auto sc = std::make_shared<const core::Scenario>(scenario(seed, stream, index));
-  auto world = std::shared_ptr<const core::World>(sc, &sc->world);
-  return makeEpisodeMap(world, sc->start, sc->goal, connectivity_);
+  std::shared_ptr<const EpisodeMap> m = fixed_map_;
+  if (!m) {
+    auto sc = std::make_shared<const core::Scenario>(scenario(seed, stream, index));
+    auto world = std::shared_ptr<const core::World>(sc, &sc->world);
+    m = makeEpisodeMap(world, sc->start, sc->goal, connectivity_);
+  }
+  return source_.closed_loop.enabled ? withTraffic(std::move(m), trafficSeed(seed, stream, index)) : m;
+}
+
+std::shared_ptr<const EpisodeMap> EpisodeMaps::withTraffic(std::shared_ptr<const EpisodeMap> map,
+                                                           std::uint64_t seed) const {
+  const ClosedLoopSource& c = source_.closed_loop;
+  auto loop = std::make_shared<ClosedLoopEpisode>();
+  loop->sensing.map = sim::MapKnowledge::Known;
+  loop->sensing.radius_cells = c.sensing_radius_cells;
+  loop->traffic =
+      sim::simulateTraffic(*map->world, sim::DeviationSettings::fromLevel(c.deviation, c.noncooperative_share),
+                           env_.maxStepsFor(map->world->grid()), seed);
+  auto out = std::make_shared<EpisodeMap>(*map);  // shares the world; copies the field
+  out->closed_loop = std::move(loop);
+  return out;
 }
 
 }  // namespace gmaponet::rl

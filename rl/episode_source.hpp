@@ -17,14 +17,32 @@ namespace gmaponet::rl {
 /// Map streams: the same seed never gives a training map that is also an evaluation map.
 enum class MapStream : std::uint64_t { Training = 0x7472616eULL, Evaluation = 0x6576616cULL };
 
+/// Closed-loop episodes (issue 11 item 6): the movers fly sim's stochastic traffic instead of their
+/// announced motion, and the policy sees them only as the closed-loop simulator's planners do (the
+/// broadcast or sensed positions and last-step velocities, extrapolated at constant velocity; never
+/// their future). Rewards and collisions are judged against the realised tracks. The static map is
+/// known (sim::MapKnowledge::Known). Off: the world's movers, whose whole future the observation reads
+/// (the open-loop training of the shipped policy).
+struct ClosedLoopSource {
+  bool enabled = false;
+  double deviation = 1.0;             ///< sim::DeviationSettings::fromLevel, [0, 1] (gmaponet fly --deviation)
+  double noncooperative_share = 0.2;  ///< share of movers that broadcast nothing, [0, 1] (fly --noncooperative)
+  double sensing_radius_cells = 3.0;  ///< where silent movers become visible, >= 2 (fly --sensing-radius-cells)
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
 /// A description of the episodes, small enough to store in a checkpoint.
 struct EpisodeSource {
   enum class Kind { Builtin, Procedural };
   Kind kind = Kind::Builtin;
   std::string builtin = "paper-3d";     ///< Kind::Builtin: a core::builtinScenario name
   core::ProceduralSettings procedural;  ///< Kind::Procedural: the map family (its seed is replaced per episode)
+  ClosedLoopSource closed_loop;         ///< either kind: fresh seeded traffic per episode (maps with movers)
 
-  /// "paper-3d" or "procedural 32x32x8 density 0.2 moving 4".
+  /// "paper-3d" or "procedural 32x32x8 density 0.2 moving 4", followed by
+  /// ", closed loop deviation 1 noncooperative 0.2 sensing 3" for closed-loop episodes.
   std::string describe() const;
   nlohmann::json toJson() const;
   /// Throws std::invalid_argument naming the field.
@@ -33,6 +51,8 @@ struct EpisodeSource {
 
 /// Seed of map `index` of a stream: a SplitMix64 mix of (seed, stream, index).
 std::uint64_t mapSeed(std::uint64_t seed, MapStream stream, std::uint64_t index);
+/// Seed of the closed-loop traffic of episode `index` of a stream (independent of its map seed).
+std::uint64_t trafficSeed(std::uint64_t seed, MapStream stream, std::uint64_t index);
 
 /// Produces episode maps. Fixed sources build their map once and hand out the same one.
 class EpisodeMaps {
@@ -42,7 +62,9 @@ class EpisodeMaps {
   EpisodeMaps(EpisodeSource source, const EnvSettings& env);
 
   /// Map of episode `index` of a stream. Procedural maps are generated from mapSeed(seed, stream,
-  /// index); throws std::runtime_error when no solvable map exists for them.
+  /// index); throws std::runtime_error when no solvable map exists for them. Closed-loop sources
+  /// attach the episode's traffic, simulated from trafficSeed(seed, stream, index) over the step
+  /// limit (a fixed map then gets fresh traffic per episode).
   std::shared_ptr<const EpisodeMap> map(std::uint64_t seed, MapStream stream, std::uint64_t index) const;
   /// The scenario of that episode (for a fixed source, the scenario itself).
   core::Scenario scenario(std::uint64_t seed, MapStream stream, std::uint64_t index) const;
@@ -52,7 +74,10 @@ class EpisodeMaps {
   bool fixed() const { return source_.kind == EpisodeSource::Kind::Builtin; }
 
  private:
+  std::shared_ptr<const EpisodeMap> withTraffic(std::shared_ptr<const EpisodeMap> map, std::uint64_t seed) const;
+
   EpisodeSource source_;
+  EnvSettings env_;
   core::Connectivity connectivity_;
   std::shared_ptr<const core::Scenario> fixed_scenario_;
   std::shared_ptr<const EpisodeMap> fixed_map_;

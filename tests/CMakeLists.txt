@@ -86,6 +86,7 @@ endif()
 
 gmaponet_test_suite(sim_tests
   SOURCES
+    sim/closed_loop_training_test.cpp
     sim/flight_test.cpp
     sim/traffic_test.cpp
   LIBS gmaponet::sim)

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -156,6 +158,37 @@ TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("policy.pt"), std::string::npos) << r.err;
   EXPECT_EQ(runGmaponet("plan --builtin paper-2d --planner gmaponet --out " + tmp.file("p"), tmp).code, 2);
+}
+
+// `--closed-loop`: episodes against `gmaponet fly`'s stochastic traffic; the source (and so a resume)
+// keeps its settings; the closed-loop options are checked and need the flag.
+TEST(TrainCli, ClosedLoopTrainingKeepsItsSourceAndChecksItsOptions) {
+  TempDir tmp;
+  const std::string dir = tmp.file("cl");
+  const std::string env = "train --env procedural --size 8x8x3 --moving 3 --episodes 16 --out ";
+  RunResult r = runGmaponet(env + dir + " --closed-loop --deviation 0.5 --noncooperative 0.4 --eval-episodes 3", tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(readAll(dir + "/summary.json"));
+  EXPECT_EQ(summary["env"],
+            "procedural 8x8x3 density 0.2 moving 3, closed loop deviation 0.5 noncooperative 0.4 sensing 3");
+  r = runGmaponet("train --resume --episodes 20 --eval-episodes 3 --out " + dir, tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/summary.json"))["env"], summary["env"]);
+  r = runGmaponet("eval --policy " + dir + " --env procedural --size 8x8x3 --moving 3 --closed-loop --episodes 3", tmp);
+  EXPECT_EQ(r.code, 0) << r.err;
+
+  const std::string bad = tmp.file("bad");
+  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+           {"--deviation 0.5", "--deviation"},
+           {"--noncooperative 0.1", "--noncooperative"},
+           {"--closed-loop --deviation 1.5", "--deviation"},
+           {"--closed-loop --noncooperative -0.1", "--noncooperative"},
+           {"--closed-loop --sensing-radius-cells 1", "--sensing-radius-cells"}}) {
+    r = runGmaponet(env + bad + " " + args, tmp);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(bad));
 }
 
 }  // namespace
