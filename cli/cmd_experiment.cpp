@@ -14,6 +14,7 @@
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
+#include "core/stop_request.hpp"
 #include "experiments/study.hpp"
 #include "experiments/study_report.hpp"
 #include "experiments/study_runner.hpp"
@@ -135,6 +136,9 @@ int runExperiment(const ExperimentOptions& o) {
     }
     progress->update(static_cast<std::size_t>(episodes), static_cast<std::size_t>(total));
   };
+  // From here on SIGINT / SIGTERM stop the study after the training batch at hand (its run saves its
+  // state; running the command again resumes it); the finished runs are reported, marked incomplete.
+  core::installStopHandlers();
   const experiments::StudyRun done = experiments::runStudy(spec, out, run_options, show);
   progress.reset();
   nlohmann::json resumed = nlohmann::json::object();  // run id -> episodes its earlier attempt had trained
@@ -145,18 +149,32 @@ int runExperiment(const ExperimentOptions& o) {
                             {"resumed", resumed},
                             {"observation", rl::toString(spec.observation)},
                             {"seeds", spec.seeds}};
+  std::string incomplete;
+  if (done.stopped) {
+    summary["incomplete"] = {{"stopped_by", core::stopSignalName()}, {"runs_done", done.finished}, {"runs", done.runs}};
+    incomplete = "stopped by " + std::string(core::stopSignalName()) + " after " + std::to_string(done.finished) +
+                 " of " + std::to_string(done.runs) +
+                 " runs; these results cover the finished runs only (the same "
+                 "command resumes the study)";
+  }
+  const auto finish = [&] {
+    std::cout << summary.dump() << std::endl;
+    if (!done.stopped) return 0;
+    std::cerr << "gmaponet: experiment " << incomplete << "\n";
+    return core::stoppedExitCode();
+  };
   if (!o.shard.empty()) {
     // A shard writes its runs only; `gmaponet merge` writes the study's reports from all shards.
     summary["shard"] = run_options.shard.toString();
     summary["of_runs"] = runs.size();
-    std::cout << summary.dump() << std::endl;
-    return 0;
+    return finish();
   }
-  experiments::writeStudyReport(spec, done.rows, out);
-  for (const auto& c : experiments::evaluateClaims(spec, done.rows))
-    summary["claims"][c.claim.id] = toString(c.verdict);
-  std::cout << summary.dump() << std::endl;
-  return 0;
+  if (done.finished > 0) {
+    experiments::writeStudyReport(spec, done.rows, out, incomplete);
+    for (const auto& c : experiments::evaluateClaims(spec, done.rows))
+      summary["claims"][c.claim.id] = toString(c.verdict);
+  }
+  return finish();
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // `gmaponet train`: training of a G-MAPONet (or ablation, or baseline) policy with checkpoints and a summary.
 
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +14,7 @@
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
+#include "core/stop_request.hpp"
 #include "experiments/training.hpp"
 #include "rl/trainer.hpp"
 
@@ -42,134 +46,253 @@ struct TrainOptions {
   int max_steps = 0;
   bool no_hover = false;
   int checkpoint_every = 10;
+  double checkpoint_seconds = 30.0;
   int eval_episodes = 20;
 };
+
+// Whether the command line set an option (by its long name). A fresh run treats every option as
+// set (its default included); a resumed run only those the command line gives.
+using Given = std::function<bool(const std::string& name)>;
 
 // The shared options (learning rates, discount, policy step, group size) into the fields of the
 // chosen method that have them; the others ignore them, as a method without a value net ignores
 // --value-lr.
-void applySharedOptions(const TrainOptions& o, rl::PolicyStep step, rl::TrainerSettings& s) {
+void applySharedOptions(const TrainOptions& o, const Given& given, rl::PolicyStep step, rl::TrainerSettings& s) {
+  const bool lr = given("--lr");
+  const bool value_lr = given("--value-lr");
+  const bool discount = given("--discount");
+  const bool policy_step = given("--policy-step");
+  const auto set = [](bool apply, auto& field, auto value) {
+    if (apply) field = value;
+  };
   switch (s.method) {
     case rl::Method::Grpo:
-      s.grpo.policy_step = step;
-      s.grpo.policy_lr = o.lr;
-      s.grpo.value_lr = o.value_lr;
-      s.grpo.discount = o.discount;
+      set(policy_step, s.grpo.policy_step, step);
+      set(lr, s.grpo.policy_lr, o.lr);
+      set(value_lr, s.grpo.value_lr, o.value_lr);
+      set(discount, s.grpo.discount, o.discount);
       break;
     case rl::Method::GroupGrpo:
-      s.group_grpo.policy_step = step;
-      s.group_grpo.policy_lr = o.lr;
-      s.group_grpo.group_size = o.group_size;
+      set(policy_step, s.group_grpo.policy_step, step);
+      set(lr, s.group_grpo.policy_lr, o.lr);
+      set(given("--group-size"), s.group_grpo.group_size, o.group_size);
       break;
     case rl::Method::Ppo:
-      s.ppo.policy_step = step;
-      s.ppo.policy_lr = o.lr;
-      s.ppo.value_lr = o.value_lr;
-      s.ppo.discount = o.discount;
+      set(policy_step, s.ppo.policy_step, step);
+      set(lr, s.ppo.policy_lr, o.lr);
+      set(value_lr, s.ppo.value_lr, o.value_lr);
+      set(discount, s.ppo.discount, o.discount);
       break;
     case rl::Method::Trpo:
-      s.trpo.value_lr = o.value_lr;
-      s.trpo.discount = o.discount;
+      set(value_lr, s.trpo.value_lr, o.value_lr);
+      set(discount, s.trpo.discount, o.discount);
       break;
     case rl::Method::A3c:
-      s.a3c.policy_step = step;
-      s.a3c.policy_lr = o.lr;
-      s.a3c.value_lr = o.value_lr;
-      s.a3c.discount = o.discount;
+      set(policy_step, s.a3c.policy_step, step);
+      set(lr, s.a3c.policy_lr, o.lr);
+      set(value_lr, s.a3c.value_lr, o.value_lr);
+      set(discount, s.a3c.discount, o.discount);
       break;
     case rl::Method::Dqn:
-      s.dqn.policy_lr = o.lr;
-      s.dqn.discount = o.discount;
+      set(lr, s.dqn.policy_lr, o.lr);
+      set(discount, s.dqn.discount, o.discount);
       break;
   }
 }
 
-rl::TrainerSettings settingsFrom(const TrainOptions& o) {
+// The options set (see Given) applied onto `s`: a preset's settings for a fresh run, a
+// checkpoint's for a resumed one. Throws core::InputError naming the option.
+rl::TrainerSettings applyOptions(const TrainOptions& o, const Given& given, rl::TrainerSettings s) {
   using core::InputError;
-  rl::TrainerSettings s;
-  try {
-    s = rl::TrainerSettings::preset(o.algo);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("command line", "--algo", e.what());
+  if (given("--algo")) {
+    try {
+      const rl::TrainerSettings p = rl::TrainerSettings::preset(o.algo);
+      s.method = p.method;
+      s.network.encoder = p.network.encoder;
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--algo", e.what());
+    }
   }
-  if (!o.method.empty()) {
+  const bool method_given = given("--method") && !o.method.empty();
+  if (method_given) {
     try {
       s.method = rl::parseMethod(o.method);
     } catch (const std::invalid_argument& e) {
       throw InputError("command line", "--method", e.what());
     }
   }
-  if (!o.encoder.empty()) {
+  if (given("--encoder") && !o.encoder.empty()) {
     try {
       s.network.encoder = rl::parseEncoderKind(o.encoder);
     } catch (const std::invalid_argument& e) {
       throw InputError("command line", "--encoder", e.what());
     }
   }
-  if (o.grpo != "paper" && o.grpo != "group") {
-    throw InputError("command line", "--grpo", "GRPO variant must be paper or group, got '" + o.grpo + "'");
-  }
-  const bool grpo_family = s.method == rl::Method::Grpo || s.method == rl::Method::GroupGrpo;
-  if (o.grpo == "group") {
-    if (!grpo_family) {
-      throw InputError("command line", "--grpo",
-                       "method " + rl::toString(s.method) + " is not GRPO; the group variant does not apply");
+  if (given("--grpo")) {
+    if (o.grpo != "paper" && o.grpo != "group") {
+      throw InputError("command line", "--grpo", "GRPO variant must be paper or group, got '" + o.grpo + "'");
     }
-    s.method = rl::Method::GroupGrpo;
-  } else if (o.grpo_given && s.method == rl::Method::GroupGrpo) {
-    throw InputError("command line", "--grpo", "--grpo paper contradicts --method group_grpo");
+    const bool grpo_family = s.method == rl::Method::Grpo || s.method == rl::Method::GroupGrpo;
+    if (o.grpo == "group") {
+      if (!grpo_family) {
+        throw InputError("command line", "--grpo",
+                         "method " + rl::toString(s.method) + " is not GRPO; the group variant does not apply");
+      }
+      s.method = rl::Method::GroupGrpo;
+    } else if (o.grpo_given && s.method == rl::Method::GroupGrpo) {
+      if (method_given) throw InputError("command line", "--grpo", "--grpo paper contradicts --method group_grpo");
+      s.method = rl::Method::Grpo;  // a resumed group_grpo run asked for the paper's variant: a conflict
+    }
   }
   rl::PolicyStep step = rl::PolicyStep::Adam;
-  try {
-    step = rl::parsePolicyStep(o.policy_step);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("command line", "--policy-step", e.what());
+  if (given("--policy-step")) {
+    try {
+      step = rl::parsePolicyStep(o.policy_step);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--policy-step", e.what());
+    }
+    if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Trpo) {
+      throw InputError("command line", "--policy-step",
+                       "trpo takes its own natural-gradient step; the normalized policy step does not apply");
+    }
+    if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Dqn) {
+      throw InputError("command line", "--policy-step",
+                       "dqn takes Adam steps; the normalized policy step does not apply");
+    }
   }
-  if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Trpo) {
-    throw InputError("command line", "--policy-step",
-                     "trpo takes its own natural-gradient step; the normalized policy step does not apply");
-  }
-  if (step == rl::PolicyStep::Normalized && s.method == rl::Method::Dqn) {
-    throw InputError("command line", "--policy-step",
-                     "dqn takes Adam steps; the normalized policy step does not apply");
-  }
-  if (!o.connectivity.empty()) {
+  if (given("--connectivity") && !o.connectivity.empty()) {
     try {
       s.env.connectivity = core::parseConnectivity(o.connectivity);
     } catch (const std::invalid_argument& e) {
       throw InputError("command line", "--connectivity", e.what());
     }
   }
-  applySharedOptions(o, step, s);
-  s.episodes_per_update = o.episodes_per_update;
-  s.seed = o.seed;
-  s.env.observation.radius_xy = o.window;
-  s.env.observation.radius_z = o.window_z;
-  try {
-    s.env.observation.mode = rl::parseObservationMode(o.observation);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("command line", "--observation", e.what());
+  applySharedOptions(o, given, step, s);
+  if (given("--episodes-per-update")) s.episodes_per_update = o.episodes_per_update;
+  if (given("--seed")) s.seed = o.seed;
+  if (given("--window")) s.env.observation.radius_xy = o.window;
+  if (given("--window-z")) s.env.observation.radius_z = o.window_z;
+  if (given("--observation")) {
+    try {
+      s.env.observation.mode = rl::parseObservationMode(o.observation);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--observation", e.what());
+    }
   }
-  s.env.max_steps = o.max_steps;
-  s.env.hover = !o.no_hover;
+  if (given("--max-steps")) s.env.max_steps = o.max_steps;
+  if (given("--no-hover")) s.env.hover = !o.no_hover;
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {
     throw InputError("command line", "train settings", e.what());
   }
+  s.env.reward.discount = s.discount();  // as the trainer sets it
   return s;
 }
 
-int runTrain(const TrainOptions& o) {
+// The settings of a fresh run: every option (given or default) onto the preset of --algo.
+rl::TrainerSettings settingsFrom(const TrainOptions& o) {
+  rl::TrainerSettings base;
+  try {
+    base = rl::TrainerSettings::preset(o.algo);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--algo", e.what());
+  }
+  return applyOptions(
+      o, [](const std::string&) { return true; }, base);
+}
+
+// The options that decide what a run learns (settings and episodes): a resumed run keeps the
+// checkpoint's, so a command line giving one of them must agree with it.
+constexpr const char* kRunShapingOptions[] = {"--env",         "--size",
+                                              "--density",     "--moving",
+                                              "--algo",        "--method",
+                                              "--encoder",     "--seed",
+                                              "--grpo",        "--policy-step",
+                                              "--lr",          "--value-lr",
+                                              "--discount",    "--episodes-per-update",
+                                              "--group-size",  "--connectivity",
+                                              "--window",      "--window-z",
+                                              "--observation", "--max-steps",
+                                              "--no-hover"};
+
+// The episode source with the set --env options applied onto `s` (the checkpoint's source).
+rl::EpisodeSource applyEnvOptions(const RlEnvOptions& env, const Given& given, rl::EpisodeSource s) {
+  if (given("--env")) {
+    const rl::EpisodeSource fresh = env.resolve();  // checks --env (and the procedural options)
+    s.kind = fresh.kind;
+    s.builtin = fresh.builtin;
+  }
+  if (s.kind == rl::EpisodeSource::Kind::Procedural) {
+    rl::EpisodeSource probe = s;
+    probe.procedural = RlEnvOptions{"procedural", env.size, env.density, env.moving}.resolve().procedural;
+    if (given("--size")) {
+      s.procedural.nx = probe.procedural.nx;
+      s.procedural.ny = probe.procedural.ny;
+      s.procedural.nz = probe.procedural.nz;
+    }
+    if (given("--density")) s.procedural.density = env.density;
+    if (given("--moving")) s.procedural.moving = env.moving;
+  }
+  return s;
+}
+
+// A resumed run given options that shape the run: each must agree with the checkpoint, or the
+// command is refused naming it (exit 2). The same command line as the first run's plus --resume
+// passes.
+void checkAgainstCheckpoint(const TrainOptions& o, const Given& given, const rl::Trainer& trainer) {
+  std::vector<std::string> set;
+  for (const char* name : kRunShapingOptions) {
+    if (given(name)) set.emplace_back(name);
+  }
+  if (set.empty()) return;
+  const auto record = [&](const Given& g) {
+    return nlohmann::json{{"source", applyEnvOptions(o.env, g, trainer.source()).toJson()},
+                          {"settings", rl::toJson(applyOptions(o, g, trainer.settings()))}};
+  };
+  const nlohmann::json saved = {{"source", trainer.source().toJson()}, {"settings", rl::toJson(trainer.settings())}};
+  if (record(given) == saved) return;
+  const auto conflict = [&](const std::string& names, const nlohmann::json& asked) {
+    const nlohmann::json patch = nlohmann::json::diff(saved, asked);
+    std::string what;
+    if (!patch.empty()) {
+      const std::string path = patch[0].at("path").get<std::string>();
+      const nlohmann::json::json_pointer ptr(path);
+      what = " (the checkpoint has " + path.substr(1) + " = " + (saved.contains(ptr) ? saved.at(ptr).dump() : "none") +
+             ")";
+    }
+    return core::InputError("command line", names,
+                            "differs from the run being resumed" + what +
+                                "; a resumed run keeps the checkpoint's settings: drop the option, or train a new "
+                                "run into another folder");
+  };
+  for (const std::string& name : set) {
+    const nlohmann::json alone = record([&](const std::string& n) { return n == name; });
+    if (alone != saved) throw conflict(name, alone);
+  }
+  std::string names;
+  for (const std::string& name : set) names += (names.empty() ? "" : "/") + name;
+  throw conflict(names, record(given));
+}
+
+int runTrain(const TrainOptions& o, const Given& given) {
   using core::InputError;
   if (o.episodes < 1) throw InputError("command line", "--episodes", "must be >= 1");
   if (o.checkpoint_every < 1) throw InputError("command line", "--checkpoint-every", "must be >= 1");
+  if (!(o.checkpoint_seconds >= 0.0)) throw InputError("command line", "--checkpoint-seconds", "must be >= 0");
   if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
   const std::filesystem::path dir(o.out_dir);
   const std::filesystem::path checkpoint = dir / rl::kPolicyFile;
   std::unique_ptr<rl::Trainer> trainer;
+  experiments::TrainRunSettings run;
   if (o.resume) {
     trainer = std::make_unique<rl::Trainer>(rl::Trainer::resume(checkpoint));
+    checkAgainstCheckpoint(o, given, *trainer);
+    try {
+      run = experiments::TrainRunSettings::fromJson(trainer->runOptions());
+    } catch (const std::invalid_argument& e) {
+      throw InputError(checkpoint.string(), "run_options", e.what());
+    }
   } else {
     if (!o.env.given()) throw InputError("command line", "--env", "is required (unless --resume)");
     const rl::EpisodeSource source = o.env.resolve();
@@ -180,19 +303,28 @@ int runTrain(const TrainOptions& o) {
       throw InputError("command line", "--env/--connectivity", e.what());
     }
   }
+  // The recording options: a resumed run keeps the checkpoint's unless the command line sets them.
+  if (!o.resume || given("--checkpoint-every")) run.checkpoint_every = o.checkpoint_every;
+  if (!o.resume || given("--checkpoint-seconds")) run.checkpoint_seconds = o.checkpoint_seconds;
+  if (!o.resume || given("--eval-episodes")) run.eval_episodes = o.eval_episodes;
   const int already = trainer->episodes();
   if (already >= o.episodes) {
     throw InputError("command line", "--episodes",
                      "the checkpoint already holds " + std::to_string(already) + " episodes; ask for more");
   }
 
+  // From here on SIGINT / SIGTERM end the run after the batch at hand, with a final checkpoint.
+  core::installStopHandlers();
   Progress progress("train");
-  experiments::TrainRunSettings run;
-  run.checkpoint_every = o.checkpoint_every;
-  run.eval_episodes = o.eval_episodes;
   const nlohmann::json summary =
       experiments::trainToFolder(*trainer, o.episodes, dir, run, [&] { showTraining(progress, *trainer, o.episodes); });
   std::cout << summary.dump() << std::endl;
+  if (summary.contains("incomplete")) {
+    std::cerr << "gmaponet: train stopped by " << core::stopSignalName() << " after " << trainer->episodes() << " of "
+              << o.episodes << " episodes; the checkpoint in " << dir.string()
+              << " holds them (continue with --resume)\n";
+    return core::stoppedExitCode();
+  }
   return 0;
 }
 
@@ -218,7 +350,9 @@ CommandFn addTrainCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of weights, sampling and training maps")->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Policy folder")->required();
   cmd->add_flag("--resume", o->resume,
-                "Continue from DIR/policy.pt (its settings; --env/--algo/--method/--encoder are ignored)");
+                "Continue from DIR/policy.pt with its settings: an option that shapes the run (--env, --algo, --lr, "
+                "...) may be repeated only with the checkpoint's value (exit 2 otherwise); --checkpoint-every, "
+                "--checkpoint-seconds and --eval-episodes keep the checkpoint's values unless given");
   cmd->add_option("--grpo", o->grpo, "paper (Algorithm 1: value net, GAE, rollback) or group (canonical GRPO)")
       ->capture_default_str()
       ->each([o](const std::string&) { o->grpo_given = true; });
@@ -238,9 +372,13 @@ CommandFn addTrainCommand(CLI::App& app) {
   cmd->add_option("--max-steps", o->max_steps, "Step limit per episode (0: 4 (nx+ny+nz))")->capture_default_str();
   cmd->add_flag("--no-hover", o->no_hover, "Do not offer hovering as an action");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Updates between checkpoints")->capture_default_str();
+  cmd->add_option("--checkpoint-seconds", o->checkpoint_seconds,
+                  "Also a checkpoint after the first update this many seconds (wall time) after the previous one or "
+                  "the start; 0: only --checkpoint-every")
+      ->capture_default_str();
   cmd->add_option("--eval-episodes", o->eval_episodes, "Greedy episodes on unseen maps for summary.json")
       ->capture_default_str();
-  return [o] { return runTrain(*o); };
+  return [o, cmd] { return runTrain(*o, [cmd](const std::string& name) { return cmd->count(name) > 0; }); };
 }
 
 }  // namespace gmaponet::cli

@@ -29,6 +29,17 @@ class OutputSet {
   void add(const std::string& name, std::string content);
   /// Writes every queued file atomically; returns their paths.
   std::vector<std::filesystem::path> commit();
+  /// For a folder that one run owns and rewrites (a training run's checkpoints): the queued files
+  /// become the folder's content in one step, also when the folder already holds an earlier set.
+  /// The new folder is staged beside it (`.NAME.swap-XXXX`) with the queued files, hard links to
+  /// the folder's other regular files (kept) except those named in `drop` (gone in the same step),
+  /// and exchanged with the folder by one rename (renameat2 RENAME_EXCHANGE); the old content is then
+  /// deleted. At every moment the folder holds the old set or the new one. A staging folder left by
+  /// a killed commit is removed by the next one, so only one process may commit into the folder
+  /// this way. Falls back to commit() followed by removing `drop` (the window commit() documents)
+  /// when the folder holds subfolders or other non-regular entries, is the working directory, or
+  /// the file system cannot exchange.
+  std::vector<std::filesystem::path> commitReplacing(const std::vector<std::string>& drop = {});
   const std::filesystem::path& folder() const { return folder_; }
   /// Names queued so far, in order.
   std::vector<std::string> names() const;

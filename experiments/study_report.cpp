@@ -464,12 +464,16 @@ std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>
   return o.str();
 }
 
-void writeStudyReport(const StudySpec& spec, const std::vector<RunRow>& runs, const std::filesystem::path& out) {
+void writeStudyReport(const StudySpec& spec, const std::vector<RunRow>& runs, const std::filesystem::path& out,
+                      const std::string& incomplete) {
   const std::vector<ResultRow> results = aggregateResults(spec, runs);
-  core::writeFileAtomic(out / "runs.csv", runsCsv(runs));
-  core::writeFileAtomic(out / "results.csv", resultsCsv(results));
-  core::writeFileAtomic(out / "results.md", resultsMarkdown(spec, results));
-  core::writeFileAtomic(out / "claims.md", claimsMarkdown(spec, evaluateClaims(spec, runs)));
+  const std::string head = incomplete.empty() ? "" : "> **Incomplete:** " + incomplete + "\n\n";
+  core::OutputSet files(out);
+  files.add("runs.csv", runsCsv(runs));
+  files.add("results.csv", resultsCsv(results));
+  files.add("results.md", head + resultsMarkdown(spec, results));
+  files.add("claims.md", head + claimsMarkdown(spec, evaluateClaims(spec, runs)));
+  files.commit();
 }
 
 }  // namespace gmaponet::experiments

@@ -90,7 +90,10 @@ std::string resultsMarkdown(const StudySpec& spec, const std::vector<ResultRow>&
 std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>& claims,
                            const PaperReference& paper = paperReference());
 
-/// Writes runs.csv, results.csv, results.md and claims.md into `out` (atomically, each file).
-void writeStudyReport(const StudySpec& spec, const std::vector<RunRow>& runs, const std::filesystem::path& out);
+/// Writes runs.csv, results.csv, results.md and claims.md into `out`, staged together
+/// (core::OutputSet). A non-empty `incomplete` (a study stopped before its end) heads results.md and
+/// claims.md as a quoted line, so a partial result set says so.
+void writeStudyReport(const StudySpec& spec, const std::vector<RunRow>& runs, const std::filesystem::path& out,
+                      const std::string& incomplete = "");
 
 }  // namespace gmaponet::experiments

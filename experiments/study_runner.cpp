@@ -12,6 +12,7 @@
 #include "baselines/astar.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
+#include "core/stop_request.hpp"
 #include "experiments/evaluate.hpp"
 #include "rl/metrics.hpp"
 #include "rl/policy.hpp"
@@ -131,24 +132,56 @@ rl::Trainer resumeTrainer(const RunSpec& spec, const std::filesystem::path& stag
   return rl::Trainer(spec.trainerSettings(), spec.source);
 }
 
+// The wall time the attempts before this one trained, as the last one recorded it in progress.json
+// (with its latest saved state; a kill between the two saves loses the time in between). Not in the
+// saved states, whose bytes depend on the run only.
+double stagedWallSeconds(const std::filesystem::path& staging) {
+  try {
+    std::ifstream in(staging / kProgressFile);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    return j.contains("wall_s") ? j.at("wall_s").get<double>() : 0.0;
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
+// Thrown by executeTraining when core::stopRequested(): its state is saved, the run not committed.
+struct RunStopped {};
+
 std::vector<RunRow> executeTraining(const RunSpec& spec, const std::filesystem::path& staging,
                                     const StudyRunOptions& options, const RunProgress& progress, int& resumed_from) {
   std::vector<RunRow> rows = stagedRows(spec, staging);
   rl::Trainer trainer = resumeTrainer(spec, staging, rows, resumed_from);
+  const double earlier_wall_s = resumed_from >= 0 ? stagedWallSeconds(staging) : 0.0;
+  const auto wallSeconds = [&] { return earlier_wall_s + trainer.wallSeconds(); };
+  const auto writeProgress = [&] {
+    nlohmann::json record = runRecord(spec, rows);
+    record["wall_s"] = wallSeconds();
+    core::writeFileAtomic(staging / kProgressFile, record.dump(1) + "\n");
+  };
   // The spec first: a state saved later in this folder is known to be this run's.
-  core::writeFileAtomic(staging / kProgressFile, runRecord(spec, rows).dump(1) + "\n");
+  writeProgress();
   const int total = spec.checkpoints.back();
   int last_save = trainer.episodes();
   for (std::size_t k = rows.size(); k < spec.checkpoints.size(); ++k) {
     const int ne = spec.checkpoints[k];
-    trainer.train(ne, [&](const std::vector<rl::EpisodeRecord>&) {
-      if (progress) progress(spec, trainer.episodes(), total);
-      const int e = trainer.episodes();
-      if (options.resume_every_episodes > 0 && e < ne && e - last_save >= options.resume_every_episodes) {
-        trainer.save(staging / kResumeFile);
-        last_save = e;
-      }
-    });
+    trainer.train(
+        ne,
+        [&](const std::vector<rl::EpisodeRecord>&) {
+          if (progress) progress(spec, trainer.episodes(), total);
+          const int e = trainer.episodes();
+          if (options.resume_every_episodes > 0 && e < ne && e - last_save >= options.resume_every_episodes) {
+            trainer.save(staging / kResumeFile);
+            writeProgress();
+            last_save = e;
+          }
+        },
+        [] { return core::stopRequested(); });
+    if (trainer.episodes() < ne) {  // SIGINT / SIGTERM: the next attempt resumes exactly here
+      trainer.save(staging / kResumeFile);
+      writeProgress();
+      throw RunStopped{};
+    }
     trainer.save(checkpointFile(spec, staging, ne));
     const EvalSummary eval = evaluatePolicy(trainer.policy(), spec.source, spec.eval_episodes, spec.seed);
     core::writeFileAtomic(staging / ("eval-" + std::to_string(ne) + ".csv"), evalCsv(eval));
@@ -157,9 +190,9 @@ std::vector<RunRow> executeTraining(const RunSpec& spec, const std::filesystem::
     writeTrainingMetrics(trainer.records(), ne, row);
     writeEvaluation(eval, row);
     row.env_steps = trainer.envSteps();
-    row.wall_s = trainer.wallSeconds();
+    row.wall_s = wallSeconds();
     rows.push_back(row);
-    core::writeFileAtomic(staging / kProgressFile, runRecord(spec, rows).dump(1) + "\n");
+    writeProgress();
   }
   core::writeFileAtomic(staging / "episodes.csv", rl::episodesCsv(trainer.records()));
   core::writeFileAtomic(staging / "config.json", trainer.policy().config().toJson().dump(1) + "\n");
@@ -323,7 +356,12 @@ ExecutedRun executeRun(const RunSpec& spec, const std::filesystem::path& folder,
     out.rows = executeApf(spec, staging);
   } else {
     std::filesystem::create_directories(staging);
-    out.rows = executeTraining(spec, staging, options, progress, out.resumed_from);
+    try {
+      out.rows = executeTraining(spec, staging, options, progress, out.resumed_from);
+    } catch (const RunStopped&) {
+      out.stopped = true;
+      return out;
+    }
   }
   nlohmann::json record = runRecord(spec, out.rows);
   stamp.addTo(record);
@@ -364,11 +402,18 @@ StudyRun runStudy(const StudySpec& spec, const std::filesystem::path& out, const
     ++result.runs;
     std::optional<std::vector<RunRow>> rows = loadRun(run, folder);
     if (!rows) {
+      result.stopped = result.stopped || core::stopRequested();
+      if (result.stopped) continue;  // counted, not run
       const ExecutedRun done = executeRun(run, folder, {sweep, i, run.id(), options.shard}, options, progress);
+      if (done.stopped) {
+        result.stopped = true;
+        continue;
+      }
       ++result.executed;
       if (done.resumed_from >= 0) result.resumed.emplace_back(run.id(), done.resumed_from);
       rows = done.rows;
     }
+    ++result.finished;
     result.rows.insert(result.rows.end(), rows->begin(), rows->end());
   }
   return result;

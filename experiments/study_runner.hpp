@@ -74,6 +74,9 @@ struct StudyRunOptions {
 struct ExecutedRun {
   std::vector<RunRow> rows;
   int resumed_from = -1;  ///< episodes an unfinished earlier attempt had trained (-1: started afresh)
+  /// core::stopRequested() (SIGINT / SIGTERM) during training: the state is saved in the staging
+  /// folder (the next attempt resumes it exactly), nothing committed, `rows` empty.
+  bool stopped = false;
 };
 
 /// Executes one run into `folder`, working in stagingFolder(folder) (experiments/sweep.hpp) and
@@ -110,10 +113,16 @@ struct StudyRun {
   std::size_t executed = 0;  ///< of which executed now (the others were found finished)
   /// Executed runs that resumed an unfinished attempt: id and the episodes that attempt had trained.
   std::vector<std::pair<std::string, int>> resumed;
+  std::size_t finished = 0;  ///< runs whose rows are in `rows` (all of them unless stopped)
+  /// A stop was requested (core::stopRequested(), SIGINT / SIGTERM): the run in training then saved
+  /// its state and the later runs were skipped; `rows` holds the finished runs only.
+  bool stopped = false;
 };
 
 /// Runs every run of the study's shard that `out` does not already hold finished (in expandRuns
-/// order; a finished run of the same RunSpec is reused whichever sweep wrote it).
+/// order; a finished run of the same RunSpec is reused whichever sweep wrote it). Asks
+/// core::stopRequested() before every run and every training batch: once it is true, the training
+/// run at hand saves its state and the study returns what is finished (StudyRun::stopped).
 StudyRun runStudy(const StudySpec& spec, const std::filesystem::path& out, const StudyRunOptions& options = {},
                   const RunProgress& progress = {});
 

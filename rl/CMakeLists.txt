@@ -3,6 +3,7 @@
 # group GRPO, PPO, TRPO, A3C, DQN), the trainer, checkpoints and the trained policy as a
 # core::Planner. Torch types stay inside this folder.
 add_library(gmaponet_rl
+  adam_state.cpp
   advantages.cpp
   algorithms/a3c.cpp
   algorithms/actor_critic.cpp

@@ -9,6 +9,7 @@
 #include <torch/nn/utils/clip_grad.h>
 #include <torch/utils.h>
 
+#include "rl/adam_state.hpp"
 #include "rl/policy_model.hpp"
 
 namespace gmaponet::rl {
@@ -55,7 +56,7 @@ void PolicyOptimizer::step(const torch::Tensor& loss) {
 void PolicyOptimizer::save(torch::serialize::OutputArchive& archive) const {
   if (!adam_) return;
   torch::serialize::OutputArchive o;
-  adam_->save(o);
+  saveAdamState(*adam_, o);
   archive.write(kPolicyOptimKey, o);
 }
 
@@ -63,7 +64,7 @@ void PolicyOptimizer::load(torch::serialize::InputArchive& archive) {
   if (!adam_) return;
   torch::serialize::InputArchive o;
   archive.read(kPolicyOptimKey, o);
-  adam_->load(o);
+  loadAdamState(*adam_, o);
 }
 
 }  // namespace gmaponet::rl

@@ -151,6 +151,12 @@ TrainerSettings trainerSettingsFromJson(const nlohmann::json& sj, const NetworkS
 
 }  // namespace
 
+nlohmann::json toJson(const TrainerSettings& settings) {
+  PolicyConfig config;
+  config.network = settings.network;
+  return settingsJson(settings, config);
+}
+
 struct Trainer::Impl {
   TrainerSettings settings;
   EpisodeSource source;
@@ -166,6 +172,7 @@ struct Trainer::Impl {
   double wall_s = 0.0;
   double collect_s = 0.0;  // this process only (not checkpointed)
   double update_s = 0.0;
+  nlohmann::json run_options;  // the command's own options, kept verbatim (Trainer::runOptions)
 
   Impl(TrainerSettings s, EpisodeSource src) : settings(std::move(s)), source(std::move(src)) {
     // The shaping's γ must be the discount of the return it is summed into, or the potentials do not
@@ -200,10 +207,10 @@ Trainer::~Trainer() = default;
 Trainer::Trainer(Trainer&&) noexcept = default;
 Trainer& Trainer::operator=(Trainer&&) noexcept = default;
 
-void Trainer::train(int total_episodes, const UpdateCallback& after_update) {
+void Trainer::train(int total_episodes, const UpdateCallback& after_update, const StopPredicate& stop) {
   Impl& m = *impl_;
   const int batch = m.settings.episodes_per_update;
-  while (static_cast<int>(m.records.size()) < total_episodes) {
+  while (static_cast<int>(m.records.size()) < total_episodes && !(stop && stop())) {
     const auto t0 = std::chrono::steady_clock::now();
     const int done = static_cast<int>(m.records.size());
     // Every batch has `batch` episodes and starts where the updates so far end (m.trained). A call
@@ -266,6 +273,10 @@ void Trainer::train(int total_episodes, const UpdateCallback& after_update) {
 }
 
 void Trainer::save(const std::filesystem::path& file) const {
+  core::writeFileAtomic(file, checkpointBytes());
+}
+
+std::string Trainer::checkpointBytes() const {
   const Impl& m = *impl_;
   torch::serialize::OutputArchive archive;
   archive.write(kFormatKey, c10::IValue(std::string(kFormatTag)));
@@ -285,13 +296,13 @@ void Trainer::save(const std::filesystem::path& file) const {
                                   {"value_loss", m.last_update.value_loss},
                                   {"kl", m.last_update.kl},
                                   {"rollback", m.last_update.rollback}}},
-                                {"wall_s", m.wall_s},
                                 {"rng", rng_state.str()},
-                                {"records", toJson(m.records)}};
+                                {"records", toJson(m.records)},
+                                {"run_options", m.run_options}};
   archive.write(kTrainerKey, c10::IValue(state.dump()));
   std::ostringstream bytes;
   archive.save_to(bytes);
-  core::writeFileAtomic(file, bytes.str());
+  return bytes.str();
 }
 
 Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
@@ -311,10 +322,12 @@ Trainer Trainer::resume(const std::filesystem::path& checkpoint) {
     impl->model->net->load(policy);
     impl->algorithm->load(archive);
     impl->env_steps = state.at("env_steps").get<std::uint64_t>();
-    impl->wall_s = state.at("wall_s").get<double>();
+    // Checkpoints written before they were byte-reproducible also held the wall time so far.
+    if (state.contains("wall_s")) impl->wall_s = state.at("wall_s").get<double>();
     std::istringstream rng_state(state.at("rng").get<std::string>());
     rng_state >> impl->rng;
     impl->records = recordsFromJson(state.at("records"));
+    if (state.contains("run_options")) impl->run_options = state.at("run_options");
     if (state.contains("trained")) {
       impl->trained = state.at("trained").get<int>();
       const nlohmann::json& u = state.at("last_update");
@@ -357,6 +370,12 @@ std::vector<TensorBytes> Trainer::parameterBytes() const {
   appendModuleBytes("policy/", *impl_->model->net, out);
   impl_->algorithm->appendParameterBytes(out);
   return out;
+}
+void Trainer::setRunOptions(nlohmann::json options) {
+  impl_->run_options = std::move(options);
+}
+const nlohmann::json& Trainer::runOptions() const {
+  return impl_->run_options;
 }
 const std::vector<EpisodeRecord>& Trainer::records() const {
   return impl_->records;

@@ -52,6 +52,11 @@ struct TrainerSettings {
   void validate() const;
 };
 
+/// The settings as the checkpoint stores them (algo, method, network, env, the method's block,
+/// episodes_per_update, seed): two settings train the same run if and only if these are equal (once
+/// env.reward.discount is the method's discount, as the trainer sets it).
+nlohmann::json toJson(const TrainerSettings& settings);
+
 /// The bytes of one trained tensor (its float32 elements in memory order), for determinism checks.
 struct TensorBytes {
   std::string name;   ///< "policy/<parameter>", "value/<parameter>" or "target/<parameter>"
@@ -75,6 +80,9 @@ class Trainer {
 
   /// Called after every batch with the episodes it recorded.
   using UpdateCallback = std::function<void(const std::vector<EpisodeRecord>& new_records)>;
+  /// Asked before every batch; true ends train() there (SIGINT / SIGTERM: a checkpoint then holds
+  /// every batch finished, and a resumed run goes on as if nothing had happened).
+  using StopPredicate = std::function<bool()>;
   /// Trains until `total_episodes` episodes have been recorded (counting those before a resume).
   /// Batches are always whole (TrainerSettings::episodes_per_update episodes, one update each):
   /// when `total_episodes` ends inside a batch, its first episodes are recorded and its update
@@ -82,11 +90,24 @@ class Trainer {
   /// exactly the first n episodes of train(n') for n < n' — records byte for byte — and
   /// train(n); train(n') (or train(n), save, resume, train(n')) ends where train(n') does, weights
   /// included. A run of n episodes has made floor(n / episodes_per_update) updates.
-  void train(int total_episodes, const UpdateCallback& after_update = {});
+  /// `stop` is asked before each batch: once it returns true, train() returns (possibly before
+  /// `total_episodes`; every batch collected so far is whole, the last one updated or rewound).
+  void train(int total_episodes, const UpdateCallback& after_update = {}, const StopPredicate& stop = {});
 
   /// Writes the checkpoint atomically: the policy, the method's own state (optimisers, value or
-  /// target network, DQN's replay as the actions that rebuild it), the counters and records.
+  /// target network, DQN's replay as the actions that rebuild it), the counters, the records and
+  /// runOptions(). The same run gives the same bytes (optimiser states are keyed by parameter
+  /// index, rl/adam_state.hpp), whether or not it was resumed on the way.
   void save(const std::filesystem::path& file) const;
+  /// The bytes save() writes.
+  std::string checkpointBytes() const;
+
+  /// Options of the command that runs the trainer and shape the run without changing what it
+  /// learns (e.g. the checkpoint interval of experiments::trainToFolder): kept in the checkpoint
+  /// as given and restored by resume(), so that a resumed run keeps them. Empty (null) by default
+  /// and for checkpoints written before they were kept.
+  void setRunOptions(nlohmann::json options);
+  const nlohmann::json& runOptions() const;
 
   /// The current policy (shares the network: it follows further training).
   Policy policy() const;
@@ -101,7 +122,9 @@ class Trainer {
   const std::vector<EpisodeRecord>& records() const;
   int episodes() const;
   std::uint64_t envSteps() const;
-  /// Wall time spent in train(), seconds, summed over resumed runs.
+  /// Wall time spent in train() by this object, seconds. Not in the checkpoint (whose bytes depend
+  /// only on the run); a trainer resumed from a checkpoint written before that starts from the time
+  /// it recorded. experiments::trainToFolder sums the time over resumed runs in its folder.
   double wallSeconds() const;
   /// Of the wall time in this process: seconds spent collecting rollouts and in updates.
   double rolloutSeconds() const;

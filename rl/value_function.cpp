@@ -2,6 +2,7 @@
 
 #include <torch/utils.h>
 
+#include "rl/adam_state.hpp"
 #include "rl/policy_model.hpp"
 
 namespace gmaponet::rl {
@@ -43,7 +44,7 @@ void ValueFunction::save(torch::serialize::OutputArchive& archive) const {
   net_->save(value);
   archive.write(kValueKey, value);
   torch::serialize::OutputArchive optim;
-  adam_->save(optim);
+  saveAdamState(*adam_, optim);
   archive.write(kValueOptimKey, optim);
 }
 
@@ -53,7 +54,7 @@ void ValueFunction::load(torch::serialize::InputArchive& archive) {
   net_->load(value);
   torch::serialize::InputArchive optim;
   archive.read(kValueOptimKey, optim);
-  adam_->load(optim);
+  loadAdamState(*adam_, optim);
 }
 
 }  // namespace gmaponet::rl

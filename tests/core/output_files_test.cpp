@@ -138,5 +138,97 @@ TEST(OutputSet, SigkillAtRandomMomentsNeverLeavesASubset) {
   EXPECT_GT(complete, 0) << "no child finished its commit";
 }
 
+// A folder one run owns and rewrites (training checkpoints): the new set replaces the old in one
+// exchange; names in `drop` go, other files stay.
+TEST(OutputSet, ReplacingCommitSwapsTheSetKeepsOtherFilesAndDropsStaleOnes) {
+  test::TempDir tmp;
+  const fs::path out = tmp.path() / "run";
+  fs::create_directories(out);
+  tmp.write("run/policy.pt", "old checkpoint");
+  tmp.write("run/summary.json", "old summary");
+  tmp.write("run/notes.txt", "mine");
+  fs::create_directories(tmp.path() / ".run.swap-1");  // left by a killed commit
+  tmp.write(".run.swap-1/policy.pt", "older");
+  OutputSet set(out);
+  set.add("policy.pt", "new checkpoint");
+  set.add("episodes.csv", "rows");
+  set.commitReplacing({"summary.json"});
+  EXPECT_EQ(test::readAll((out / "policy.pt").string()), "new checkpoint");
+  EXPECT_EQ(test::readAll((out / "episodes.csv").string()), "rows");
+  EXPECT_EQ(test::readAll((out / "notes.txt").string()), "mine");
+  EXPECT_FALSE(fs::exists(out / "summary.json")) << "a stale file named in drop stayed";
+  EXPECT_EQ(countEntries(out), 3);
+  EXPECT_EQ(countEntries(tmp.path()), 1) << "a swap folder was left beside the output";
+  // A new folder, and a folder with a subfolder (no exchange: file by file), give the same files.
+  OutputSet fresh(tmp.path() / "fresh");
+  fresh.add("a.txt", "a");
+  fresh.commitReplacing({"b.txt"});
+  EXPECT_EQ(test::readAll((tmp.path() / "fresh" / "a.txt").string()), "a");
+  fs::create_directories(out / "plots");
+  tmp.write("run/summary.json", "stale again");
+  OutputSet again(out);
+  again.add("policy.pt", "third");
+  again.commitReplacing({"summary.json"});
+  EXPECT_EQ(test::readAll((out / "policy.pt").string()), "third");
+  EXPECT_TRUE(fs::is_directory(out / "plots"));
+  EXPECT_TRUE(fs::exists(out / "episodes.csv"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+}
+
+// Children replace a folder's 60 files of 64 KiB (an old set) by a new set and are killed at seeded
+// random moments spread over the commit: the folder must then hold the old set or the new one, every
+// file whole, never a mixture or a subset.
+TEST(OutputSet, SigkillDuringAReplacingCommitLeavesTheOldSetOrTheNew) {
+  constexpr int kFiles = 60;
+  constexpr std::size_t kBytes = 64 * 1024;
+  const auto makeFlatSet = [&](const fs::path& folder, char fill) {
+    OutputSet out(folder);
+    for (int i = 0; i < kFiles; ++i) out.add("part-" + std::to_string(i) + ".txt", std::string(kBytes, fill));
+    return out;
+  };
+  test::TempDir tmp;
+  const auto t0 = std::chrono::steady_clock::now();
+  makeFlatSet(tmp.path() / "timing", 'o').commit();
+  makeFlatSet(tmp.path() / "timing", 'n').commitReplacing();
+  const double commit_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  std::mt19937_64 rng(20261217);
+  int old_sets = 0;
+  int new_sets = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const fs::path out = tmp.path() / ("run-" + std::to_string(trial));
+    makeFlatSet(out, 'o').commit();
+    auto set = makeFlatSet(out, 'n');
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      try {
+        set.commitReplacing();
+      } catch (...) {
+        _exit(3);
+      }
+      _exit(0);
+    }
+    std::uniform_real_distribution<double> delay(0.0, commit_us);
+    std::this_thread::sleep_for(std::chrono::microseconds(static_cast<long>(delay(rng))));
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(child, &status, 0);
+    ASSERT_TRUE(fs::is_directory(out)) << "trial " << trial << ": the folder vanished";
+    char seen = 0;
+    for (int i = 0; i < kFiles; ++i) {
+      const fs::path f = out / ("part-" + std::to_string(i) + ".txt");
+      ASSERT_TRUE(fs::exists(f)) << "trial " << trial << ": file " << i << " missing";
+      const std::string text = test::readAll(f.string());
+      ASSERT_EQ(text.size(), kBytes) << "trial " << trial << ": file " << i << " is partial";
+      if (seen == 0) seen = text[0];
+      ASSERT_EQ(text[0], seen) << "trial " << trial << ": old and new files mixed";
+    }
+    EXPECT_EQ(countEntries(out), kFiles);
+    (seen == 'o' ? old_sets : new_sets) += 1;
+  }
+  EXPECT_GT(old_sets, 0) << "no kill landed before the exchange";
+  EXPECT_GT(new_sets, 0) << "no child finished its commit";
+}
+
 }  // namespace
 }  // namespace gmaponet::core

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -177,6 +181,46 @@ TEST(ExperimentCli, ListPrintsTheRunsOfThePresetsAndWritesNothing) {
   ASSERT_EQ(ids.size(), 90u);  // 4 + 4 + 1 algorithms (GRPO and G-MAPONet shared) × 10 seeds
   EXPECT_EQ(ids.front(), "paper-flight-coarse.paper.grpo.s1");
   EXPECT_EQ(ids.back(), "paper-flight-coarse.paper.apf.s10");
+}
+
+// SIGINT / SIGTERM during a study: the training run at hand saves its state in its staging folder and
+// is not committed, the finished runs are reported with the reports marked incomplete, the JSON on
+// stdout says "incomplete", and the exit code is 128 + the signal.
+TEST(ExperimentCli, ASignalStopsTheStudyAndReportsTheFinishedRunsMarkedIncomplete) {
+  for (const int signal : {SIGINT, SIGTERM}) {
+    TempDir tmp;
+    const std::string dir = tmp.file("study");
+    // APF (a few seconds of scoring) finishes first; grpo trains far longer than the test waits.
+    const auto b = startGmaponet("experiment --env paper-2d --algos apf,grpo --episodes 1000000 --eval-episodes 2 "
+                                 "--resume-every 0 --out " +
+                                     dir,
+                                 tmp);
+    ASSERT_GT(b.pid, 0);
+    ASSERT_TRUE(waitUntilCatching(b, signal, 120.0)) << "experiment never installed its handler";
+    const std::string apf_run = dir + "/runs/paper-2d.paper.apf.s1";
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!std::filesystem::exists(apf_run + "/run.json") && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // grpo is training now
+    kill(b.pid, signal);
+    const RunResult r = finish(b);
+    const std::string name = signal == SIGINT ? "SIGINT" : "SIGTERM";
+    EXPECT_EQ(r.code, 128 + signal) << r.err;
+    EXPECT_NE(r.err.find("experiment stopped by " + name + " after 1 of 2 runs"), std::string::npos) << r.err;
+    const auto json = nlohmann::json::parse(r.out);
+    ASSERT_TRUE(json.contains("incomplete")) << r.out;
+    EXPECT_EQ(json["incomplete"]["stopped_by"], name);
+    EXPECT_EQ(json["incomplete"]["runs_done"], 1);
+    EXPECT_EQ(json["incomplete"]["runs"], 2);
+    EXPECT_TRUE(std::filesystem::exists(apf_run + "/run.json"));
+    const std::string grpo_run = dir + "/runs/paper-2d.paper.grpo.s1";
+    EXPECT_FALSE(std::filesystem::exists(grpo_run)) << "the stopped run was committed";
+    EXPECT_TRUE(std::filesystem::exists(dir + "/runs/.paper-2d.paper.grpo.s1.partial/resume.pt"))
+        << "the stopped run saved no state to resume";
+    EXPECT_EQ(lines(dir + "/runs.csv").size(), 2u);  // the header and APF's row
+    EXPECT_EQ(readAll(dir + "/results.md").rfind("> **Incomplete:** stopped by " + name, 0), 0u);
+    EXPECT_EQ(readAll(dir + "/claims.md").rfind("> **Incomplete:**", 0), 0u);
+  }
 }
 
 }  // namespace

@@ -152,6 +152,8 @@ void expectShorterRunsArePrefixes(TrainerSettings s) {
   const std::vector<TensorBytes> b = straight.parameterBytes();
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].bytes == b[k].bytes) << a[k].name;
+  // The checkpoint too: the same bytes whether the run was resumed on the way or not.
+  EXPECT_TRUE(resumed.checkpointBytes() == straight.checkpointBytes()) << "policy.pt bytes differ after a resume";
 }
 
 TEST(Trainer, ShorterRunsArePrefixesOfLongerOnes) {
@@ -217,6 +219,55 @@ TEST(Trainer, TheShippedPolicyStillLoadsAndPlans) {
   EpisodeSource paper3d = builtin("paper-3d");
   const EpisodeMaps maps(paper3d, shipped.config().env);
   EXPECT_EQ(shipped.rollout(maps.map(1, MapStream::Evaluation, 0)).end, StepEvent::Goal);
+}
+
+// policy.pt is byte-reproducible for a seed: Adam's moments are keyed by parameter index (LibTorch's
+// own Adam::save keys them by TensorImpl address, which differed between runs and reordered the
+// records), and the checkpoint holds no wall time.
+TEST(Trainer, TwoRunsOfOneSeedWriteTheSameCheckpointBytes) {
+  for (const char* algo : {"gmaponet", "ppo"}) {
+    TrainerSettings s = TrainerSettings::preset(algo);
+    s.episodes_per_update = 8;
+    s.seed = 4;
+    Trainer a(s, procedural3d());
+    a.train(16);
+    // While `a` lives, b's tensors are at other addresses (what the old Adam state was keyed by).
+    Trainer b(s, procedural3d());
+    b.train(16);
+    const std::string bytes = a.checkpointBytes();
+    EXPECT_TRUE(bytes == b.checkpointBytes()) << algo;
+    s.seed = 5;
+    Trainer c(s, procedural3d());
+    c.train(16);
+    EXPECT_FALSE(bytes == c.checkpointBytes()) << algo << ": another seed, the same bytes";
+  }
+}
+
+// A stop predicate ends train() between batches; the run then continues as if never stopped.
+TEST(Trainer, AStopBetweenBatchesLeavesARunThatContinuesExactly) {
+  TrainerSettings s = TrainerSettings::preset("grpo");
+  s.episodes_per_update = 4;
+  Trainer straight(s, procedural3d());
+  straight.train(20);
+  Trainer stopped(s, procedural3d());
+  int batches = 0;
+  stopped.train(
+      20, [&](const std::vector<EpisodeRecord>&) { ++batches; }, [&] { return batches == 2; });
+  EXPECT_EQ(stopped.episodes(), 8);
+  stopped.train(20);
+  EXPECT_EQ(episodesCsv(stopped.records()), episodesCsv(straight.records()));
+  EXPECT_TRUE(stopped.checkpointBytes() == straight.checkpointBytes());
+}
+
+// Run options (the command's own) are kept in the checkpoint verbatim.
+TEST(Trainer, RunOptionsTravelWithTheCheckpoint) {
+  test::TempDir tmp;
+  Trainer trainer(TrainerSettings::preset("grpo"), procedural3d());
+  EXPECT_TRUE(trainer.runOptions().is_null());
+  trainer.setRunOptions({{"checkpoint_every", 3}});
+  trainer.train(4);
+  trainer.save(tmp.path() / kPolicyFile);
+  EXPECT_EQ(Trainer::resume(tmp.path() / kPolicyFile).runOptions(), nlohmann::json({{"checkpoint_every", 3}}));
 }
 
 TEST(Trainer, ResumedRunContinuesTheEpisodeCountAndMatchesAnUninterruptedRun) {
