@@ -204,17 +204,31 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
 
 // The options that decide what a run learns (settings and episodes): a resumed run keeps the
 // checkpoint's, so a command line giving one of them must agree with it.
-constexpr const char* kRunShapingOptions[] = {"--env",         "--size",
-                                              "--density",     "--moving",
-                                              "--algo",        "--method",
-                                              "--encoder",     "--seed",
-                                              "--grpo",        "--policy-step",
-                                              "--lr",          "--value-lr",
-                                              "--discount",    "--episodes-per-update",
-                                              "--group-size",  "--connectivity",
-                                              "--window",      "--window-z",
-                                              "--observation", "--max-steps",
-                                              "--no-hover"};
+constexpr const char* kRunShapingOptions[] = {"--env",
+                                              "--size",
+                                              "--density",
+                                              "--moving",
+                                              "--algo",
+                                              "--method",
+                                              "--encoder",
+                                              "--seed",
+                                              "--grpo",
+                                              "--policy-step",
+                                              "--lr",
+                                              "--value-lr",
+                                              "--discount",
+                                              "--episodes-per-update",
+                                              "--group-size",
+                                              "--connectivity",
+                                              "--window",
+                                              "--window-z",
+                                              "--observation",
+                                              "--max-steps",
+                                              "--no-hover",
+                                              "--closed-loop",
+                                              "--deviation",
+                                              "--noncooperative",
+                                              "--sensing-radius-cells"};
 
 // The episode source with the set --env options applied onto `s` (the checkpoint's source).
 rl::EpisodeSource applyEnvOptions(const RlEnvOptions& env, const Given& given, rl::EpisodeSource s) {
@@ -233,6 +247,17 @@ rl::EpisodeSource applyEnvOptions(const RlEnvOptions& env, const Given& given, r
     }
     if (given("--density")) s.procedural.density = env.density;
     if (given("--moving")) s.procedural.moving = env.moving;
+  }
+  if (given("--closed-loop")) s.closed_loop.enabled = env.closed_loop;
+  if (given("--deviation")) s.closed_loop.deviation = env.deviation;
+  if (given("--noncooperative")) s.closed_loop.noncooperative_share = env.noncooperative;
+  if (given("--sensing-radius-cells")) s.closed_loop.sensing_radius_cells = env.sensing_radius_cells;
+  if (!s.closed_loop.enabled) {
+    // An open-loop source has no closed-loop parameters to set (its JSON leaves them out, so the
+    // comparison with the checkpoint would not see them).
+    for (const char* name : {"--deviation", "--noncooperative", "--sensing-radius-cells"}) {
+      if (given(name)) throw core::InputError("command line", name, "needs --closed-loop");
+    }
   }
   return s;
 }

@@ -181,6 +181,25 @@ TEST(TrainCli, ClosedLoopTrainingKeepsItsSourceAndChecksItsOptions) {
   EXPECT_EQ(nlohmann::json::parse(readAll(dir + "/summary.json"))["env"], summary["env"]);
   r = runGmaponet("eval --policy " + dir + " --env procedural --size 8x8x3 --moving 3 --closed-loop --episodes 3", tmp);
   EXPECT_EQ(r.code, 0) << r.err;
+  // --resume keeps the closed loop's parameters: one that differs from the checkpoint's is refused.
+  const std::string checkpoint = readAll(dir + "/policy.pt");
+  for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"--deviation 0.7", "deviation"}, {"--noncooperative 0.1", "noncooperative"}}) {
+    r = runGmaponet("train --resume --episodes 24 --out " + dir + " " + args, tmp);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(args.substr(0, args.find(' '))), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(readAll(dir + "/policy.pt") == checkpoint) << "a refused resume wrote";
+  // ... and an open-loop run is not turned into a closed-loop one by --resume.
+  const std::string open = tmp.file("open");
+  ASSERT_EQ(runGmaponet(env + open + " --eval-episodes 1", tmp).code, 0);
+  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+           {"--closed-loop", "--closed-loop"}, {"--deviation 0.5", "--deviation"}}) {
+    r = runGmaponet("train --resume --episodes 24 --out " + open + " " + args, tmp);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << ": " << r.err;
+  }
 
   const std::string bad = tmp.file("bad");
   for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
