@@ -37,16 +37,20 @@ include(GmaponetWarnings)
 # data/README.md); tests and benchmarks read it from here.
 set(GMAPONET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "External benchmark data folder")
 
+# Folders are layers, lowest first (docs/layers.txt declares which folder may include which; the
+# Layers test checks every #include against it).
 add_subdirectory(core)
+add_subdirectory(logistics)
 if(NOT GMAPONET_PARSERS_ONLY)
+  add_subdirectory(traffic)
   add_subdirectory(baselines)
   add_subdirectory(opt)
   add_subdirectory(rl)
   add_subdirectory(sim)
-endif()
-add_subdirectory(logistics)
-if(NOT GMAPONET_PARSERS_ONLY)
-  add_subdirectory(experiments)
+  add_subdirectory(sweep)
+  add_subdirectory(pipeline)
+  add_subdirectory(study)
+  add_subdirectory(delivery)
   add_subdirectory(cli)
 endif()
 

@@ -17,5 +17,5 @@ gmaponet_warnings(bench_rl)
 # `cmake --build build --target bench_ompl && build/bench/bench_ompl --help`: the OMPL planners' levers
 # (sampling region, range, goal bias, OMPL's PathSimplifier) on seeded Moving AI samples.
 add_executable(bench_ompl ompl_bench.cpp)
-target_link_libraries(bench_ompl PRIVATE gmaponet::experiments CLI11::CLI11)
+target_link_libraries(bench_ompl PRIVATE gmaponet::pipeline CLI11::CLI11)
 gmaponet_warnings(bench_ompl)

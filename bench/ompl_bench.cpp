@@ -25,7 +25,7 @@
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
-#include "experiments/bench.hpp"
+#include "pipeline/bench.hpp"
 
 namespace {
 
@@ -160,17 +160,17 @@ int run(int argc, char** argv) {
   for (double t : checkpoints) std::printf("   @%-5g solved ratio", t);
   std::printf("\n");
   for (const auto& scen : scen_files) {
-    const auto problems = experiments::movingAiProblems(scen, "", max_problems, sample_seed);
+    const auto problems = pipeline::movingAiProblems(scen, "", max_problems, sample_seed);
     for (const auto& c : configs) {
-      experiments::BenchSettings bs;
+      pipeline::BenchSettings bs;
       bs.planners = planners;
       bs.repeats = repeats;
       bs.checkpoints_ms = checkpoints;
       bs.planner_options.time_budget_ms = budget_ms;
       bs.planner_options.seed = seed;
       bs.planner_options.ompl = settingsFor(c, *problems.front().world);
-      const auto rows = experiments::runBench(problems, bs);
-      for (const auto& s : experiments::summarize(rows)) {
+      const auto rows = pipeline::runBench(problems, bs);
+      for (const auto& s : pipeline::summarize(rows)) {
         std::printf("%-18s %-17s %-13s %4zu/%-4zu %9.1f %9.1f %9.1f", c.name.c_str(), s.planner.c_str(),
                     problems.front().map.c_str(), s.solved, s.problems, s.median_first_solution_ms,
                     s.mean_first_solution_ms, s.median_time_ms);
@@ -179,7 +179,7 @@ int run(int argc, char** argv) {
         std::fflush(stdout);
       }
       if (!out_csv.empty()) {
-        std::stringstream lines(experiments::benchCsv(rows));
+        std::stringstream lines(pipeline::benchCsv(rows));
         std::string line;
         bool header = true;
         while (std::getline(lines, line)) {

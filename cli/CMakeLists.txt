@@ -16,5 +16,5 @@ add_executable(gmaponet
   rl_env_options.cpp
   scenario_source.cpp
 )
-target_link_libraries(gmaponet PRIVATE gmaponet::experiments gmaponet::sim CLI11::CLI11)
+target_link_libraries(gmaponet PRIVATE gmaponet::pipeline gmaponet::study gmaponet::delivery gmaponet::sim CLI11::CLI11)
 gmaponet_warnings(gmaponet)

@@ -18,9 +18,9 @@
 #include "core/io/scenario_json.hpp"
 #include "core/output_files.hpp"
 #include "core/stop_request.hpp"
-#include "experiments/bench.hpp"
-#include "experiments/bench_sweep.hpp"
-#include "experiments/sweep.hpp"
+#include "pipeline/bench.hpp"
+#include "pipeline/bench_sweep.hpp"
+#include "sweep/sweep.hpp"
 
 namespace gmaponet::cli {
 
@@ -42,7 +42,7 @@ struct BenchOptions {
   std::string out_csv;
   std::string ompl_log_dir;
   std::vector<double> checkpoints_ms{10.0, 100.0, 1000.0};
-  // Units of work (experiments/bench_sweep.hpp).
+  // Units of work (pipeline/bench_sweep.hpp).
   std::string out_dir;
   std::string shard;
   bool list_units = false;
@@ -71,10 +71,10 @@ nlohmann::json sweepOptions(const BenchOptions& o) {
           {"checkpoints_ms", o.checkpoints_ms}};
 }
 
-std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
-  std::vector<experiments::BenchProblem> problems;
+std::vector<pipeline::BenchProblem> collectProblems(const BenchOptions& o) {
+  std::vector<pipeline::BenchProblem> problems;
   for (const auto& scen : o.scen_files) {
-    auto p = experiments::movingAiProblems(scen, o.map_dir, o.max_problems, o.sample_seed);
+    auto p = pipeline::movingAiProblems(scen, o.map_dir, o.max_problems, o.sample_seed);
     problems.insert(problems.end(), p.begin(), p.end());
   }
   std::vector<core::Scenario> scenarios;
@@ -99,7 +99,7 @@ std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
       }
     }
   }
-  auto more = experiments::scenarioProblems(scenarios);
+  auto more = pipeline::scenarioProblems(scenarios);
   problems.insert(problems.end(), more.begin(), more.end());
   if (problems.empty()) {
     throw core::InputError("command line", "--scen", "give --scen, --builtin, --scenario or --procedural");
@@ -109,7 +109,7 @@ std::vector<experiments::BenchProblem> collectProblems(const BenchOptions& o) {
 
 int runBenchCommand(const BenchOptions& o) {
   if (o.repeats < 1) throw core::InputError("command line", "--repeat", "must be >= 1");
-  experiments::BenchSettings settings;
+  pipeline::BenchSettings settings;
   settings.planners = o.planners;
   settings.planner_options = o.planner_options.resolve();
   settings.repeats = o.repeats;
@@ -120,14 +120,14 @@ int runBenchCommand(const BenchOptions& o) {
     }
   }
   settings.checkpoints_ms = o.checkpoints_ms;
-  for (const auto& name : settings.planners) (void)experiments::makePlanner(name, settings.planner_options);
+  for (const auto& name : settings.planners) (void)pipeline::makePlanner(name, settings.planner_options);
   const auto problems = collectProblems(o);
   for (const auto& p : problems) o.planner_options.checkFits(p.world->grid(), p.map);
-  const std::vector<experiments::BenchUnit> units = experiments::benchUnits(problems, settings);
-  experiments::Shard shard;
+  const std::vector<pipeline::BenchUnit> units = pipeline::benchUnits(problems, settings);
+  sweep::Shard shard;
   if (!o.shard.empty()) {
     try {
-      shard = experiments::parseShard(o.shard);
+      shard = sweep::parseShard(o.shard);
     } catch (const std::invalid_argument& e) {
       throw core::InputError("command line", "--shard", e.what());
     }
@@ -135,7 +135,7 @@ int runBenchCommand(const BenchOptions& o) {
       throw core::InputError("command line", "--shard", "needs --out-dir DIR (the folder the shards share)");
   }
   if (o.list_units) {
-    for (std::size_t i : experiments::shardUnits(units.size(), shard)) std::cout << i << '\t' << units[i].id << '\n';
+    for (std::size_t i : sweep::shardUnits(units.size(), shard)) std::cout << i << '\t' << units[i].id << '\n';
     return 0;
   }
 
@@ -151,12 +151,12 @@ int runBenchCommand(const BenchOptions& o) {
   core::installStopHandlers();
   Progress progress("bench");
   const auto show = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
-  std::vector<experiments::BenchRow> rows;
+  std::vector<pipeline::BenchRow> rows;
   if (o.out_dir.empty()) {
-    rows = experiments::runBench(problems, settings, show);
+    rows = pipeline::runBench(problems, settings, show);
   } else {
-    const auto sweep = experiments::benchFingerprint(sweepOptions(o), problems, settings, units);
-    const auto run = experiments::runBenchSweep(problems, settings, units, sweep, shard, o.out_dir, show);
+    const auto sweep = pipeline::benchFingerprint(sweepOptions(o), problems, settings, units);
+    const auto run = pipeline::runBenchSweep(problems, settings, units, sweep, shard, o.out_dir, show);
     rows = run.rows;
     if (core::stopRequested() && run.finished < run.units) {
       // The units finished so far are in DIR/units; run the same command again for the rest.
@@ -179,10 +179,10 @@ int runBenchCommand(const BenchOptions& o) {
                 << std::endl;
       return 0;
     }
-    experiments::writeBenchReport(rows, o.out_dir);
+    pipeline::writeBenchReport(rows, o.out_dir);
   }
-  const auto summaries = experiments::summarize(rows);
-  nlohmann::json out = experiments::benchSummaryJson(rows);
+  const auto summaries = pipeline::summarize(rows);
+  nlohmann::json out = pipeline::benchSummaryJson(rows);
   const std::size_t per_problem = settings.planners.size() * static_cast<std::size_t>(settings.repeats);
   const std::size_t problems_done = rows.size() / per_problem;
   const bool stopped = core::stopRequested() && problems_done < problems.size();
@@ -190,9 +190,9 @@ int runBenchCommand(const BenchOptions& o) {
     out["incomplete"] = {
         {"stopped_by", core::stopSignalName()}, {"problems_done", problems_done}, {"problems", problems.size()}};
   }
-  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::benchCsv(rows));
+  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, pipeline::benchCsv(rows));
   if (!o.ompl_log_dir.empty()) {
-    for (const auto& [name, text] : experiments::benchOmplLogs(problems, rows, settings)) {
+    for (const auto& [name, text] : pipeline::benchOmplLogs(problems, rows, settings)) {
       core::writeFileAtomic((std::filesystem::path(o.ompl_log_dir) / name).string(), text);
     }
   }

@@ -8,8 +8,8 @@
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
-#include "experiments/evaluate.hpp"
-#include "experiments/planner_factory.hpp"
+#include "pipeline/evaluate.hpp"
+#include "pipeline/planner_factory.hpp"
 #include "rl/policy.hpp"
 
 namespace gmaponet::cli {
@@ -29,24 +29,24 @@ struct EvalOptions {
 int runEval(const EvalOptions& o) {
   if (o.episodes < 1) throw core::InputError("command line", "--episodes", "must be >= 1");
   const rl::Policy policy = rl::Policy::load(o.policy_dir);
-  experiments::checkPolicyObservation(policy.config(), o.observation, o.policy_dir);
+  pipeline::checkPolicyObservation(policy.config(), o.observation, o.policy_dir);
   const rl::EpisodeSource source = o.env.resolve();
   Progress progress("eval");
-  experiments::EvalSummary summary;
+  pipeline::EvalSummary summary;
   try {
     rl::RolloutOptions rollout;
     rollout.shield = o.shield;
-    summary = experiments::evaluatePolicy(
+    summary = pipeline::evaluatePolicy(
         policy, source, o.episodes, o.seed, [&](std::size_t done, std::size_t total) { progress.update(done, total); },
         rollout);
   } catch (const std::invalid_argument& e) {
     throw core::InputError("command line", "--env", e.what());
   }
-  nlohmann::json out = experiments::evalJson(summary);
+  nlohmann::json out = pipeline::evalJson(summary);
   out["env"] = source.describe();
   out["seed"] = o.seed;
   out["policy"] = o.policy_dir;
-  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, experiments::evalCsv(summary));
+  if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, pipeline::evalCsv(summary));
   std::cout << out.dump() << std::endl;
   return 0;
 }

@@ -1,5 +1,5 @@
-// `gmaponet experiment`: the paper's tables and figures as a study over seeds (experiments/study*).
-// This file only parses options; the run list, the runs and the aggregation live in experiments/.
+// `gmaponet experiment`: the paper's tables and figures as a study over seeds (study/).
+// This file only parses options; the run list, the runs and the aggregation live in study/.
 
 #include <filesystem>
 #include <iostream>
@@ -15,10 +15,10 @@
 #include "cli/rl_env_options.hpp"
 #include "core/error.hpp"
 #include "core/stop_request.hpp"
-#include "experiments/study.hpp"
-#include "experiments/study_report.hpp"
-#include "experiments/study_runner.hpp"
 #include "rl/trainer.hpp"
+#include "study/study.hpp"
+#include "study/study_report.hpp"
+#include "study/study_runner.hpp"
 
 namespace gmaponet::cli {
 
@@ -69,10 +69,10 @@ auto option(const char* name, F&& parse) -> decltype(parse()) {
   }
 }
 
-experiments::StudySpec studySpec(const ExperimentOptions& o) {
+study::StudySpec studySpec(const ExperimentOptions& o) {
   using core::InputError;
-  experiments::StudySpec spec;
-  spec.seeds = option("--seeds", [&] { return experiments::parseSeedList(o.seeds); });
+  study::StudySpec spec;
+  spec.seeds = option("--seeds", [&] { return study::parseSeedList(o.seeds); });
   spec.observation = option("--observation", [&] { return rl::parseObservationMode(o.observation); });
   if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
   spec.eval_episodes = o.eval_episodes;
@@ -81,8 +81,8 @@ experiments::StudySpec studySpec(const ExperimentOptions& o) {
       throw InputError("command line", "--preset", "a preset fixes the environment and algorithms; drop --env/--algos");
     }
     if (o.episodes != 0) throw InputError("command line", "--episodes", "with --preset, give the checkpoints as --ne");
-    spec.presets = option("--preset", [&] { return experiments::parsePresetList(o.presets); });
-    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return experiments::parseNeList(o.ne); });
+    spec.presets = option("--preset", [&] { return study::parsePresetList(o.presets); });
+    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return study::parseNeList(o.ne); });
   } else {
     if (!o.env.given()) throw InputError("command line", "--preset", "give --preset LIST, or --env and --algos");
     if (o.algos.empty()) throw InputError("command line", "--algos", "a study without --preset needs --algos");
@@ -91,9 +91,9 @@ experiments::StudySpec studySpec(const ExperimentOptions& o) {
     if (o.episodes != 0 && !o.ne.empty()) throw InputError("command line", "--episodes", "give --episodes or --ne");
     if (o.episodes < 0) throw InputError("command line", "--episodes", "must be >= 1");
     if (o.episodes > 0) spec.ne = {o.episodes};
-    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return experiments::parseNeList(o.ne); });
+    if (!o.ne.empty()) spec.ne = option("--ne", [&] { return study::parseNeList(o.ne); });
   }
-  const std::vector<experiments::RunSpec> runs = option("--algos", [&] { return experiments::expandRuns(spec); });
+  const std::vector<study::RunSpec> runs = option("--algos", [&] { return study::expandRuns(spec); });
   // Every run's settings are checked before the first one trains: bad input costs no training.
   for (const auto& run : runs) {
     if (run.isApf()) continue;
@@ -108,10 +108,10 @@ experiments::StudySpec studySpec(const ExperimentOptions& o) {
 }
 
 int runExperiment(const ExperimentOptions& o) {
-  const experiments::StudySpec spec = studySpec(o);
-  const std::vector<experiments::RunSpec> runs = experiments::expandRuns(spec);
-  experiments::StudyRunOptions run_options;
-  if (!o.shard.empty()) run_options.shard = option("--shard", [&] { return experiments::parseShard(o.shard); });
+  const study::StudySpec spec = studySpec(o);
+  const std::vector<study::RunSpec> runs = study::expandRuns(spec);
+  study::StudyRunOptions run_options;
+  if (!o.shard.empty()) run_options.shard = option("--shard", [&] { return sweep::parseShard(o.shard); });
   if (o.resume_every < 0) throw core::InputError("command line", "--resume-every", "must be >= 0");
   run_options.resume_every_episodes = o.resume_every;
   if (o.list) {
@@ -119,7 +119,7 @@ int runExperiment(const ExperimentOptions& o) {
     return 0;
   }
   if (o.list_units) {
-    for (std::size_t i : experiments::shardUnits(runs.size(), run_options.shard))
+    for (std::size_t i : sweep::shardUnits(runs.size(), run_options.shard))
       std::cout << i << '\t' << runs[i].id() << '\n';
     return 0;
   }
@@ -128,7 +128,7 @@ int runExperiment(const ExperimentOptions& o) {
   std::unique_ptr<Progress> progress;
   std::string current;
   std::size_t index = 0;
-  const auto show = [&](const experiments::RunSpec& run, int episodes, int total) {
+  const auto show = [&](const study::RunSpec& run, int episodes, int total) {
     if (run.id() != current) {
       current = run.id();
       ++index;
@@ -139,7 +139,7 @@ int runExperiment(const ExperimentOptions& o) {
   // From here on SIGINT / SIGTERM stop the study after the training batch at hand (its run saves its
   // state; running the command again resumes it); the finished runs are reported, marked incomplete.
   core::installStopHandlers();
-  const experiments::StudyRun done = experiments::runStudy(spec, out, run_options, show);
+  const study::StudyRun done = study::runStudy(spec, out, run_options, show);
   progress.reset();
   nlohmann::json resumed = nlohmann::json::object();  // run id -> episodes its earlier attempt had trained
   for (const auto& [id, episodes] : done.resumed) resumed[id] = episodes;
@@ -170,9 +170,8 @@ int runExperiment(const ExperimentOptions& o) {
     return finish();
   }
   if (done.finished > 0) {
-    experiments::writeStudyReport(spec, done.rows, out, incomplete);
-    for (const auto& c : experiments::evaluateClaims(spec, done.rows))
-      summary["claims"][c.claim.id] = toString(c.verdict);
+    study::writeStudyReport(spec, done.rows, out, incomplete);
+    for (const auto& c : study::evaluateClaims(spec, done.rows)) summary["claims"][c.claim.id] = toString(c.verdict);
   }
   return finish();
 }

@@ -15,6 +15,7 @@
 #include "core/io/scenario_json.hpp"
 #include "core/output_files.hpp"
 #include "core/procedural.hpp"
+#include "pipeline/planner_factory.hpp"
 #include "sim/campaign.hpp"
 
 namespace gmaponet::cli {
@@ -145,7 +146,7 @@ int runFly(const FlyOptions& o) {
   checked("--replan", [&] { s.pilots.replan = sim::parseReplanTrigger(o.replan); });
   s.pilots.sampling_budget_ms = o.rrt_budget_ms;
   checked("--rrt-budget-ms", [&] { s.pilots.validate(); });
-  checked("--map-knowledge", [&] { s.flight.sensing.map = sim::parseMapKnowledge(o.map_knowledge); });
+  checked("--map-knowledge", [&] { s.flight.sensing.map = traffic::parseMapKnowledge(o.map_knowledge); });
   s.flight.sensing.radius_cells = o.sensing_radius_cells;
   checked("--sensing-radius-cells", [&] { s.flight.sensing.validate(); });
   s.flight.time_per_step_ms = o.time_per_step_ms;
@@ -155,7 +156,7 @@ int runFly(const FlyOptions& o) {
   if (!(o.safety_radius_cells >= 0.0)) throw core::InputError("command line", "--safety-radius-cells", "must be >= 0");
   if (o.max_steps < 0) throw core::InputError("command line", "--max-steps", "must be >= 0 (0: 4 (nx + ny + nz))");
   s.flight.max_steps = o.max_steps;
-  for (const auto& name : o.planners) (void)sim::makePilot(name, s.pilots);
+  for (const auto& name : o.planners) (void)pipeline::makePilot(name, s.pilots);
   const std::vector<sim::Family> families = buildFamilies(o);
   // The first map of every family decides whether --connectivity fits (all maps of a family have its size).
   for (const sim::Family& f : families) {
@@ -166,8 +167,8 @@ int runFly(const FlyOptions& o) {
   }
 
   Progress progress("fly");
-  const auto rows =
-      sim::runCampaign(families, s, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+  const auto rows = sim::runCampaign(families, s, pipeline::makePilot,
+                                     [&](std::size_t done, std::size_t total) { progress.update(done, total); });
   const auto summaries = sim::summarize(rows);
   nlohmann::json out = sim::campaignJson(summaries);
   core::OutputSet files(o.out_dir);
@@ -212,9 +213,9 @@ CommandFn addFlyCommand(CLI::App& app) {
   cmd->add_option("--noncooperative", o->noncooperative,
                   "Share of movers that broadcast nothing (seen only within the sensing radius)")
       ->capture_default_str();
-  cmd->add_option("--planners", o->planners,
-                  "Comma-separated: gmaponet, gmaponet_shield, astar_replan, astar_static, apf, rrtstar")
-      ->delimiter(',');
+  std::string names;
+  for (const auto& n : pipeline::pilotNames()) names += (names.empty() ? "" : ", ") + n;
+  cmd->add_option("--planners", o->planners, "Comma-separated: " + names)->delimiter(',');
   cmd->add_option("--policy", o->policy_dir, "Learned planners: folder of the trained policy");
   cmd->add_option("--time-per-step-ms", o->time_per_step_ms,
                   "Per-step decision budget, thread CPU ms (0: none); a planner over it holds its plan for the step")

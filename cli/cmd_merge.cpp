@@ -1,5 +1,5 @@
 // `gmaponet merge DIR [MORE...]`: the reports of a sharded sweep from its unit folders
-// (experiments/sweep.hpp); the same files the unsharded command writes.
+// (sweep/sweep.hpp); the same files the unsharded command writes.
 
 #include <filesystem>
 #include <iostream>
@@ -11,10 +11,10 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "experiments/bench_sweep.hpp"
-#include "experiments/study_report.hpp"
-#include "experiments/study_runner.hpp"
-#include "experiments/sweep.hpp"
+#include "pipeline/bench_sweep.hpp"
+#include "study/study_report.hpp"
+#include "study/study_runner.hpp"
+#include "sweep/sweep.hpp"
 
 namespace gmaponet::cli {
 
@@ -25,26 +25,26 @@ struct MergeOptions {
 };
 
 int mergeExperiment(const std::vector<std::filesystem::path>& dirs) {
-  const auto [spec, rows] = experiments::mergeStudy(dirs);
+  const auto [spec, rows] = study::mergeStudy(dirs);
   const std::filesystem::path& out = dirs.front();
-  experiments::writeStudyReport(spec, rows, out);
+  study::writeStudyReport(spec, rows, out);
   nlohmann::json summary = {{"out", out.string()},
                             {"command", "experiment"},
-                            {"runs", experiments::expandRuns(spec).size()},
-                            {"sweep", experiments::studyFingerprint(spec).hash()},
+                            {"runs", study::expandRuns(spec).size()},
+                            {"sweep", study::studyFingerprint(spec).hash()},
                             {"observation", rl::toString(spec.observation)},
                             {"seeds", spec.seeds}};
-  for (const auto& c : experiments::evaluateClaims(spec, rows)) summary["claims"][c.claim.id] = toString(c.verdict);
+  for (const auto& c : study::evaluateClaims(spec, rows)) summary["claims"][c.claim.id] = toString(c.verdict);
   std::cout << summary.dump() << std::endl;
   return 0;
 }
 
 int mergeBench(const std::vector<std::filesystem::path>& dirs) {
-  experiments::SweepFingerprint sweep;
-  const std::vector<experiments::BenchRow> rows = experiments::mergeBench(dirs, &sweep);
-  experiments::writeBenchReport(rows, dirs.front());
+  sweep::SweepFingerprint sweep;
+  const std::vector<pipeline::BenchRow> rows = pipeline::mergeBench(dirs, &sweep);
+  pipeline::writeBenchReport(rows, dirs.front());
   // What the unsharded bench prints.
-  std::cout << experiments::benchSummaryJson(rows).dump(2) << std::endl;
+  std::cout << pipeline::benchSummaryJson(rows).dump(2) << std::endl;
   return 0;
 }
 
@@ -55,7 +55,7 @@ int runMerge(const MergeOptions& o) {
   }
   std::string command;
   for (const auto& d : dirs) {
-    const std::string c = experiments::sweepCommand(d);
+    const std::string c = sweep::sweepCommand(d);
     if (c.empty()) continue;
     if (!command.empty() && c != command)
       throw core::InputError(d.string(), "", "holds " + c + " units, the others " + command + " units");

@@ -16,8 +16,8 @@
 #include "core/io/path_io.hpp"
 #include "core/output_files.hpp"
 #include "core/validator.hpp"
-#include "experiments/leg.hpp"
-#include "experiments/planner_factory.hpp"
+#include "pipeline/leg.hpp"
+#include "pipeline/planner_factory.hpp"
 
 namespace gmaponet::cli {
 
@@ -41,17 +41,17 @@ int runPlan(const PlanOptions& o) {
   const std::vector<core::io::FlightFormat> formats =
       o.exports.empty() ? std::vector<core::io::FlightFormat>{} : core::io::parseFlightFormats(o.exports, "--export");
   const core::Scenario scenario = o.source.resolve();
-  const experiments::PlannerOptions popts = o.planner_options.resolve();
+  const pipeline::PlannerOptions popts = o.planner_options.resolve();
   o.planner_options.checkFits(scenario.world.grid(), scenario.name);
-  const auto planner = experiments::makePlanner(o.planner, popts);
+  const auto planner = pipeline::makePlanner(o.planner, popts);
   const std::unique_ptr<opt::Smoother> smoother = smooth == "none" ? nullptr : opt::makeSmoother(smooth);
-  experiments::LegStages stages;
+  pipeline::LegStages stages;
   stages.fly = smooth != "none" || !formats.empty();
   stages.smoother = smoother.get();
   stages.exports = formats;
   stages.name = scenario.name;
-  const experiments::LegResult leg = experiments::flyLeg(
-      scenario.world, scenario.uav, *planner, {scenario.start, scenario.goal, 0.0, scenario.load_kg}, stages);
+  const pipeline::LegResult leg = pipeline::flyLeg(scenario.world, scenario.uav, *planner,
+                                                   {scenario.start, scenario.goal, 0.0, scenario.load_kg}, stages);
   const core::PlanResult& result = leg.plan;
 
   nlohmann::json summary = {{"status", core::toString(result.status)},
@@ -79,7 +79,7 @@ int runPlan(const PlanOptions& o) {
     out.add("path.json", core::io::pathJson(result).dump(1) + "\n");
   }
   // The trajectory stage: the smoothed flight, the coarse path flown as planned (--smooth none), or
-  // that path as the fallback of a failed smoothing (reported, never exported: experiments/leg.hpp).
+  // that path as the fallback of a failed smoothing (reported, never exported: pipeline/leg.hpp).
   std::string flight_line;
   if (leg.smooth) {
     const opt::SmoothResult& sr = *leg.smooth;
@@ -92,7 +92,7 @@ int runPlan(const PlanOptions& o) {
   }
   if (leg.hasFlight()) {
     const core::Trajectory& flight = leg.flight;
-    const std::string source = leg.source == experiments::FlightSource::Smoothed ? smooth : toString(leg.source);
+    const std::string source = leg.source == pipeline::FlightSource::Smoothed ? smooth : toString(leg.source);
     summary["trajectory"] = {{"source", source},
                              {"flight_time_s", flight.duration()},
                              {"length_m", flight.length()},
@@ -133,7 +133,7 @@ CommandFn addPlanCommand(CLI::App& app) {
          "Planner: " +
              [] {
                std::string s;
-               for (const auto& n : experiments::plannerNames()) s += (s.empty() ? "" : ", ") + n;
+               for (const auto& n : pipeline::plannerNames()) s += (s.empty() ? "" : ", ") + n;
                return s;
              }())
       ->capture_default_str();

@@ -10,7 +10,7 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
-#include "experiments/routing.hpp"
+#include "delivery/routing.hpp"
 #include "logistics/cvrplib.hpp"
 
 namespace gmaponet::cli {
@@ -33,7 +33,7 @@ struct RouteOptions {
   std::string out_dir;
 };
 
-std::vector<experiments::RoutingInstance> instances(const RouteOptions& o) {
+std::vector<delivery::RoutingInstance> instances(const RouteOptions& o) {
   const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty();
   if (given != 1)
     throw core::InputError("command line", "--cvrp", "give exactly one of --cvrp, --vrptw, --cvrp-dir, --vrptw-dir");
@@ -46,13 +46,13 @@ std::vector<experiments::RoutingInstance> instances(const RouteOptions& o) {
   }
   const auto distances = o.solomon_distance == "truncated" ? logistics::SolomonDistance::TruncatedOneDecimal
                                                            : logistics::SolomonDistance::Exact;
-  using experiments::InstanceFormat;
-  if (!o.cvrp_file.empty()) return {experiments::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
+  using delivery::InstanceFormat;
+  if (!o.cvrp_file.empty()) return {delivery::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
   if (!o.vrptw_file.empty()) {
-    return {experiments::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
+    return {delivery::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
   }
-  if (!o.cvrp_dir.empty()) return experiments::loadRoutingFolder(o.cvrp_dir, InstanceFormat::Cvrplib);
-  return experiments::loadRoutingFolder(o.vrptw_dir, InstanceFormat::Solomon, distances);
+  if (!o.cvrp_dir.empty()) return delivery::loadRoutingFolder(o.cvrp_dir, InstanceFormat::Cvrplib);
+  return delivery::loadRoutingFolder(o.vrptw_dir, InstanceFormat::Solomon, distances);
 }
 
 logistics::RouterSettings routerSettings(const RouteOptions& o) {
@@ -80,7 +80,7 @@ logistics::RouterSettings routerSettings(const RouteOptions& o) {
   return s;
 }
 
-std::string describe(const experiments::RoutingRun& r) {
+std::string describe(const delivery::RoutingRun& r) {
   std::ostringstream s;
   s << r.instance << " (" << r.customers << " customers, " << r.method << ", seed " << r.seed << "): cost "
     << logistics::formatCost(r.solution.cost);
@@ -100,8 +100,8 @@ std::string describe(const experiments::RoutingRun& r) {
 
 int runRoute(const RouteOptions& o) {
   const logistics::RouterSettings base = routerSettings(o);
-  const std::vector<experiments::RoutingInstance> list = instances(o);
-  std::vector<experiments::RoutingRun> runs;
+  const std::vector<delivery::RoutingInstance> list = instances(o);
+  std::vector<delivery::RoutingRun> runs;
   core::OutputSet out(o.out_dir);
   const bool single = list.size() == 1 && o.seeds.size() == 1;
   bool all_feasible = true;
@@ -109,8 +109,8 @@ int runRoute(const RouteOptions& o) {
     for (std::uint64_t seed : o.seeds) {
       logistics::RouterSettings s = base;
       s.seed = seed;
-      runs.push_back(experiments::runRouting(inst, s));
-      const experiments::RoutingRun& r = runs.back();
+      runs.push_back(delivery::runRouting(inst, s));
+      const delivery::RoutingRun& r = runs.back();
       all_feasible = all_feasible && r.check.empty();
       std::cout << describe(r) << "\n" << std::flush;
       const std::string sol = logistics::formatCvrpSolution(r.solution.routes, r.solution.cost);
@@ -127,9 +127,9 @@ int runRoute(const RouteOptions& o) {
                        {"clock", o.wall_clock ? "wall" : "cpu"},
                        {"max_iterations", o.iterations},
                        {"max_iterations_without_improvement", o.no_improvement}};
-  for (const auto& r : runs) summary["runs"].push_back(experiments::toJson(r));
-  out.add("results.csv", experiments::routingCsv(runs));
-  const std::string table = experiments::routingMarkdown(runs);
+  for (const auto& r : runs) summary["runs"].push_back(delivery::toJson(r));
+  out.add("results.csv", delivery::routingCsv(runs));
+  const std::string table = delivery::routingMarkdown(runs);
   out.add("results.md", table);
   std::vector<std::string> files = out.names();
   files.push_back("summary.json");

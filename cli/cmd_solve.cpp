@@ -11,8 +11,8 @@
 #include "core/error.hpp"
 #include "core/export/flight_formats.hpp"
 #include "core/output_files.hpp"
-#include "experiments/delivery.hpp"
-#include "experiments/planner_factory.hpp"
+#include "delivery/delivery.hpp"
+#include "pipeline/planner_factory.hpp"
 
 namespace gmaponet::cli {
 
@@ -63,7 +63,7 @@ int runSolve(const SolveOptions& o) {
   // Options are checked before anything is computed: bad input writes nothing.
   const std::vector<core::io::FlightFormat> formats =
       o.exports.empty() ? std::vector<core::io::FlightFormat>{} : core::io::parseFlightFormats(o.exports, "--export");
-  experiments::DeliverySettings s;
+  delivery::DeliverySettings s;
   s.planner = o.planner;
   s.smoother = o.smoother;
   try {
@@ -81,7 +81,7 @@ int runSolve(const SolveOptions& o) {
   s.max_delay_s = o.max_delay_s;
   s.delay_cost = o.delay_cost;
   try {
-    s.deconfliction = experiments::parseDeconfliction(o.deconflict);
+    s.deconfliction = delivery::parseDeconfliction(o.deconflict);
     s.validate();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -104,18 +104,18 @@ int runSolve(const SolveOptions& o) {
         "command line", "--separation-m",
         "must exceed the UAV's safety radius (" + std::to_string(instance.scenario.uav.safety_radius_m) + " m)");
   }
-  (void)experiments::makePlanner(s.planner, s.planner_options);
-  const experiments::DeliveryReport report = experiments::solveDelivery(instance, s);
+  (void)pipeline::makePlanner(s.planner, s.planner_options);
+  const delivery::DeliveryReport report = delivery::solveDelivery(instance, s);
 
   core::OutputSet out(o.out_dir);
   out.add("instance.json", logistics::toJson(instance).dump(1) + "\n");
-  out.add("legs.csv", experiments::legsCsv(report));
-  out.add("sorties.csv", experiments::sortiesCsv(report));
-  out.add("fleet.csv", experiments::fleetCsv(report));
-  out.add("stops.csv", experiments::stopsCsv(instance));
-  out.add("map_top.csv", experiments::mapTopCsv(instance.scenario.world));
-  for (auto& [name, content] : experiments::deliveryFlightFiles(report, instance, formats)) out.add(name, content);
-  nlohmann::json summary = experiments::toJson(report, instance, s);
+  out.add("legs.csv", delivery::legsCsv(report));
+  out.add("sorties.csv", delivery::sortiesCsv(report));
+  out.add("fleet.csv", delivery::fleetCsv(report));
+  out.add("stops.csv", delivery::stopsCsv(instance));
+  out.add("map_top.csv", delivery::mapTopCsv(instance.scenario.world));
+  for (auto& [name, content] : delivery::deliveryFlightFiles(report, instance, formats)) out.add(name, content);
+  nlohmann::json summary = delivery::toJson(report, instance, s);
   std::vector<std::string> files = out.names();
   files.push_back("delivery.json");
   summary["files"] = files;
@@ -142,7 +142,7 @@ int runSolve(const SolveOptions& o) {
   if (!formats.empty()) std::cout << ", " << exported << " sortie missions";
   std::cout << "\n  wrote " << o.out_dir << "/{instance.json,legs.csv,sorties.csv,fleet.csv,stops.csv,map_top.csv,"
             << (formats.empty() ? "" : "uav-*/sortie-*/...,") << "delivery.json}\n";
-  return report.status == experiments::DeliveryStatus::Solved ? 0 : 1;
+  return report.status == delivery::DeliveryStatus::Solved ? 0 : 1;
 }
 
 }  // namespace

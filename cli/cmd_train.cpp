@@ -15,7 +15,7 @@
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
 #include "core/stop_request.hpp"
-#include "experiments/training.hpp"
+#include "pipeline/training.hpp"
 #include "rl/trainer.hpp"
 
 namespace gmaponet::cli {
@@ -309,12 +309,12 @@ int runTrain(const TrainOptions& o, const Given& given) {
   const std::filesystem::path dir(o.out_dir);
   const std::filesystem::path checkpoint = dir / rl::kPolicyFile;
   std::unique_ptr<rl::Trainer> trainer;
-  experiments::TrainRunSettings run;
+  pipeline::TrainRunSettings run;
   if (o.resume) {
     trainer = std::make_unique<rl::Trainer>(rl::Trainer::resume(checkpoint));
     checkAgainstCheckpoint(o, given, *trainer);
     try {
-      run = experiments::TrainRunSettings::fromJson(trainer->runOptions());
+      run = pipeline::TrainRunSettings::fromJson(trainer->runOptions());
     } catch (const std::invalid_argument& e) {
       throw InputError(checkpoint.string(), "run_options", e.what());
     }
@@ -342,7 +342,7 @@ int runTrain(const TrainOptions& o, const Given& given) {
   core::installStopHandlers();
   Progress progress("train");
   const nlohmann::json summary =
-      experiments::trainToFolder(*trainer, o.episodes, dir, run, [&] { showTraining(progress, *trainer, o.episodes); });
+      pipeline::trainToFolder(*trainer, o.episodes, dir, run, [&] { showTraining(progress, *trainer, o.episodes); });
   std::cout << summary.dump() << std::endl;
   if (summary.contains("incomplete")) {
     std::cerr << "gmaponet: train stopped by " << core::stopSignalName() << " after " << trainer->episodes() << " of "

@@ -14,8 +14,8 @@ void PlannerCliOptions::addOptions(CLI::App& app) {
                  "Learned planners: full or paper; exit 2 unless the policy was trained with it (default: its own)");
 }
 
-experiments::PlannerOptions PlannerCliOptions::resolve() const {
-  experiments::PlannerOptions o;
+pipeline::PlannerOptions PlannerCliOptions::resolve() const {
+  pipeline::PlannerOptions o;
   if (!connectivity.empty()) {
     try {
       o.connectivity = core::parseConnectivity(connectivity);

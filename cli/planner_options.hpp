@@ -6,7 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/voxel_grid.hpp"
-#include "experiments/planner_factory.hpp"
+#include "pipeline/planner_factory.hpp"
 
 namespace gmaponet::cli {
 
@@ -21,7 +21,7 @@ struct PlannerCliOptions {
 
   void addOptions(CLI::App& app);
   /// Throws core::InputError naming the option.
-  experiments::PlannerOptions resolve() const;
+  pipeline::PlannerOptions resolve() const;
   /// Throws core::InputError when --connectivity does not fit the grid (4/8 need 2D, 6/18/26 need 3D).
   void checkFits(const core::VoxelGrid& grid, const std::string& map) const;
 };

@@ -1,6 +1,6 @@
 #pragma once
 /// @file The version of the code a binary was built from, for records that must not be mixed across
-/// versions (sweep fingerprints, experiments/sweep.hpp).
+/// versions (sweep fingerprints, sweep/sweep.hpp).
 
 namespace gmaponet::core {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "sim/prediction.hpp"
+#include "traffic/prediction.hpp"
 
 namespace gmaponet::rl {
 
@@ -77,13 +77,13 @@ void GridEnv::reset(std::shared_ptr<const EpisodeMap> map) {
   if (map->closed_loop) {
     const ClosedLoopEpisode& loop = *map->closed_loop;
     if (map->start_time_s != 0.0) throw std::invalid_argument("closed-loop episodes start at time 0");
-    if (loop.sensing.map != sim::MapKnowledge::Known) {
+    if (loop.sensing.map != traffic::MapKnowledge::Known) {
       throw std::invalid_argument("closed-loop episodes need a known static map");
     }
     if (loop.traffic.movers.size() != map->world->movers().size()) {
       throw std::invalid_argument("closed-loop traffic must hold a track per mover of the world");
     }
-    for (const sim::MoverTrack& t : loop.traffic.movers) {
+    for (const traffic::MoverTrack& t : loop.traffic.movers) {
       if (t.lastStep() < settings_.maxStepsFor(map->world->grid())) {
         throw std::invalid_argument("closed-loop traffic tracks end before the step limit");
       }
@@ -91,7 +91,7 @@ void GridEnv::reset(std::shared_ptr<const EpisodeMap> map) {
     if (!map_ || map_->closed_loop != map->closed_loop) {
       movers_ = std::make_unique<core::MoverTimeline>(loop.traffic.timeline(*map->world));
     }
-    sensor_ = std::make_unique<sim::Sensor>(*map->world, loop.traffic, loop.sensing);
+    sensor_ = std::make_unique<traffic::Sensor>(*map->world, loop.traffic, loop.sensing);
   } else {
     if (!map_ || map_->world != map->world || map_->closed_loop) {
       movers_ = std::make_unique<core::MoverTimeline>(*map->world);
@@ -186,7 +186,7 @@ void GridEnv::predictNow() {
   }
   sensed_step_ = steps_;
   predicted_ = std::make_unique<core::World>(
-      sim::predictedWorld(sensor_->knownGrid(), sensor_->movers(), world.timeStep(), max_steps_, world.origin()));
+      traffic::predictedWorld(sensor_->knownGrid(), sensor_->movers(), world.timeStep(), max_steps_, world.origin()));
   predicted_movers_ = std::make_unique<core::MoverTimeline>(*predicted_);
 }
 

@@ -14,8 +14,8 @@
 #include "core/world.hpp"
 #include "rl/geodesic.hpp"
 #include "rl/observation.hpp"
-#include "sim/sensing.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/sensing.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::rl {
 
@@ -67,8 +67,8 @@ struct EnvSettings {
 /// senses them. The world's movers are then only their announcements (the traffic deviates from
 /// them); GridEnv reads them nowhere.
 struct ClosedLoopEpisode {
-  sim::Traffic traffic;          ///< the realised tracks, sampled at least to the step limit
-  sim::SensingSettings sensing;  ///< map Known only (the geodesic field is computed once per map)
+  traffic::Traffic traffic;          ///< the realised tracks, sampled at least to the step limit
+  traffic::SensingSettings sensing;  ///< map Known only (the geodesic field is computed once per map)
 };
 
 /// One map of an episode: world, start, goal and the goal's geodesic field, shared by the
@@ -118,8 +118,8 @@ struct StepResult {
 ///
 /// Closed loop (EpisodeMap::closed_loop set): moves are judged against the realised tracks, and the
 /// observation at step k is built exactly as sim::PolicyPilot builds it in `gmaponet fly`: the
-/// sensor's readings of steps 0…k (sim::Sensor, with the agent where it was at each step), turned
-/// into sim::predictedWorld (constant velocity, its clock starting at step k, horizon the step
+/// sensor's readings of steps 0…k (traffic::Sensor, with the agent where it was at each step), turned
+/// into traffic::predictedWorld (constant velocity, its clock starting at step k, horizon the step
 /// limit), and the observation of that world at its time 0. The shield's check
 /// (actionHitsMover) then asks the same predicted world, as the simulator's shielded policy does.
 /// Nothing after step k is read: the tracks are sampled by the sensor at steps k and k − 1 only.
@@ -165,7 +165,7 @@ class GridEnv {
   std::shared_ptr<const EpisodeMap> map_;
   std::unique_ptr<core::MoverTimeline> movers_;  ///< the truth: the world's movers, or the realised tracks
   // Closed loop only: the sensor, the last step it sensed, and the world predicted at that step.
-  std::unique_ptr<sim::Sensor> sensor_;
+  std::unique_ptr<traffic::Sensor> sensor_;
   int sensed_step_ = -1;
   std::unique_ptr<core::World> predicted_;
   std::unique_ptr<core::MoverTimeline> predicted_movers_;

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "core/builtin_scenarios.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::rl {
 
@@ -13,7 +13,7 @@ void ClosedLoopSource::validate() const {
   if (!(noncooperative_share >= 0.0 && noncooperative_share <= 1.0)) {
     throw std::invalid_argument("closed_loop.noncooperative_share must lie in [0, 1]");
   }
-  sim::SensingSettings sensing;
+  traffic::SensingSettings sensing;
   sensing.radius_cells = sensing_radius_cells;
   try {
     sensing.validate();
@@ -155,11 +155,11 @@ std::shared_ptr<const EpisodeMap> EpisodeMaps::withTraffic(std::shared_ptr<const
                                                            std::uint64_t seed) const {
   const ClosedLoopSource& c = source_.closed_loop;
   auto loop = std::make_shared<ClosedLoopEpisode>();
-  loop->sensing.map = sim::MapKnowledge::Known;
+  loop->sensing.map = traffic::MapKnowledge::Known;
   loop->sensing.radius_cells = c.sensing_radius_cells;
   loop->traffic =
-      sim::simulateTraffic(*map->world, sim::DeviationSettings::fromLevel(c.deviation, c.noncooperative_share),
-                           env_.maxStepsFor(map->world->grid()), seed);
+      traffic::simulateTraffic(*map->world, traffic::DeviationSettings::fromLevel(c.deviation, c.noncooperative_share),
+                               env_.maxStepsFor(map->world->grid()), seed);
   auto out = std::make_shared<EpisodeMap>(*map);  // shares the world; copies the field
   out->closed_loop = std::move(loop);
   return out;

@@ -21,11 +21,11 @@ enum class MapStream : std::uint64_t { Training = 0x7472616eULL, Evaluation = 0x
 /// announced motion, and the policy sees them only as the closed-loop simulator's planners do (the
 /// broadcast or sensed positions and last-step velocities, extrapolated at constant velocity; never
 /// their future). Rewards and collisions are judged against the realised tracks. The static map is
-/// known (sim::MapKnowledge::Known). Off: the world's movers, whose whole future the observation reads
+/// known (traffic::MapKnowledge::Known). Off: the world's movers, whose whole future the observation reads
 /// (the open-loop training of the shipped policy).
 struct ClosedLoopSource {
   bool enabled = false;
-  double deviation = 1.0;             ///< sim::DeviationSettings::fromLevel, [0, 1] (gmaponet fly --deviation)
+  double deviation = 1.0;             ///< traffic::DeviationSettings::fromLevel, [0, 1] (gmaponet fly --deviation)
   double noncooperative_share = 0.2;  ///< share of movers that broadcast nothing, [0, 1] (fly --noncooperative)
   double sensing_radius_cells = 3.0;  ///< where silent movers become visible, >= 2 (fly --sensing-radius-cells)
 

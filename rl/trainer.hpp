@@ -103,7 +103,7 @@ class Trainer {
   std::string checkpointBytes() const;
 
   /// Options of the command that runs the trainer and shape the run without changing what it
-  /// learns (e.g. the checkpoint interval of experiments::trainToFolder): kept in the checkpoint
+  /// learns (e.g. the checkpoint interval of pipeline::trainToFolder): kept in the checkpoint
   /// as given and restored by resume(), so that a resumed run keeps them. Empty (null) by default
   /// and for checkpoints written before they were kept.
   void setRunOptions(nlohmann::json options);
@@ -124,7 +124,7 @@ class Trainer {
   std::uint64_t envSteps() const;
   /// Wall time spent in train() by this object, seconds. Not in the checkpoint (whose bytes depend
   /// only on the run); a trainer resumed from a checkpoint written before that starts from the time
-  /// it recorded. experiments::trainToFolder sums the time over resumed runs in its folder.
+  /// it recorded. pipeline::trainToFolder sums the time over resumed runs in its folder.
   double wallSeconds() const;
   /// Of the wall time in this process: seconds spent collecting rollouts and in updates.
   double rolloutSeconds() const;

@@ -3,7 +3,7 @@
 
     scripts/study_tables.py exp/paper exp/full > tables.md
 
-Reads results.csv of each study folder (written by `gmaponet experiment`, experiments/study_report.hpp)
+Reads results.csv of each study folder (written by `gmaponet experiment`, study/study_report.hpp)
 and prints one markdown table per table/figure of the paper: for every algorithm and NE, each metric
 as ours in each folder's observation mode (mean [95 % interval over seeds, the method results.csv's
 `interval` column names: Student t; for OASR and success the episodes' pooled rate with a Wilson

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "sim/hindsight.hpp"
-#include "sim/seeds.hpp"
+#include "traffic/seeds.hpp"
 
 namespace gmaponet::sim {
 
@@ -58,26 +58,28 @@ int hoverCount(const std::vector<core::Cell>& cells) {
 }  // namespace
 
 std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const CampaignSettings& settings,
-                                const CampaignProgress& progress) {
+                                const PilotMaker& make_pilot, const CampaignProgress& progress) {
   settings.validate();
   std::vector<std::unique_ptr<Pilot>> pilots;
-  for (const auto& name : settings.planners) pilots.push_back(makePilot(name, settings.pilots));
+  for (const auto& name : settings.planners) pilots.push_back(make_pilot(name, settings.pilots));
   std::vector<FlyRow> rows;
   const std::size_t total = families.size() * static_cast<std::size_t>(settings.episodes) * pilots.size();
   std::size_t done = 0;
   for (const Family& family : families) {
-    const DeviationSettings deviation = DeviationSettings::fromLevel(family.deviation, settings.noncooperative_share);
+    const traffic::DeviationSettings deviation =
+        traffic::DeviationSettings::fromLevel(family.deviation, settings.noncooperative_share);
     for (int e = 0; e < settings.episodes; ++e) {
       const auto [scenario, map_seed] = family.scenario(e);
       const std::uint64_t traffic_seed = settings.seed + static_cast<std::uint64_t>(e);
       const core::VoxelGrid& grid = scenario.world.grid();
       const int max_steps = settings.flight.maxStepsFor(grid);
-      const Traffic traffic = simulateTraffic(scenario.world, deviation, max_steps, traffic_seed);
+      const traffic::Traffic traffic = traffic::simulateTraffic(scenario.world, deviation, max_steps, traffic_seed);
       const Mission mission{scenario.name, &scenario.world, scenario.start, scenario.goal};
       const HindsightOptimum best =
           hindsightOptimum(mission, traffic, settings.flight.connectivityFor(grid), max_steps);
       for (auto& pilot : pilots) {
-        const FlightResult f = fly(mission, traffic, *pilot, settings.flight, mixSeed(traffic_seed, 0x70696c6f74ULL));
+        const FlightResult f =
+            fly(mission, traffic, *pilot, settings.flight, traffic::mixSeed(traffic_seed, 0x70696c6f74ULL));
         FlyRow r;
         r.planner = pilot->name();
         r.family = family.label;

@@ -24,7 +24,7 @@
 #include "core/scenario.hpp"
 #include "sim/flight.hpp"
 #include "sim/pilots.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::sim {
 
@@ -128,10 +128,14 @@ struct FlySummary {
 /// Progress: (flights done, flights in total).
 using CampaignProgress = std::function<void(std::size_t, std::size_t)>;
 
-/// Flies every planner on every episode of every family. Throws core::InputError for unknown
-/// planners or a bad policy, std::invalid_argument for invalid settings.
+/// Builds the pilot of a planner's name: pipeline::makePilot, the one planner registry.
+using PilotMaker = std::function<std::unique_ptr<Pilot>(const std::string& name, const PilotOptions& options)>;
+
+/// Flies every planner on every episode of every family, each planner's pilot built by `make_pilot`.
+/// Throws what `make_pilot` throws (core::InputError for unknown planners or a bad policy),
+/// std::invalid_argument for invalid settings.
 std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const CampaignSettings& settings,
-                                const CampaignProgress& progress = {});
+                                const PilotMaker& make_pilot, const CampaignProgress& progress = {});
 
 /// Per planner over all rows (family empty), then per planner and family, in the order met.
 std::vector<FlySummary> summarize(const std::vector<FlyRow>& rows);

@@ -9,8 +9,8 @@
 
 #include "core/reachability.hpp"
 #include "sim/pilots.hpp"
-#include "sim/prediction.hpp"
-#include "sim/seeds.hpp"
+#include "traffic/prediction.hpp"
+#include "traffic/seeds.hpp"
 
 namespace gmaponet::sim {
 
@@ -94,8 +94,8 @@ double threadCpuMs() {
 
 // The mover that makes the move collide by the rule of core::moveCollidesWithMovers: one whose box
 // covers the target or a bounding-box cell at arrival, else one that swaps cells with the vehicle.
-std::size_t moverHit(const Traffic& traffic, const core::World& world, const Cell& from, const core::Move& move,
-                     double t0_s) {
+std::size_t moverHit(const traffic::Traffic& traffic, const core::World& world, const Cell& from,
+                     const core::Move& move, double t0_s) {
   const double cs = world.cellSize();
   const double t1 = t0_s + world.timeStep();
   const Cell to{from.x + move.dx, from.y + move.dy, from.z + move.dz};
@@ -126,7 +126,7 @@ void checkPlan(const std::vector<Cell>& plan, const Cell& agent, core::Connectiv
 
 }  // namespace
 
-FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
+FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
                  std::uint64_t seed, const FlightObserver& observer) {
   settings.validate();
   const core::World& truth = *mission.world;
@@ -148,7 +148,7 @@ FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, c
   const double safety_m = settings.safety_radius_cells * cs;
   const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
 
-  Sensor sensor(truth, traffic, settings.sensing);
+  traffic::Sensor sensor(truth, traffic, settings.sensing);
   core::MoverTimeline real = traffic.timeline(truth);
   pilot.reset();
   FlightResult result;
@@ -160,7 +160,7 @@ FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, c
   for (int k = 0; k < max_steps && !ended; ++k) {
     const Vec3 uav = grid.center(agent);
     const bool changed = sensor.sense(k, uav);
-    const core::World seen = predictedWorld(sensor.knownGrid(), sensor.movers(), dt, horizon, truth.origin());
+    const core::World seen = traffic::predictedWorld(sensor.knownGrid(), sensor.movers(), dt, horizon, truth.origin());
     PilotInput in;
     in.world = &seen;
     in.agent = agent;
@@ -170,7 +170,7 @@ FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, c
     in.held_plan = &plan;
     in.map_changed = changed;
     in.budget_ms = settings.time_per_step_ms;
-    in.seed = mixSeed(seed, static_cast<std::uint64_t>(k));
+    in.seed = traffic::mixSeed(seed, static_cast<std::uint64_t>(k));
     const double cpu0 = threadCpuMs();
     const auto wall0 = std::chrono::steady_clock::now();
     PilotDecision d = pilot.decide(in);
@@ -209,7 +209,7 @@ FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, c
     }
     double separation = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < traffic.movers.size(); ++i) {
-      const MoverTrack& t = traffic.movers[i];
+      const traffic::MoverTrack& t = traffic.movers[i];
       separation = std::min(separation, closestApproach(uav, grid.center(next), t.at(k), t.at(k + 1), t.half_extent_m));
     }
     rec.min_separation_m = separation;

@@ -3,8 +3,8 @@
 /// from what the UAV knows, against the realised traffic.
 ///
 /// At every step k (time k · timeStep() from the start):
-/// 1. sense (sim/sensing.hpp): the known static map and the movers' broadcast or sensed states;
-/// 2. predict (sim/prediction.hpp): the world the pilot sees, its clock starting now;
+/// 1. sense (traffic/sensing.hpp): the known static map and the movers' broadcast or sensed states;
+/// 2. predict (traffic/prediction.hpp): the world the pilot sees, its clock starting now;
 /// 3. decide: the pilot keeps the plan being flown or hands over a new one. The time of the call is
 ///    measured as CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID; wall time is recorded
 ///    beside it): on a shared machine the thread's CPU time does not count the time other processes
@@ -29,8 +29,8 @@
 #include "core/grid_moves.hpp"
 #include "core/world.hpp"
 #include "sim/pilot.hpp"
-#include "sim/sensing.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/sensing.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::sim {
 
@@ -44,7 +44,7 @@ struct Mission {
 
 /// How a flight is run.
 struct FlightSettings {
-  SensingSettings sensing;
+  traffic::SensingSettings sensing;
   std::optional<core::Connectivity> connectivity;  ///< the UAV's moves; empty: 8 in 2D, 26 in 3D
   int max_steps = 0;                               ///< step limit; 0: 4 · (nx + ny + nz), the training environment's
   double time_per_step_ms = 0.0;                   ///< per-step decision budget, thread CPU time (0: none)
@@ -115,7 +115,7 @@ using FlightObserver = std::function<void(int step, const PilotInput& input, con
 /// at least to the step limit). `seed` seeds randomised pilots (mixed with the step). Throws
 /// std::invalid_argument on invalid settings, a start or goal that is not statically free, or a
 /// pilot that hands over a plan whose first cell is not the UAV's or whose steps are not single moves.
-FlightResult fly(const Mission& mission, const Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
+FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
                  std::uint64_t seed, const FlightObserver& observer = {});
 
 /// Closest distance, over one step, between a point moving linearly from a0 to a1 and a box moving

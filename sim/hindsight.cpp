@@ -4,8 +4,8 @@
 
 namespace gmaponet::sim {
 
-HindsightOptimum hindsightOptimum(const Mission& mission, const Traffic& traffic, core::Connectivity connectivity,
-                                  int max_steps) {
+HindsightOptimum hindsightOptimum(const Mission& mission, const traffic::Traffic& traffic,
+                                  core::Connectivity connectivity, int max_steps) {
   baselines::AStarSettings s;
   s.connectivity = connectivity;
   s.time_aware = true;

@@ -8,7 +8,7 @@
 #include "core/grid_moves.hpp"
 #include "core/planner.hpp"
 #include "sim/flight.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::sim {
 
@@ -22,7 +22,7 @@ struct HindsightOptimum {
 
 /// baselines::AStar (time-aware, the given connectivity, horizon `max_steps`) on the mission's
 /// static map against traffic.timeline(): the movers exactly as they really moved.
-HindsightOptimum hindsightOptimum(const Mission& mission, const Traffic& traffic, core::Connectivity connectivity,
-                                  int max_steps);
+HindsightOptimum hindsightOptimum(const Mission& mission, const traffic::Traffic& traffic,
+                                  core::Connectivity connectivity, int max_steps);
 
 }  // namespace gmaponet::sim

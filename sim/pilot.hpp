@@ -18,7 +18,7 @@ namespace gmaponet::sim {
 
 /// What a pilot sees at one step.
 struct PilotInput {
-  /// The known static map and the predicted movers (sim/prediction.hpp); time 0 is now.
+  /// The known static map and the predicted movers (traffic/prediction.hpp); time 0 is now.
   const core::World* world = nullptr;
   core::Cell agent;
   core::Cell goal;

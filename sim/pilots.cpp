@@ -301,7 +301,9 @@ class ContinuousPilot : public Pilot {
   Factory factory_;
 };
 
-std::unique_ptr<Pilot> policyPilot(const PilotOptions& o, bool shield) {
+}  // namespace
+
+std::unique_ptr<Pilot> makePolicyPilot(const PilotOptions& o, bool shield) {
   if (o.policy_dir.empty()) {
     throw core::InputError("command line", "--policy",
                            "the gmaponet planners need a policy folder (e.g. models/gmaponet-3d)");
@@ -314,62 +316,36 @@ std::unique_ptr<Pilot> policyPilot(const PilotOptions& o, bool shield) {
   return std::make_unique<PolicyPilot>(std::move(policy), shield);
 }
 
-using PilotFactory = std::function<std::unique_ptr<Pilot>(const PilotOptions&)>;
-
-const std::vector<std::pair<std::string, PilotFactory>>& registry() {
-  static const std::vector<std::pair<std::string, PilotFactory>> table = {
-      {"gmaponet", [](const PilotOptions& o) { return policyPilot(o, false); }},
-      {"gmaponet_shield", [](const PilotOptions& o) { return policyPilot(o, true); }},
-      {"astar_replan", [](const PilotOptions& o) { return std::make_unique<AStarReplanPilot>(o); }},
-      {"astar_static", [](const PilotOptions& o) { return std::make_unique<StaticAStarPilot>(o); }},
-      {"apf",
-       [](const PilotOptions& o) {
-         return std::make_unique<ContinuousPilot>("apf", o, [o](const PilotInput& in) {
-           baselines::ApfSettings s;
-           s.connectivity = o.connectivity;
-           s.seed = in.seed;
-           // The loop flies the descent itself, cell by cell; pruning its trace would only cost time
-           // (and it is not bounded by the time budget).
-           s.prune = false;
-           if (in.budget_ms > 0.0) s.time_budget_ms = in.budget_ms;
-           return std::make_unique<baselines::ApfPlanner>(s);
-         });
-       }},
-      {"rrtstar",
-       [](const PilotOptions& o) {
-         return std::make_unique<ContinuousPilot>("rrtstar", o, [o](const PilotInput& in) {
-           baselines::OmplSettings s;
-           s.algorithm = baselines::OmplAlgorithm::RRTstar;
-           s.seed = in.seed;
-           s.time_budget_ms = in.budget_ms > 0.0 ? 0.8 * in.budget_ms : o.sampling_budget_ms;
-           s.max_iterations = o.sampling_max_iterations;
-           return std::make_unique<baselines::OmplPlanner>(s);
-         });
-       }},
-  };
-  return table;
+std::unique_ptr<Pilot> makeAStarReplanPilot(const PilotOptions& o) {
+  return std::make_unique<AStarReplanPilot>(o);
 }
 
-}  // namespace
-
-std::vector<std::string> pilotNames() {
-  std::vector<std::string> names;
-  for (const auto& [name, factory] : registry()) names.push_back(name);
-  return names;
+std::unique_ptr<Pilot> makeStaticAStarPilot(const PilotOptions& o) {
+  return std::make_unique<StaticAStarPilot>(o);
 }
 
-std::unique_ptr<Pilot> makePilot(const std::string& name, const PilotOptions& options) {
-  try {
-    options.validate();
-  } catch (const std::invalid_argument& e) {
-    throw core::InputError("command line", "--planners", e.what());
-  }
-  for (const auto& [known, factory] : registry()) {
-    if (known == name) return factory(options);
-  }
-  std::string list;
-  for (const auto& n : pilotNames()) list += (list.empty() ? "" : ", ") + n;
-  throw core::InputError("command line", "--planners", "unknown planner '" + name + "' (choose from " + list + ")");
+std::unique_ptr<Pilot> makeApfPilot(const PilotOptions& o) {
+  return std::make_unique<ContinuousPilot>("apf", o, [o](const PilotInput& in) {
+    baselines::ApfSettings s;
+    s.connectivity = o.connectivity;
+    s.seed = in.seed;
+    // The loop flies the descent itself, cell by cell; pruning its trace would only cost time
+    // (and it is not bounded by the time budget).
+    s.prune = false;
+    if (in.budget_ms > 0.0) s.time_budget_ms = in.budget_ms;
+    return std::make_unique<baselines::ApfPlanner>(s);
+  });
+}
+
+std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& o) {
+  return std::make_unique<ContinuousPilot>("rrtstar", o, [o](const PilotInput& in) {
+    baselines::OmplSettings s;
+    s.algorithm = baselines::OmplAlgorithm::RRTstar;
+    s.seed = in.seed;
+    s.time_budget_ms = in.budget_ms > 0.0 ? 0.8 * in.budget_ms : o.sampling_budget_ms;
+    s.max_iterations = o.sampling_max_iterations;
+    return std::make_unique<baselines::OmplPlanner>(s);
+  });
 }
 
 }  // namespace gmaponet::sim

@@ -1,5 +1,6 @@
 #pragma once
-/// @file The planners of the closed loop, by name — the one place that knows every Pilot.
+/// @file The planners of the closed loop. Their names are given in the one planner registry
+/// (pipeline/planner_factory.hpp), which builds them with the functions at the end of this file.
 ///
 /// - `gmaponet`, `gmaponet_shield`: the learned policy decides one move per step from its
 ///   observation of the predicted world (rl::Policy::decide; its lookahead features read the
@@ -67,12 +68,14 @@ struct PilotOptions {
   void validate() const;
 };
 
-/// Names accepted by makePilot(), in display order.
-std::vector<std::string> pilotNames();
-
-/// Builds a pilot. Throws core::InputError("command line", "--planners" / "--policy", …) for an
-/// unknown name or a learned pilot without a policy, and the policy loader's error for a bad one.
-std::unique_ptr<Pilot> makePilot(const std::string& name, const PilotOptions& options);
+/// The pilots, each built from the options (the registry in pipeline/planner_factory.hpp gives them
+/// their names). Each throws core::InputError("command line", "--policy", …) for a learned pilot
+/// without a policy, and the policy loader's error for a bad one.
+std::unique_ptr<Pilot> makePolicyPilot(const PilotOptions& options, bool shield);  ///< gmaponet[_shield]
+std::unique_ptr<Pilot> makeAStarReplanPilot(const PilotOptions& options);          ///< astar_replan
+std::unique_ptr<Pilot> makeStaticAStarPilot(const PilotOptions& options);          ///< astar_static
+std::unique_ptr<Pilot> makeApfPilot(const PilotOptions& options);                  ///< apf
+std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& options);              ///< rrtstar
 
 /// The move from `from` to the adjacent (or equal: hovering) cell `to` under the connectivity, or
 /// null when no single move connects them.

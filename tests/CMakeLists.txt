@@ -73,7 +73,7 @@ gmaponet_test_suite(rl_tests
 # so the BLAS and ATen kernels are pinned to ones every x86-64 machine with AVX2 runs.
 gmaponet_test_suite(rl_golden_tests
   SOURCES rl/golden_trace_test.cpp
-  LIBS gmaponet::experiments
+  LIBS gmaponet::pipeline
   ENVIRONMENT OPENBLAS_CORETYPE=Haswell ATEN_CPU_CAPABILITY=avx2)
 
 if(TARGET gmaponet)
@@ -84,12 +84,15 @@ if(TARGET gmaponet)
   add_dependencies(rl_cli_tests gmaponet)
 endif()
 
+gmaponet_test_suite(traffic_tests
+  SOURCES traffic/traffic_test.cpp
+  LIBS gmaponet::traffic)
+
 gmaponet_test_suite(sim_tests
   SOURCES
     sim/closed_loop_training_test.cpp
     sim/flight_test.cpp
-    sim/traffic_test.cpp
-  LIBS gmaponet::sim)
+  LIBS gmaponet::sim gmaponet::pipeline)
 
 if(TARGET gmaponet)
   gmaponet_test_suite(sim_cli_tests
@@ -105,16 +108,12 @@ gmaponet_test_suite(logistics_tests
     logistics/hgs_test.cpp
     logistics/router_test.cpp
     logistics/solomon_test.cpp
-  LIBS gmaponet::logistics gmaponet::experiments)
+  LIBS gmaponet::logistics gmaponet::delivery)
 
-gmaponet_test_suite(experiments_tests
-  SOURCES
-    experiments/fleet_test.cpp
-    experiments/leg_test.cpp
-    experiments/study_stats_test.cpp
-    experiments/study_test.cpp
-    experiments/sweep_test.cpp
-  LIBS gmaponet::experiments)
+gmaponet_test_suite(sweep_tests SOURCES sweep/sweep_test.cpp LIBS gmaponet::sweep gmaponet::pipeline gmaponet::study)
+gmaponet_test_suite(pipeline_tests SOURCES pipeline/leg_test.cpp pipeline/planner_registry_test.cpp LIBS gmaponet::pipeline)
+gmaponet_test_suite(study_tests SOURCES study/study_stats_test.cpp study/study_test.cpp LIBS gmaponet::study)
+gmaponet_test_suite(delivery_tests SOURCES delivery/fleet_test.cpp LIBS gmaponet::delivery)
 
 gmaponet_test_suite(opt_tests
   SOURCES
@@ -171,3 +170,7 @@ endif()
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(PlotScript.DrawsEveryFigureAndRejectsBadInput PROPERTIES TIMEOUT 120)
+
+# Folders are layers: every #include of the tree against docs/layers.txt (no library needed).
+gmaponet_test_suite(architecture_tests
+  SOURCES architecture/layer_check.cpp architecture/layers_test.cpp)

@@ -80,7 +80,7 @@ nlohmann::json rowsWithoutWallTime(const std::string& run_json) {
   return rows;
 }
 
-// Every shard count 1..7 is checked on the unit lists themselves (experiments_tests, Sweep.*); here
+// Every shard count 1..7 is checked on the unit lists themselves (sweep_tests, Sweep.*); here
 // the command's --list-units --shard goes through the same partition (each call is a process start).
 TEST(ShardCli, ListUnitsOfTheShardsPartitionTheUnitList) {
   TempDir tmp;

@@ -9,7 +9,7 @@
 #include "core/builtin_scenarios.hpp"
 #include "core/error.hpp"
 #include "core/export/flight_formats.hpp"
-#include "experiments/delivery.hpp"
+#include "delivery/delivery.hpp"
 #include "logistics/delivery.hpp"
 #include "tests/test_util.hpp"
 
@@ -54,9 +54,9 @@ TEST(DeliveryJson, RoundTripAndFieldErrors) {
   }
 }
 
-void expectConsistent(const experiments::DeliveryReport& r, const logistics::DeliveryInstance& d,
-                      const experiments::DeliverySettings& settings) {
-  ASSERT_EQ(r.status, experiments::DeliveryStatus::Solved) << r.message;
+void expectConsistent(const delivery::DeliveryReport& r, const logistics::DeliveryInstance& d,
+                      const delivery::DeliverySettings& settings) {
+  ASSERT_EQ(r.status, delivery::DeliveryStatus::Solved) << r.message;
   EXPECT_TRUE(r.all_valid);
   std::multiset<std::string> served;
   for (const auto& s : r.sorties) {
@@ -90,16 +90,16 @@ void expectConsistent(const experiments::DeliveryReport& r, const logistics::Del
 
 TEST(Delivery, SolvesASmallInstanceWithMovingObstacles) {
   const auto d = logistics::deliveryFromJson(smallInstance(), "i.json");
-  const experiments::DeliverySettings settings;  // A* legs smoothed by Ipopt
-  const auto r = experiments::solveDelivery(d, settings);
+  const delivery::DeliverySettings settings;  // A* legs smoothed by Ipopt
+  const auto r = delivery::solveDelivery(d, settings);
   expectConsistent(r, d, settings);
   EXPECT_GE(r.sorties.size(), 2u);  // 5 kg of parcels, 3 kg per sortie
   EXPECT_GT(r.total.energy, 0.0);
   for (const auto& l : r.legs) EXPECT_EQ(l.smootherStatus(), "solved");
   // Smoothing lowers eq 32 against flying the coarse legs as planned.
-  experiments::DeliverySettings coarse;
+  delivery::DeliverySettings coarse;
   coarse.smoother = "none";
-  const auto c = experiments::solveDelivery(d, coarse);
+  const auto c = delivery::solveDelivery(d, coarse);
   expectConsistent(c, d, coarse);
   EXPECT_LT(r.total.total(), c.total.total());
 }
@@ -117,13 +117,13 @@ TEST(Delivery, CvrplibInstanceOnThePaperFlightArea) {
     cells.insert({c.cell.x, c.cell.y, c.cell.z});
   }
   EXPECT_EQ(cells.size(), 16u);  // distinct drop points
-  experiments::DeliverySettings s;
+  delivery::DeliverySettings s;
   s.router.ruin_iterations = 500;
-  const auto r = experiments::solveDelivery(d, s);
+  const auto r = delivery::solveDelivery(d, s);
   expectConsistent(r, d, s);
   EXPECT_GE(r.makespan_s, 0.0);
   // Same settings, same answer.
-  EXPECT_DOUBLE_EQ(experiments::solveDelivery(d, s).total.total(), r.total.total());
+  EXPECT_DOUBLE_EQ(delivery::solveDelivery(d, s).total.total(), r.total.total());
 }
 
 // Deadlines and windows in the delivery JSON: round trip, and each bad value names its field.
@@ -179,8 +179,8 @@ TEST(Delivery, MtcrMatchesTheFlownArrivalTimes) {
   j["customers"][2]["deadline_s"] = 1e4;    // always kept
   j["customers"][3]["deadline_s"] = 60.0;
   const auto d = logistics::deliveryFromJson(j, "i.json");
-  const experiments::DeliverySettings settings;
-  const auto r = experiments::solveDelivery(d, settings);
+  const delivery::DeliverySettings settings;
+  const auto r = delivery::solveDelivery(d, settings);
   expectConsistent(r, d, settings);
   int with = 0, on_time = 0;
   double lateness = 0.0;
@@ -203,7 +203,7 @@ TEST(Delivery, MtcrMatchesTheFlownArrivalTimes) {
   EXPECT_DOUBLE_EQ(r.timeliness.mtcr, on_time / 3.0);
   ASSERT_FALSE(r.timeliness.late.empty());
   EXPECT_EQ(r.timeliness.late.front(), "a");
-  const nlohmann::json j_out = experiments::toJson(r, d, settings);
+  const nlohmann::json j_out = delivery::toJson(r, d, settings);
   EXPECT_DOUBLE_EQ(j_out.at("mtcr").get<double>(), r.timeliness.mtcr);
   EXPECT_EQ(j_out.at("timeliness").at("on_time").get<int>(), on_time);
   RecordProperty("mtcr", std::to_string(r.timeliness.mtcr));
@@ -218,8 +218,8 @@ TEST(Delivery, DropsKeepTheirWindows) {
   j["customers"][1]["window_s"] = {400.0, 900.0};  // opens long after b can be reached
   j["customers"][3]["window_s"] = {0.0, 600.0};
   const auto d = logistics::deliveryFromJson(j, "i.json");
-  const experiments::DeliverySettings settings;
-  const auto r = experiments::solveDelivery(d, settings);
+  const delivery::DeliverySettings settings;
+  const auto r = delivery::solveDelivery(d, settings);
   expectConsistent(r, d, settings);
   EXPECT_EQ(r.timeliness.with_window, 2);
   EXPECT_EQ(r.timeliness.window_violations, 0);
@@ -239,7 +239,7 @@ TEST(Delivery, DropsKeepTheirWindows) {
         if (s.flight.times_s[arrival] < c.window_s->earliest - 1e-9) {
           ++waited;
           EXPECT_EQ(s.flight.positions_m[arrival], s.flight.positions_m[s.drops[k]]);
-          const auto track = experiments::sortieTrack(s, d);
+          const auto track = delivery::sortieTrack(s, d);
           const auto items = core::io::missionItems(track, core::io::MissionSettings{});
           // ... hold for the window, arrival waypoint, drop-hold waypoint, release.
           std::size_t release = 0, seen = 0;  // the release of drop k: the (k+1)-th gripper command
@@ -270,7 +270,7 @@ TEST(Delivery, ImpossibleWindowIsAnInputErrorNamingTheCustomer) {
   j["customers"][0]["window_s"] = {0.0, latest};
   const auto d = logistics::deliveryFromJson(j, "i.json");
   try {
-    (void)experiments::solveDelivery(d, experiments::DeliverySettings{});
+    (void)delivery::solveDelivery(d, delivery::DeliverySettings{});
     ADD_FAILURE() << "window [0, " << latest << "] accepted";
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("i.json"), std::string::npos) << e.what();

@@ -151,7 +151,7 @@ TEST(CliFlight, InfeasibleSmoothingExitsOneAndWritesNoFlightFiles) {
   EXPECT_FALSE(fs::exists(out + "/mission.waypoints"));
 }
 
-// The smoothing-failure rule of the leg pipeline (experiments/leg.hpp), asserted in every command
+// The smoothing-failure rule of the leg pipeline (pipeline/leg.hpp), asserted in every command
 // that flies legs: the leg fails (exit 1), its fallback (the coarse path flown as planned) is
 // reported with what it breaks, and no flight file is written from it. The world's flight layer
 // (z = 75 m) lies below the eq 33 band (80 m above the ground): A* plans, the smoother finds no

@@ -34,7 +34,7 @@
 
 #include "core/error.hpp"
 #include "core/output_files.hpp"
-#include "experiments/evaluate.hpp"
+#include "pipeline/evaluate.hpp"
 #include "rl/episode_source.hpp"
 #include "rl/metrics.hpp"
 #include "rl/policy.hpp"
@@ -240,7 +240,7 @@ TEST(RlGoldenCheckpoints, AnEarlierDqnCheckpointLoadsAsAPolicyButDoesNotResume) 
   }
 }
 
-std::string evalLines(const experiments::EvalSummary& s) {
+std::string evalLines(const pipeline::EvalSummary& s) {
   std::ostringstream os;
   os << "success_rate " << exact(s.success_rate) << "\ncollision_rate " << exact(s.collision_rate) << "\nspl "
      << exact(s.spl) << "\nmean_steps " << exact(s.mean_steps) << "\nreference_missing " << s.reference_missing
@@ -267,10 +267,10 @@ TEST(RlGoldenShippedPolicy, LoadsAndEvaluatesAsCommitted) {
   RolloutOptions shield;
   shield.shield = true;
   const std::string text = "# models/gmaponet-3d, evaluation episodes 0-19 (seed 3) of " + family.describe() +
-                           "\n[greedy]\n" + evalLines(experiments::evaluatePolicy(shipped, family, 20, 3)) +
+                           "\n[greedy]\n" + evalLines(pipeline::evaluatePolicy(shipped, family, 20, 3)) +
                            "[greedy with shield]\n" +
-                           evalLines(experiments::evaluatePolicy(shipped, family, 20, 3, {}, shield)) + "[paper-3d]\n" +
-                           evalLines(experiments::evaluatePolicy(shipped, rltest::builtin("paper-3d"), 1, 1));
+                           evalLines(pipeline::evaluatePolicy(shipped, family, 20, 3, {}, shield)) + "[paper-3d]\n" +
+                           evalLines(pipeline::evaluatePolicy(shipped, rltest::builtin("paper-3d"), 1, 1));
   expectGolden("shipped_eval", text);
 }
 

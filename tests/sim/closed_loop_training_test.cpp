@@ -42,7 +42,7 @@ rl::Policy untrainedPaperPolicy() {
 }
 
 std::shared_ptr<const rl::EpisodeMap> closedLoopMap(const std::shared_ptr<const core::Scenario>& sc,
-                                                    core::Connectivity conn, const Traffic& traffic,
+                                                    core::Connectivity conn, const traffic::Traffic& traffic,
                                                     double sensing_radius_cells) {
   const std::shared_ptr<const core::World> world(sc, &sc->world);
   auto map = std::make_shared<rl::EpisodeMap>(*rl::makeEpisodeMap(world, sc->start, sc->goal, conn));
@@ -81,7 +81,8 @@ TEST(ClosedLoopTraining, TheEnvironmentFliesWhatTheSimulatorFlies) {
       FlightSettings fs;
       fs.sensing.radius_cells = 3.0;
       const int steps = fs.maxStepsFor(sc->world.grid());
-      const Traffic traffic = simulateTraffic(sc->world, DeviationSettings::fromLevel(1.0, 0.5), steps, seed);
+      const traffic::Traffic traffic =
+          traffic::simulateTraffic(sc->world, traffic::DeviationSettings::fromLevel(1.0, 0.5), steps, seed);
       const auto map = closedLoopMap(sc, policy.config().connectivity, traffic, fs.sensing.radius_cells);
       const Mission mission{sc->name, &sc->world, sc->start, sc->goal};
       for (bool shield : {false, true}) {
@@ -114,18 +115,20 @@ TEST(ClosedLoopTraining, TheObservationNeverReadsTheMoversFuture) {
   rl::EnvSettings env;
   const rl::WindowSpec window(core::Connectivity::TwentySix, env.observation, env.hover);
   const int steps = env.maxStepsFor(sc->world.grid());
-  const Traffic a = simulateTraffic(sc->world, DeviationSettings::fromLevel(1.0, 0.3), steps, 5);
-  const Traffic other = simulateTraffic(sc->world, DeviationSettings::fromLevel(1.0, 0.3), steps, 6);
+  const traffic::Traffic a =
+      traffic::simulateTraffic(sc->world, traffic::DeviationSettings::fromLevel(1.0, 0.3), steps, 5);
+  const traffic::Traffic other =
+      traffic::simulateTraffic(sc->world, traffic::DeviationSettings::fromLevel(1.0, 0.3), steps, 6);
   int changes_seen = 0;
   for (rl::ObservationMode mode : {rl::ObservationMode::Full, rl::ObservationMode::Paper}) {
     env.observation.mode = mode;
     for (int cut : {0, 1, 3}) {
-      Traffic b = a;
+      traffic::Traffic b = a;
       for (std::size_t i = 0; i < b.movers.size(); ++i) {
         for (int k = cut + 1; k <= steps; ++k)
           b.movers[i].positions_m[static_cast<std::size_t>(k + 1)] = other.movers[i].at(k);
       }
-      const auto observations = [&](const Traffic& t) {
+      const auto observations = [&](const traffic::Traffic& t) {
         rl::GridEnv e(env, window);
         e.reset(closedLoopMap(sc, core::Connectivity::TwentySix, t, 3.0));
         std::vector<std::vector<float>> out;

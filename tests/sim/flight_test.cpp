@@ -10,6 +10,7 @@
 
 #include "baselines/astar.hpp"
 #include "core/reachability.hpp"
+#include "pipeline/planner_factory.hpp"
 #include "rl/policy.hpp"
 #include "sim/campaign.hpp"
 #include "sim/flight.hpp"
@@ -22,6 +23,8 @@ namespace {
 
 using core::Cell;
 using core::Vec3;
+using pipeline::makePilot;
+using pipeline::pilotNames;
 
 std::string policyDir() {
   return std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
@@ -41,7 +44,7 @@ struct Seen {
   PilotDecision decision;
 };
 
-std::vector<Seen> flyAndWatch(const Mission& m, const Traffic& t, Pilot& p, const FlightSettings& s) {
+std::vector<Seen> flyAndWatch(const Mission& m, const traffic::Traffic& t, Pilot& p, const FlightSettings& s) {
   std::vector<Seen> seen;
   fly(m, t, p, s, 7, [&](int, const PilotInput& in, const PilotDecision& d) {
     seen.push_back({*in.world, in.agent, d});
@@ -53,16 +56,18 @@ std::vector<Seen> flyAndWatch(const Mission& m, const Traffic& t, Pilot& p, cons
 TEST(Flight, PredictionsNeverReadTheMoversFuture) {
   const core::Scenario sc = test::proceduralScenario(12, 12, 4, 12, 21);
   const Mission mission{sc.name, &sc.world, sc.start, sc.goal};
-  for (MapKnowledge knowledge : {MapKnowledge::Known, MapKnowledge::Discovered}) {
+  for (traffic::MapKnowledge knowledge : {traffic::MapKnowledge::Known, traffic::MapKnowledge::Discovered}) {
     FlightSettings fs;
     fs.sensing.map = knowledge;
     const int steps = fs.maxStepsFor(sc.world.grid());
-    const Traffic a = simulateTraffic(sc.world, DeviationSettings::fromLevel(1.0, 0.3), steps, 9);
-    const Traffic other = simulateTraffic(sc.world, DeviationSettings::fromLevel(1.0, 0.3), steps, 10);
-    for (const std::string& name : pilotNames()) {
-      auto pilot = makePilot(name, testPilotOptions());
+    const traffic::Traffic a =
+        traffic::simulateTraffic(sc.world, traffic::DeviationSettings::fromLevel(1.0, 0.3), steps, 9);
+    const traffic::Traffic other =
+        traffic::simulateTraffic(sc.world, traffic::DeviationSettings::fromLevel(1.0, 0.3), steps, 10);
+    for (const std::string& name : pipeline::pilotNames()) {
+      auto pilot = pipeline::makePilot(name, testPilotOptions());
       for (int cut : {1, 4}) {
-        Traffic b = a;
+        traffic::Traffic b = a;
         for (std::size_t i = 0; i < b.movers.size(); ++i) {
           for (int k = cut + 1; k <= steps; ++k) {
             b.movers[i].positions_m[static_cast<std::size_t>(k + 1)] = other.movers[i].at(k);
@@ -122,7 +127,7 @@ TEST(PolicyPilot, DecideTakesTheRolloutsMovesWithAndWithoutTheShield) {
 TEST(Flight, APlannerOverItsBudgetHoldsItsPlan) {
   const core::World world(core::VoxelGrid(10, 3, 1, 1.0));
   const Mission m{"line", &world, {0, 1, 0}, {9, 1, 0}};
-  const Traffic none = simulateTraffic(world, {}, 40, 1);
+  const traffic::Traffic none = traffic::simulateTraffic(world, {}, 40, 1);
   std::vector<Cell> detour{{2, 1, 0}, {3, 2, 0}, {4, 2, 0}, {5, 2, 0}, {6, 2, 0}, {7, 2, 0}, {8, 2, 0}, {9, 1, 0}};
   test::ScriptedPilot pilot(
       [&](int step, const PilotInput&) {
@@ -151,8 +156,8 @@ TEST(Flight, ReplanningAStarOverATinyBudgetNeverGetsAPlan) {
   const Mission m{sc.name, &sc.world, sc.start, sc.goal};
   FlightSettings fs;
   fs.time_per_step_ms = 1e-4;
-  const Traffic t = simulateTraffic(sc.world, {}, fs.maxStepsFor(sc.world.grid()), 1);
-  auto pilot = makePilot("astar_replan", testPilotOptions());
+  const traffic::Traffic t = traffic::simulateTraffic(sc.world, {}, fs.maxStepsFor(sc.world.grid()), 1);
+  auto pilot = pipeline::makePilot("astar_replan", testPilotOptions());
   const FlightResult r = fly(m, t, *pilot, fs, 1);
   EXPECT_EQ(r.end == FlightEnd::StepLimit || r.end == FlightEnd::MoverCollision, true) << toString(r.end);
   EXPECT_EQ(r.budget_misses, static_cast<int>(r.records.size()));
@@ -162,7 +167,7 @@ TEST(Flight, ReplanningAStarOverATinyBudgetNeverGetsAPlan) {
 // A world of 8 × 5 cells of 10 m with one mover whose track the test writes by hand.
 struct CrossingWorld {
   core::World world;
-  Traffic traffic;
+  traffic::Traffic traffic;
   CrossingWorld() : world(makeWorld()), traffic(test::parkedTraffic(world, 60, Vec3(75, 45, 5))) {}
   static core::World makeWorld() {
     core::MovingObstacle m;
@@ -221,7 +226,7 @@ TEST(Flight, ACollisionIsDetectedAtTheStepItHappens) {
     core::VoxelGrid g(8, 5, 1, 10.0);
     g.setOccupied({5, 2, 0});
     const core::World world(g);
-    const Traffic none = simulateTraffic(world, {}, 60, 1);
+    const traffic::Traffic none = traffic::simulateTraffic(world, {}, 60, 1);
     const FlightResult r = fly({"x", &world, {0, 2, 0}, {7, 2, 0}}, none, straight, fs, 1);
     EXPECT_EQ(r.end, FlightEnd::StaticCollision);
     EXPECT_EQ(r.end_step, 4);
@@ -278,7 +283,7 @@ double costCells(const std::vector<Cell>& cells, double cs, double length_m) {
 // space–time A* waits in the open area until both have passed.
 struct TrapCorridor {
   core::World world;
-  Traffic traffic;
+  traffic::Traffic traffic;
   Mission mission;
   FlightSettings settings;
   static constexpr int kSteps = 96;  // 4 (18 + 5 + 1), the default step limit
@@ -310,7 +315,7 @@ TEST(Flight, StaticAStarIsTrappedInACorridorWhereReplanningAStarWaits) {
   ASSERT_EQ(best.status, core::PlanStatus::Success);
   EXPECT_GT(best.steps, 12);  // the straight run of 12 moves is not possible: it must wait
 
-  auto fixed = makePilot("astar_static", testPilotOptions());
+  auto fixed = pipeline::makePilot("astar_static", testPilotOptions());
   const FlightResult s = fly(trap.mission, trap.traffic, *fixed, trap.settings, 1);
   EXPECT_EQ(s.end, FlightEnd::MoverCollision) << toString(s.end);
   EXPECT_EQ(s.end_step, 7);
@@ -321,7 +326,7 @@ TEST(Flight, StaticAStarIsTrappedInACorridorWhereReplanningAStarWaits) {
   for (const std::string trigger : {"every", "conflict"}) {
     PilotOptions o = testPilotOptions();
     o.replan = parseReplanTrigger(trigger);
-    auto replan = makePilot("astar_replan", o);
+    auto replan = pipeline::makePilot("astar_replan", o);
     const FlightResult r = fly(trap.mission, trap.traffic, *replan, trap.settings, 1);
     EXPECT_EQ(r.end, FlightEnd::Goal) << trigger << " " << toString(r.end);
     // The predictions are exact here, so what it flies costs what the hindsight optimum costs.
@@ -335,7 +340,7 @@ TEST(Flight, ANonCooperativeMoverIsInvisibleUntilInsideTheSensingRadius) {
     TrapCorridor trap;
     trap.traffic.movers[0].cooperative = false;  // A, head on, broadcasts nothing
     trap.settings.sensing.radius_cells = radius;
-    auto pilot = makePilot("astar_replan", testPilotOptions());
+    auto pilot = pipeline::makePilot("astar_replan", testPilotOptions());
     int unseen = 0;
     int seen = 0;
     fly(trap.mission, trap.traffic, *pilot, trap.settings, 1, [&](int k, const PilotInput& in, const PilotDecision&) {
@@ -356,7 +361,7 @@ TEST(Flight, ANonCooperativeMoverIsInvisibleUntilInsideTheSensingRadius) {
 }
 
 // Uniform-cost search over (cell, step) written from the rule itself, reading the track samples.
-double bruteForceOptimum(const Mission& m, const Traffic& t, int max_steps) {
+double bruteForceOptimum(const Mission& m, const traffic::Traffic& t, int max_steps) {
   const core::VoxelGrid& g = m.world->grid();
   const double cs = g.cellSize();
   const auto covered = [&](const Cell& c, int k) {
@@ -406,7 +411,7 @@ TEST(Hindsight, EqualsSpaceTimeAStarOnTheRealisedTrajectories) {
     const int steps = FlightSettings{}.maxStepsFor(sc.world.grid());
     const auto conn = core::defaultConnectivity(sc.world.grid());
     // Movers on their announced paths: the realised tracks are the world's own movers.
-    const Traffic announced = simulateTraffic(sc.world, {}, steps, seed);
+    const traffic::Traffic announced = traffic::simulateTraffic(sc.world, {}, steps, seed);
     const HindsightOptimum h0 = hindsightOptimum(m, announced, conn, steps);
     baselines::AStarSettings s;
     s.max_steps = steps;
@@ -415,7 +420,8 @@ TEST(Hindsight, EqualsSpaceTimeAStarOnTheRealisedTrajectories) {
     ASSERT_EQ(h0.status, direct.status) << seed;
     EXPECT_EQ(h0.cells, direct.cells) << seed;
     // Deviating movers: the optimum equals an independent search over the track samples.
-    const Traffic real = simulateTraffic(sc.world, DeviationSettings::fromLevel(1.0), steps, seed);
+    const traffic::Traffic real =
+        traffic::simulateTraffic(sc.world, traffic::DeviationSettings::fromLevel(1.0), steps, seed);
     const HindsightOptimum h = hindsightOptimum(m, real, conn, steps);
     ASSERT_EQ(h.status, core::PlanStatus::Success) << seed;
     EXPECT_NEAR(costCells(h.cells, sc.world.cellSize(), h.length_m), bruteForceOptimum(m, real, steps), 1e-9) << seed;
@@ -438,12 +444,12 @@ TEST(Campaign, SameSeedsSameFlightsAndConfidenceIntervals) {
     return std::pair<core::Scenario, std::uint64_t>{test::proceduralScenario(10, 10, 3, 6, 30 + e), 30 + e};
   };
   CampaignSettings s;
-  s.planners = pilotNames();  // every planner, the learned ones and RRT* (on its iteration cap) included
+  s.planners = pipeline::pilotNames();  // every planner, the learned ones and RRT* (on its iteration cap) included
   s.pilots = testPilotOptions();
   s.episodes = 3;
   s.noncooperative_share = 0.3;
-  const auto a = runCampaign({f}, s);
-  const auto b = runCampaign({f}, s);
+  const auto a = runCampaign({f}, s, pipeline::makePilot);
+  const auto b = runCampaign({f}, s, pipeline::makePilot);
   ASSERT_EQ(a.size(), 3 * s.planners.size());
   int arrivals = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -466,7 +472,7 @@ TEST(Campaign, SameSeedsSameFlightsAndConfidenceIntervals) {
   // Another traffic seed: other random numbers, other flights somewhere.
   CampaignSettings other = s;
   other.seed = s.seed + 100;
-  const auto c = runCampaign({f}, other);
+  const auto c = runCampaign({f}, other, pipeline::makePilot);
   bool differs = false;
   for (std::size_t i = 0; i < a.size(); ++i) differs = differs || a[i].cells != c[i].cells;
   EXPECT_TRUE(differs);

@@ -10,7 +10,7 @@
 #include "core/procedural.hpp"
 #include "core/scenario.hpp"
 #include "sim/pilot.hpp"
-#include "sim/traffic.hpp"
+#include "traffic/traffic.hpp"
 
 namespace gmaponet::test {
 
@@ -27,11 +27,11 @@ inline core::Scenario proceduralScenario(int nx, int ny, int nz, int moving, std
 }
 
 /// Traffic whose every mover sits at `position` at every step (the tests then move them by hand).
-inline sim::Traffic parkedTraffic(const core::World& world, int steps, const core::Vec3& position) {
-  sim::Traffic t;
+inline traffic::Traffic parkedTraffic(const core::World& world, int steps, const core::Vec3& position) {
+  traffic::Traffic t;
   t.time_step_s = world.timeStep();
   for (const auto& m : world.movers()) {
-    sim::MoverTrack track;
+    traffic::MoverTrack track;
     track.half_extent_m = m.half_extent_m;
     track.positions_m.assign(static_cast<std::size_t>(steps) + 2, position);
     t.movers.push_back(track);

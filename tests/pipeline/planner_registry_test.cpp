@@ -1,0 +1,74 @@
+// The one planner registry: every name once, each planner in the loops it says, and an error that
+// names the loop when a planner is asked for in the other one.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "core/error.hpp"
+#include "pipeline/planner_factory.hpp"
+
+namespace gmaponet::pipeline {
+namespace {
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PlannerRegistry, EveryNameIsUniqueAndRunsInAtLeastOneLoop) {
+  std::set<std::string> names;
+  for (const auto& e : plannerRegistry()) {
+    EXPECT_TRUE(names.insert(e.name).second) << e.name << " registered twice";
+    EXPECT_TRUE(e.plan || e.fly) << e.name << " runs in no loop";
+    EXPECT_FALSE(e.summary.empty()) << e.name;
+  }
+}
+
+TEST(PlannerRegistry, TheOpenAndClosedLoopListsComeFromTheOneTable) {
+  const std::vector<std::string> open{"astar", "rrtstar",  "informed_rrtstar", "bitstar",
+                                      "apf",   "gmaponet", "gmaponet_shield"};
+  const std::vector<std::string> closed{"astar_replan", "astar_static", "rrtstar",
+                                        "apf",          "gmaponet",     "gmaponet_shield"};
+  EXPECT_EQ(plannerNames(), open);
+  EXPECT_EQ(pilotNames(), closed);
+}
+
+TEST(PlannerRegistry, EveryClassicalPlannerIsBuiltInEachOfItsLoops) {
+  PlannerOptions po;
+  sim::PilotOptions fo;
+  for (const auto& e : plannerRegistry()) {
+    if (e.name.rfind("gmaponet", 0) == 0) continue;  // needs a policy: below
+    if (e.plan) EXPECT_NE(makePlanner(e.name, po), nullptr) << e.name;
+    if (e.fly) EXPECT_EQ(makePilot(e.name, fo)->name(), e.name);
+  }
+}
+
+TEST(PlannerRegistry, APlannerAskedForInTheOtherLoopIsRefusedNamingItsLoop) {
+  const std::string fly_only = messageOf([] { makePlanner("astar_replan", {}); });
+  EXPECT_NE(fly_only.find("--planner"), std::string::npos) << fly_only;
+  EXPECT_NE(fly_only.find("only in the closed loop"), std::string::npos) << fly_only;
+  const std::string plan_only = messageOf([] { makePilot("bitstar", {}); });
+  EXPECT_NE(plan_only.find("--planners"), std::string::npos) << plan_only;
+  EXPECT_NE(plan_only.find("only in the open loop"), std::string::npos) << plan_only;
+  const std::string unknown = messageOf([] { makePlanner("teleport", {}); });
+  EXPECT_NE(unknown.find("unknown planner 'teleport' (choose from astar, "), std::string::npos) << unknown;
+}
+
+TEST(PlannerRegistry, TheLearnedPlannersNeedAPolicyInBothLoops) {
+  EXPECT_NE(messageOf([] { makePlanner("gmaponet", {}); }).find("--policy"), std::string::npos);
+  EXPECT_NE(messageOf([] { makePilot("gmaponet_shield", {}); }).find("--policy"), std::string::npos);
+  PlannerOptions po;
+  po.policy_dir = std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
+  EXPECT_NE(makePlanner("gmaponet", po), nullptr);
+  sim::PilotOptions fo;
+  fo.policy_dir = po.policy_dir;
+  EXPECT_EQ(makePilot("gmaponet_shield", fo)->name(), "gmaponet_shield");
+}
+
+}  // namespace
+}  // namespace gmaponet::pipeline

@@ -1,0 +1,81 @@
+#pragma once
+/// @file What the UAV knows at each step of a flight: the static map (known, or discovered within a
+/// sensing radius) and the movers' broadcast or sensed states. Only the present and the past are
+/// read: the state at step k comes from the tracks at steps k and k − 1.
+///
+/// - Cooperative movers broadcast (Remote ID / ADS-B) their position at step k and their velocity,
+///   the displacement of the last step: (p_k − p_{k−1}) / timeStep. Everywhere, every step.
+/// - Non-cooperative movers broadcast nothing: they are seen only while their box is within the
+///   sensing radius of the UAV; the velocity is the last step's displacement when the mover was also
+///   seen at step k − 1, else zero (a first sighting gives no velocity).
+/// - Static map, Discovered: cells are unknown until their centre comes within the sensing radius of
+///   the UAV; unknown cells are taken as free (the optimistic assumption of exploration planners).
+///   The map's bounds are known. Known: the true map from the start.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/voxel_grid.hpp"
+#include "core/world.hpp"
+#include "traffic/traffic.hpp"
+
+namespace gmaponet::traffic {
+
+/// How much of the static map the UAV has.
+enum class MapKnowledge {
+  Known,       ///< the whole map from the start
+  Discovered,  ///< only what came within the sensing radius; the rest is taken as free
+};
+
+/// "known", "discovered".
+std::string toString(MapKnowledge knowledge);
+/// Parses "known" / "discovered"; throws std::invalid_argument otherwise.
+MapKnowledge parseMapKnowledge(const std::string& text);
+
+/// Sensors of the UAV.
+struct SensingSettings {
+  MapKnowledge map = MapKnowledge::Known;
+  /// Sensing radius in cells (static map discovery, non-cooperative movers), ≥ 2 so that every
+  /// cell a move can reach is always seen before the move.
+  double radius_cells = 3.0;
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// What the UAV knows of one mover at one step.
+struct MoverEstimate {
+  std::size_t mover = 0;    ///< index into World::movers()
+  core::Vec3 position_m;    ///< box centre now
+  core::Vec3 velocity_mps;  ///< broadcast or estimated velocity
+  core::Vec3 half_extent_m;
+  bool cooperative = true;
+};
+
+/// The UAV's sensors over one flight. sense() is called once per step, in order.
+class Sensor {
+ public:
+  /// The references must outlive the sensor. Throws std::invalid_argument on invalid settings.
+  Sensor(const core::World& truth, const Traffic& traffic, const SensingSettings& settings);
+
+  /// Takes the readings of step k with the UAV at `uav_m`; returns true when the known static map
+  /// changed (a newly seen obstacle).
+  bool sense(int step, const core::Vec3& uav_m);
+  /// The static map as known now.
+  const core::VoxelGrid& knownGrid() const { return known_; }
+  /// The movers known now (cooperative ones always, non-cooperative ones when seen).
+  const std::vector<MoverEstimate>& movers() const { return movers_; }
+
+ private:
+  const core::World* truth_;
+  const Traffic* traffic_;
+  SensingSettings settings_;
+  core::VoxelGrid known_;
+  std::vector<std::uint8_t> revealed_;
+  std::vector<int> last_seen_;  ///< per mover, the last step it was seen (−2: never)
+  std::vector<MoverEstimate> movers_;
+};
+
+}  // namespace gmaponet::traffic
