@@ -33,7 +33,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GmaponetDependencies)
 include(GmaponetWarnings)
 
-# Benchmark data (Moving AI, OctoMap, CVRPLIB; copied from ../shared/data with its provenance in
+# Benchmark data (Moving AI, OctoMap, CVRPLIB; copied unchanged from its public sources, provenance in
 # data/README.md); tests and benchmarks read it from here.
 set(GMAPONET_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "External benchmark data folder")
 

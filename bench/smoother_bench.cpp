@@ -131,8 +131,8 @@ int main(int argc, char** argv) {
   const std::vector<int> nlopt_sizes = {10, 20, 30, 50, 100, 500};
   // Default settings: moving-obstacle rows only where a solve ran into an obstacle (none here).
   add("BM_Ipopt", {"ipopt", 120.0, ipopt(none)}, sizes, false);
-  // Issue 12 item 3, before and after in one run: the default before it (the coarse path as the
-  // start, Ipopt's own starting options, one refinement step per solve at least), and each lever on
+  // The relaxed start against the coarse one in one run: the coarse path as the start with Ipopt's
+  // own starting options and one refinement step per solve at least (BM_IpoptBefore), and each lever on
   // its own — the relaxed start with its starting options, and min_refinement_steps 0.
   const auto coarse = [](opt::SmootherSettings& s) { s.warm_start = opt::WarmStart::Coarse; };
   const auto refine_once = [](opt::SmootherSettings& s) { s.ipopt_options.emplace_back("min_refinement_steps", "1"); };

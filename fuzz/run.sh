@@ -7,7 +7,7 @@
 #   fuzz/run.sh [--time SECONDS | --runs N] [--out DIR] [--build DIR] [--no-build] [TARGET...]
 #
 # Defaults: --time 20 (the CI smoke), --out build-fuzz/runs/latest, every target. The campaign of
-# fuzz/README.md is `nice -n 10 fuzz/run.sh --runs 1000000 --out /work/runs/fuzz/campaign`.
+# fuzz/README.md is `nice -n 10 fuzz/run.sh --runs 1000000 --out build-fuzz/runs/campaign`.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${here}/build-fuzz"

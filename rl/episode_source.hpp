@@ -17,7 +17,7 @@ namespace gmaponet::rl {
 /// Map streams: the same seed never gives a training map that is also an evaluation map.
 enum class MapStream : std::uint64_t { Training = 0x7472616eULL, Evaluation = 0x6576616cULL };
 
-/// Closed-loop episodes (issue 11 item 6): the movers fly sim's stochastic traffic instead of their
+/// Closed-loop episodes: the movers fly sim's stochastic traffic instead of their
 /// announced motion, and the policy sees them only as the closed-loop simulator's planners do (the
 /// broadcast or sensed positions and last-step velocities, extrapolated at constant velocity; never
 /// their future). Rewards and collisions are judged against the realised tracks. The static map is

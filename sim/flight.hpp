@@ -7,7 +7,7 @@
 /// 2. predict (sim/prediction.hpp): the world the pilot sees, its clock starting now;
 /// 3. decide: the pilot keeps the plan being flown or hands over a new one. The time of the call is
 ///    measured as CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID; wall time is recorded
-///    beside it): on a shared machine the thread's CPU time does not count the time other processes
+///    beside it): when other processes load the machine, the thread's CPU time does not count the time they
 ///    hold the core, so the budget measures the planner, not the load. With a per-step budget, a
 ///    decision that took longer, or whose planner ran out of its own budget (Timeout), is discarded:
 ///    the plan being flown is held for this step (a budget miss);

@@ -139,7 +139,7 @@ if(TARGET gmaponet)
                                                OMPL_BENCHMARK_STATISTICS="${OMPL_BENCHMARK_STATISTICS}")
   add_dependencies(cli_tests gmaponet)
 
-  # Sharded sweeps, merge, resume of a killed run (issue 10).
+  # Sharded sweeps, merge, resume of a killed run.
   gmaponet_test_suite(shard_cli_tests
     SOURCES cli/shard_cli_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json
@@ -171,3 +171,26 @@ endif()
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(PlotScript.DrawsEveryFigureAndRejectsBadInput PROPERTIES TIMEOUT 120)
+
+# Words of the product only (scripts/lint_docs.sh: no path outside the repository, no issue number,
+# no words about who made it and how), no product source over 600 lines (scripts/lint_sizes.sh),
+# and both lints failing on planted hits in a throw-away repository. Skipped (77) outside a git
+# checkout.
+add_test(NAME Lint.WordsOfTheProduct COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/lint_docs.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME Lint.SourceFilesAtMost600Lines
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/lint_sizes.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Lint.WordsOfTheProduct Lint.SourceFilesAtMost600Lines
+                     PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77 LABELS lint)
+add_test(NAME Lint.PlantedHitsFailBothLints
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lint_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Lint.PlantedHitsFailBothLints PROPERTIES TIMEOUT 60 LABELS lint)
+
+# The counts fuzz/README.md and data/README.md quote (fuzz targets and their replay tests, limits,
+# instance counts and costs) against the code and the data.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME DocCounts.FuzzAndDataReadmesMatchTheTree
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/doc_counts_test.py
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
+  set_tests_properties(DocCounts.FuzzAndDataReadmesMatchTheTree PROPERTIES TIMEOUT 60 LABELS lint)
+endif()

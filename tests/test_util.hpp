@@ -9,7 +9,7 @@
 
 namespace gmaponet::test {
 
-/// Path of a file in data/ (Moving AI, OctoMap, VRP benchmark data copied from ../shared/data).
+/// Path of a file in data/ (Moving AI, OctoMap, VRP benchmark data; provenance in data/README.md).
 inline std::string dataPath(const std::string& relative) { return std::string(GMAPONET_DATA_DIR) + "/" + relative; }
 
 /// What `settings.validate()` throws as std::invalid_argument, or "" when it accepts the settings.

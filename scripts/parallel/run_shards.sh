@@ -6,11 +6,12 @@
 #       -- COMMAND OPTIONS...
 #
 #   scripts/parallel/run_shards.sh --shards 4 --jobs 2 --out study -- experiment --preset table1 --seeds 1-10
-#   scripts/parallel/run_shards.sh --shards 32 --sshloginfile hosts --out /shared/study -- experiment ...
+#   scripts/parallel/run_shards.sh --shards 32 --sshloginfile hosts --out "$SCRATCH"/study -- experiment ...
 #
-# Over ssh, every host must see gmaponet and DIR at the same absolute paths (a shared filesystem;
-# shards stage their units under hidden names and rename them into place). Without one, give each
-# host its own DIR and merge the copies afterwards: `gmaponet merge DIR host1/DIR host2/DIR`.
+# Over ssh, every host must see gmaponet and DIR at the same absolute paths (a shared filesystem such
+# as the cluster's $SCRATCH; shards stage their units under hidden names and rename them into place).
+# Without one, give each host its own DIR and merge the copies afterwards:
+# `gmaponet merge DIR host1/DIR host2/DIR`.
 # parallel's job log is DIR/parallel.log, each shard's output DIR/parallel/1/<I>/; rerun the failed shards with the same command plus
 # --retry-failed (finished units are kept, a killed training run resumes from its saved state).
 set -euo pipefail

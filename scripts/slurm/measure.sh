@@ -2,9 +2,9 @@
 # The README's "Scaling out" measurements: one sweep of 8 training units unsharded, as 2 shards under
 # GNU parallel and as a 4-task array on a throw-away local Slurm (3 alternating rounds, wall and CPU
 # seconds, load average); 16 one-unit APF tasks under Slurm vs parallel; a task cancelled mid-run and
-# resubmitted alone. Needs root (local_cluster.sh). On a shared machine run it ahead of the others
-# (nice -n -10) or niced behind them (nice -n 10); the README says which.
-#   GMAPONET=build/cli/gmaponet scripts/slurm/measure.sh /tmp/shard-measure
+# resubmitted alone. Needs root (local_cluster.sh). When other jobs load the machine, run it ahead of
+# them (nice -n -10) or niced behind them (nice -n 10), and record which with the results.
+#   GMAPONET=build/cli/gmaponet scripts/slurm/measure.sh build/shard-measure
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 G=$(cd "$(dirname "${GMAPONET:-$src/build/cli/gmaponet}")" && pwd)/$(basename "${GMAPONET:-gmaponet}")

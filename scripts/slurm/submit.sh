@@ -4,12 +4,12 @@
 #
 #   scripts/slurm/submit.sh --shards N --out DIR [--array LIST] [--gmaponet PATH] -- COMMAND OPTIONS...
 #
-#   scripts/slurm/submit.sh --shards 16 --out /shared/study -- experiment --preset table1,table2 --seeds 1-10
-#   scripts/slurm/submit.sh --shards 8 --out /shared/b -- bench --scen data/... --planners astar,rrtstar
+#   scripts/slurm/submit.sh --shards 16 --out "$SCRATCH"/study -- experiment --preset table1,table2 --seeds 1-10
+#   scripts/slurm/submit.sh --shards 8 --out "$SCRATCH"/b -- bench --scen data/... --planners astar,rrtstar
 #
-# DIR must be on a filesystem every node sees (shards write their unit folders there; units are
-# staged under hidden names and renamed into place, so a shared POSIX filesystem such as NFS or
-# Lustre is enough). Task logs: DIR/slurm/<job>_<task>.out. Cluster options (partition, account,
+# DIR must be on a filesystem every node sees, such as the cluster's $SCRATCH (shards write their unit
+# folders there; units are staged under hidden names and renamed into place, so a shared POSIX
+# filesystem such as NFS or Lustre is enough). Task logs: DIR/slurm/<job>_<task>.out. Cluster options (partition, account,
 # time limit, ...) come from sbatch's own environment variables: SBATCH_PARTITION, SBATCH_ACCOUNT,
 # SBATCH_TIMELIMIT, ...
 #

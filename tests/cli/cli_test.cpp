@@ -291,7 +291,7 @@ TEST_P(CliBadInput, ExitTwoOneMessageNoOutput) {
   EXPECT_FALSE(fs::exists(out)) << b.label;
 }
 
-// 100 000 nested arrays: used to overflow the stack (exit by SIGSEGV, no message).
+// 100 000 nested arrays: deep enough to overflow the stack of an unbounded recursive parser (SIGSEGV, no message).
 const std::string kDeepJson(100000, '[');
 
 // One prefix per message: "command line: --procedural: command line: --procedural: ..." was printed
@@ -387,7 +387,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"procedural_negative", "", "", "bench --procedural 8x-8", "--procedural"},
         BadInput{"procedural_trailing", "", "", "plan --procedural 8x8x", "--procedural"},
         BadInput{"cell_trailing", "", "", "plan --map {data}/movingai/2d/arena.map --start 1,3, --goal 2,3", "--start"},
-        // Hostile inputs (issue 15): refused with a limit before allocating, bounded, exit 2.
+        // Hostile inputs: refused with a limit before allocating, bounded, exit 2.
         BadInput{"map_huge_header", "m.map", "type octile\nheight 1000000\nwidth 1000000\nmap\n.\n",
                  "plan --map {f} --start 0,0 --goal 1,0", "GMAPONET_MAX_GRID_CELLS"},
         BadInput{"json_deep", "s.json", kDeepJson.c_str(), "plan --scenario {f}", "nested deeper than 64"},

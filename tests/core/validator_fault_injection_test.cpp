@@ -1,4 +1,4 @@
-// Property test of the validator (issue 15, item 6): random valid trajectories, each violation class
+// Property test of the validator: random valid trajectories, each violation class
 // injected at a random place with a size just above the tolerance, must be reported with the right
 // class (and at the right segment where the class has one); the untouched trajectories must pass.
 //

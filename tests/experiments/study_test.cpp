@@ -275,7 +275,7 @@ TEST(StudyReport, ProportionsOverEpisodesGetWilsonIntervalsInsideTheUnitInterval
 TEST(StudyRunner, StagedCheckpointsAreTheSeparateRuns) {
   // One unit trained to 20, evaluated, then on to 37 (neither a multiple of the 16-episode batch)
   // gives, at each checkpoint, exactly the rows, records and evaluation of a unit trained to that
-  // NE alone (issue 9 item 3: NE 100 and 300 are read from checkpoints of the 500-episode run).
+  // NE alone (the study reads NE 100 and 300 from checkpoints of the 500-episode run).
   RunSpec staged;
   staged.source.builtin = "paper-2d";
   staged.observation = rl::ObservationMode::Paper;

@@ -57,7 +57,7 @@ TEST(RelaxedStart, ReachesIpoptsOptimumInsideTheBoundsWithoutRaisingTheObjective
   }
 }
 
-// The regression guard of issue 12 item 3: from the relaxed start Ipopt needs at most 4 iterations
+// The relaxed start's regression guard: from the relaxed start Ipopt needs at most 4 iterations
 // at every benchmark size (measured: 3 at 10, 50, 100 and 500 waypoints, where the coarse start needs
 // 9 / 12 / 14 / 15), reaching the coarse start's F.
 TEST(RelaxedStart, IpoptNeedsAtMostTheMeasuredIterationsAtEveryBenchmarkSize) {

@@ -215,9 +215,9 @@ TEST(Baselines, DqnCheckpointLoadsAsAGreedyPolicyAndResumesExactly) {
   for (std::size_t k = 0; k < a.size(); ++k) EXPECT_TRUE(a[k].bytes == b[k].bytes) << a[k].name;
 }
 
-// Each method checks its own settings, naming the field. Combinations that used to be rejected here
-// (TRPO or DQN with the normalized step, A3C with the group variant) cannot be expressed in the
-// per-method settings any more; the command line rejects them (TrainCli.BadInputExitsWithCode2AndWritesNothing).
+// Each method checks its own settings, naming the field. Combinations of one method with another's
+// variant (TRPO or DQN with the normalized step, A3C with the group variant) cannot be expressed in the
+// per-method settings; the command line rejects them (TrainCli.BadInputExitsWithCode2AndWritesNothing).
 TEST(Baselines, SettingsAreValidatedByName) {
   TrainerSettings s = settingsFor("trpo", 1);
   s.trpo.max_kl = 0.0;

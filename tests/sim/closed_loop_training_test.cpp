@@ -1,4 +1,4 @@
-// Training in the closed loop (issue 11 item 6): rl::GridEnv on closed-loop episodes is the flight of
+// Training in the closed loop: rl::GridEnv on closed-loop episodes is the flight of
 // `gmaponet fly` -- the same realised traffic, the same sensing and prediction, the same observation.
 
 #include <gtest/gtest.h>
