@@ -11,6 +11,7 @@ add_executable(gmaponet
   cmd_solve.cpp
   cmd_train.cpp
   flight_output.cpp
+  help_markdown.cpp
   planner_options.cpp
   progress.cpp
   rl_env_options.cpp

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/help_markdown.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,11 @@ int main(int argc, char** argv) {
   CLI::App app{"gmaponet: learned + optimised path planning for logistics UAVs (G-MAPONet, Drones 2025, 9, 871)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gmaponet 0.1.0");
+  app.footer(
+      "Exit codes: 0 success; 1 no solution (plan: no path or no usable trajectory; solve: a leg or a check failed; "
+      "bench, fly: nothing solved; route: a solution infeasible); 2 bad input or usage (one message on stderr naming "
+      "the file and the field; no output written); 3 internal error; 130 / 143 (128 + the signal) when SIGINT / "
+      "SIGTERM stopped bench, train or experiment (the results so far are written, marked incomplete).");
   std::map<CLI::App*, cli::CommandFn> commands;
   const auto add = [&](const char* name, cli::CommandFn (*adder)(CLI::App&)) {
     cli::CommandFn fn = adder(app);
@@ -28,10 +34,11 @@ int main(int argc, char** argv) {
   add("experiment", &cli::addExperimentCommand);
   add("fly", &cli::addFlyCommand);
   add("merge", &cli::addMergeCommand);
+  cli::addHelpMarkdownFlag(app);  // after the commands: it lists them
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
-    return app.exit(e);  // --help, --version
+    return app.exit(e);  // --help, --version, --help-markdown
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;

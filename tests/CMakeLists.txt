@@ -197,3 +197,11 @@ if(Python3_Interpreter_FOUND)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
   set_tests_properties(DocCounts.FuzzAndDataReadmesMatchTheTree PROPERTIES TIMEOUT 60 LABELS lint)
 endif()
+
+# docs/cli.md is the output of `gmaponet --help-markdown`: fails, with the diff and how to regenerate
+# it (scripts/gen_cli_docs.sh), when an option, default or description changed without the page.
+if(TARGET gmaponet)
+  add_test(NAME CliDocs.PageMatchesTheProgramsHelp
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/gen_cli_docs.sh --check $<TARGET_FILE:gmaponet>)
+  set_tests_properties(CliDocs.PageMatchesTheProgramsHelp PROPERTIES TIMEOUT 30 LABELS docs)
+endif()
