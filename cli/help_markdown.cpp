@@ -66,8 +66,14 @@ std::string valueOf(const CLI::Option& opt) {
   return type;
 }
 
+/// `text` as a sentence, so that the notes appended after it read as sentences too.
+std::string sentence(std::string text) {
+  if (!text.empty() && text.back() != '.') text += '.';
+  return text;
+}
+
 std::string describe(const CLI::Option& opt) {
-  std::string d = opt.get_description();
+  std::string d = sentence(opt.get_description());
   if (opt.get_required()) d = "**Required.** " + d;
   const auto needs = names(opt.get_needs());
   if (!needs.empty()) d += " Needs " + joinCodes(needs) + ".";
@@ -120,7 +126,8 @@ std::vector<const CLI::App*> commands(const CLI::App& app) {
 }  // namespace
 
 std::string helpMarkdown(const CLI::App& app) {
-  const std::string exe = app.get_name().empty() ? "gmaponet" : app.get_name();
+  // Not app.get_name(): after parsing it is argv[0], a path that differs between builds.
+  const std::string exe = "gmaponet";
   std::ostringstream os;
   os << "# Command-line reference\n\n"
      << "Generated from the program's own option definitions by `" << exe
