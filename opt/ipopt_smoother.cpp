@@ -284,7 +284,7 @@ IpoptSmoother::IpoptSmoother(SmootherSettings settings)
   o.SetIntegerValue("mumps_mem_percent", 10);
   // Iterative refinement only when the residual asks for it (Ipopt still checks it after every
   // solve): Ipopt's default of at least one refinement step costs a MUMPS back-solve, which at
-  // these sizes is dominated by MUMPS's per-call overhead (measured in the README).
+  // these sizes is dominated by MUMPS's per-call overhead (measured in docs/results/trajectory.md).
   o.SetIntegerValue("min_refinement_steps", 0);
   o.SetStringValue("mu_strategy", settings_.adaptive_mu ? "adaptive" : "monotone");
   o.SetStringValue("hessian_approximation", settings_.hessian == HessianMode::Exact ? "exact" : "limited-memory");

@@ -50,7 +50,7 @@ enum class SmoothStatus {
 
 std::string toString(SmoothStatus status);
 
-/// Second derivatives handed to Ipopt. Measured with bench_smoother (README): the exact Hessian
+/// Second derivatives handed to Ipopt. Measured with bench_smoother (docs/results/trajectory.md): the exact Hessian
 /// converges in 9–15 iterations, L-BFGS needs 336–755 and fails from 100 waypoints on, so Exact is
 /// the default and 100–140× faster.
 enum class HessianMode {
@@ -111,7 +111,7 @@ struct SmootherSettings {
   /// Ipopt's mu_init, and bound_push = bound_frac, when a solve starts from the relaxed path. Ipopt's
   /// defaults (0.1 and 0.01, kept for every other solve) first move a start to the central path of
   /// the barrier problem at μ = 0.1, far from the optimum, which wastes a close start (measured in
-  /// the README). Values in ipopt_options override these.
+  /// docs/results/trajectory.md). Values in ipopt_options override these.
   double relaxed_mu_init = 1e-5;
   double relaxed_bound_push = 1e-6;
 

@@ -11,7 +11,7 @@
 /// projected Newton (Bertsekas 1982: the coordinates held at a bound by the gradient are fixed, the
 /// others take a Newton step on the NLP's own sparse Hessian, and a projected Armijo search keeps the
 /// boxes), O(N) per step on the banded Hessian. The turn rows are left to the NLP solver. Measured
-/// with bench_smoother (README): from this start and a small initial barrier parameter Ipopt needs
+/// with bench_smoother (docs/results/trajectory.md): from this start and a small initial barrier parameter Ipopt needs
 /// about a third of the iterations it needs from the coarse path, at every size.
 
 #include <vector>

@@ -224,7 +224,7 @@ TEST(OmplPlanner, InformedRrtStarAndBitStarSolvePaper3dAndAProceduralMap) {
 // around the query, tree from the more enclosed end) with a deterministic budget of iterations, so
 // the counts are exact on any machine. Thresholds: the counts measured (RRT*, 3000 iterations:
 // Simple 29/30, A1 30/30); with the whole map sampled and the tree rooted at the start, Simple's
-// queries into its 3x3-cell tube fail (bench_ompl in the README).
+// queries into its 3x3-cell tube fail (bench_ompl, docs/results/planners.md).
 TEST(OmplPlanner, RrtStarSolvesLargeMovingAiMapSamples) {
   struct Case {
     const char* map;

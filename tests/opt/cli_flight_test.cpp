@@ -91,7 +91,7 @@ TEST(CliFlight, TheMainCommandFliesThePolicysPathOnPaperFlight) {
   const auto astar = runGmaponet("plan --builtin paper-flight --planner astar --out " + tmp.file("astar"), tmp);
   ASSERT_EQ(astar.code, 0) << astar.err;
   const auto ref = nlohmann::json::parse(test::readAll(tmp.file("astar") + "/summary.json"));
-  // The policy never saw this map; its coarse path is as long as exact A*'s (README).
+  // The policy never saw this map; its coarse path is as long as exact A*'s.
   EXPECT_NEAR(summary["length_m"].get<double>(), ref["length_m"].get<double>(), 1e-6);
   const auto& sm = summary["smoother"];
   EXPECT_EQ(sm["status"], "solved");

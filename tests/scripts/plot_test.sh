@@ -158,7 +158,7 @@ sed 's/^table2,paper-flight-coarse,paper,grpo,20,ar,0.5/table2,paper-flight-coar
 mkdir -p "$tmp/badstudy" && cp -r "$tmp/study/runs" "$tmp/study/runs.csv" "$tmp/badstudy/" && mv "$tmp/r.csv" "$tmp/badstudy/results.csv"
 expect_bad "column 'mean' has a non-number 'half'" study "$tmp/badstudy" --table table2
 
-# scripts/study_tables.py: the README's side-by-side tables from the same study folder.
+# scripts/study_tables.py: the side-by-side tables of docs/results/study.md from the same study folder.
 cat >"$tmp/study/claims.md" <<'MD'
 # The paper's claims
 
