@@ -4,8 +4,10 @@ add_library(gmaponet_opt
   ipopt_smoother.cpp
   mover_motion.cpp
   nlopt_smoother.cpp
+  nlp_builder.cpp
   nlp_term.cpp
   smoother.cpp
+  smoothing_run.cpp
   terms/accel.cpp
   terms/energy.cpp
   terms/length_cap.cpp
@@ -15,6 +17,7 @@ add_library(gmaponet_opt
   terms/time_link.cpp
   terms/turn.cpp
   trajectory_nlp.cpp
+  trajectory_nlp_build.cpp
   variable_layout.cpp
   warm_start.cpp
 )

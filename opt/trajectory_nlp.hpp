@@ -98,7 +98,7 @@ class TrajectoryNlp {
   friend class NlpBuilder;
   friend NlpBuild buildTrajectoryNlp(const core::World& world, const core::UavParams& uav, const SmoothQuery& query,
                                      const SmootherSettings& settings, const NlpRound& round);
-  struct Terms;  // the blocks of terms (trajectory_nlp.cpp)
+  struct Terms;  // the blocks of terms (trajectory_nlp_detail.hpp)
   TrajectoryNlp();
 
   VariableLayout layout_;
