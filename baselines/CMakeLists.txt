@@ -2,7 +2,11 @@ add_library(gmaponet_baselines
   apf.cpp
   astar.cpp
   ompl_benchmark_log.cpp
+  ompl_attempt.cpp
+  ompl_grid_view.cpp
   ompl_planner.cpp
+  ompl_process.cpp
+  ompl_settings.cpp
   timed_path.cpp
 )
 add_library(gmaponet::baselines ALIAS gmaponet_baselines)

@@ -6,8 +6,8 @@
 #include <string>
 
 #include <ompl/base/PlannerStatus.h>
-#include <ompl/config.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/config.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/tools/benchmark/MachineSpecs.h>
@@ -94,9 +94,9 @@ std::string omplBenchmarkLog(const OmplLogExperiment& experiment) {
   // "OMPL version " alone; name the version from the numeric macros, which are set.
   const std::string bare = "OMPL version \n";
   if (log.rfind(bare, 0) == 0) {
-    log.replace(0, bare.size(), "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." +
-                                    std::to_string(OMPL_MINOR_VERSION) + "." + std::to_string(OMPL_PATCH_VERSION) +
-                                    "\n");
+    log.replace(0, bare.size(),
+                "OMPL version " + std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." +
+                    std::to_string(OMPL_PATCH_VERSION) + "\n");
   }
   return log;
 }

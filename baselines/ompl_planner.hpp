@@ -1,7 +1,7 @@
 #pragma once
 /// @file Sampling-based optimal planners from OMPL 1.5: RRT* (Karaman & Frazzoli 2011), Informed RRT*
 /// (Gammell, Srinivasa & Barfoot 2014) and BIT* (Gammell, Srinivasa & Barfoot 2015), behind the
-/// Planner interface. OMPL types stay in ompl_planner.cpp.
+/// Planner interface. OMPL types stay in baselines/ompl_*.cpp and their internal headers.
 ///
 /// Space and cost: ompl::base::RealVectorStateSpace over the world's extent in metres (2D on
 /// one-layer grids, z fixed at the layer's centre; 3D otherwise), start and goal at the cell
