@@ -4,6 +4,8 @@ add_library(gmaponet_logistics
   delivery.cpp
   hgs.cpp
   local_search.cpp
+  local_search_moves.cpp
+  local_search_swap_star.cpp
   route_segment.cpp
   router.cpp
   solomon.cpp
