@@ -2,7 +2,10 @@
 # legs -> sorties -> deconflicted schedule -> mission files) and its reports.
 add_library(gmaponet_delivery
   delivery.cpp
+  delivery_report.cpp
+  fleet.cpp
   routing.cpp
+  sortie.cpp
 )
 add_library(gmaponet::delivery ALIAS gmaponet_delivery)
 target_link_libraries(gmaponet_delivery PUBLIC gmaponet::pipeline gmaponet::logistics gmaponet::opt

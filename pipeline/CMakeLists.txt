@@ -3,6 +3,7 @@
 # evaluation runners of learned policies.
 add_library(gmaponet_pipeline
   bench.cpp
+  bench_report.cpp
   bench_sweep.cpp
   evaluate.cpp
   leg.cpp
