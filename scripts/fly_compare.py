@@ -3,7 +3,7 @@
 
     scripts/fly_compare.py LABEL=DIR:PLANNER [LABEL=DIR:PLANNER ...] [--baseline LABEL] [--markdown]
 
-Each argument names one planner of one sweep folder (scripts/fly_sweep.sh layout: DIR/<family>/
+Each argument names one planner of one sweep folder (scripts/measure/closed-loop.sh layout: OUT/sweep/<family>/
 flights.csv, or a single `gmaponet fly --out DIR`). Episodes are paired by (family, episode,
 map_seed, traffic_seed): every planner flew the same map against the same realised traffic, so the
 comparison is paired (common random numbers). For each family and pooled over all families with

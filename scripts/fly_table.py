@@ -3,7 +3,8 @@
 
   scripts/fly_table.py SUMMARY.csv [SUMMARY.csv ...]
 
-SUMMARY.csv is DIR/summary.csv of `gmaponet fly --out DIR` (or of scripts/fly_sweep.sh's families).
+SUMMARY.csv is DIR/summary.csv of `gmaponet fly --out DIR` (or of the families of
+scripts/measure/closed-loop.sh, OUT/sweep/*/summary.csv).
 Rates with their Wilson 95 % intervals, the length ratio to the hindsight optimum (successful
 flights) with its normal 95 % interval, the median and p99 decision time (thread CPU) per step.
 Exit code 2 with one message naming the file and column for a missing file or column.

@@ -166,6 +166,22 @@ if(TARGET gmaponet)
   set_tests_properties(GnuParallel.ShardsAndMergeEqualTheLocalRun PROPERTIES TIMEOUT 120 LABELS shard)
 endif()
 
+# scripts/measure/: every measurement script of docs/results/ in quick mode writes each table of its
+# page (CSV + Markdown with the page's header). A few seconds each; skipped (77) when the script
+# needs what the build lacks (the benchmark executables, a fuzzer build).
+if(TARGET gmaponet)
+  set(GMAPONET_BENCH_DIR "")
+  if(TARGET bench_astar)
+    set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
+  endif()
+  foreach(area planners trajectory routing delivery study closed-loop training scale-out robustness)
+    add_test(NAME MeasureScript.${area}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
+                     ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
+    set_tests_properties(MeasureScript.${area} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS measure)
+  endforeach()
+endif()
+
 # The figure script (Debian's python3-matplotlib, installed by scripts/setup.sh).
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})

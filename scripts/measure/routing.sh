@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The tables of docs/results/routing.md: `gmaponet route` on the small CVRPLIB instances (proven
+# optima, 5 seeds, 1 s), the five X instances (3 seeds, 60 s of search-thread CPU each) and Solomon
+# C101 / R101 (3 seeds, 60 s); one route process at a time, then every solution.sol re-checked by
+# scripts/check_cvrp_sol.py (CVRPLIB). Several hours in full; QUICK=1 routes E-n13-k4, X-n106-k14 and
+# C101 with one seed and a 1 s limit.
+#
+#   scripts/measure/routing.sh [--quick] OUT_DIR
+#
+# METHODS (default "hgs"; "hgs construction" adds the construction router's rows). Writes
+# OUT_DIR/{cvrp-small,cvrp-x,solomon}.{csv,md}; see scripts/measure/lib.sh for GMAPONET and RUNNER.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+measure_init routing "$@"
+cd "$measure_root"
+read -r -a methods <<<"${METHODS:-hgs}"
+
+check_dir() {  # re-check every .sol under DIR against its .vrp in VRP_DIR
+  local dir=$1 vrp_dir=$2 sol inst
+  while IFS= read -r sol; do
+    inst=$(basename "$sol" .sol)
+    [[ $inst == solution ]] && inst=$3
+    /usr/bin/python3 scripts/check_cvrp_sol.py "$vrp_dir/$inst.vrp" "$sol" >>"$raw/check.log"
+  done < <(find "$dir" -name '*.sol' | sort)
+}
+
+# Small instances, proven optima.
+seeds=1,2,3,4,5 limit=1
+((quick)) && seeds=1 limit=0.2
+small=()
+for m in "${methods[@]}"; do
+  if ((quick)); then
+    cpu_run "$raw/small-$m.txt" "$gmaponet" route --cvrp data/vrp/cvrp/E-n13-k4.vrp --sol data/vrp/cvrp/E-n13-k4.sol \
+      --method "$m" --seeds "$seeds" --time-limit-s "$limit" --out "$raw/small-$m"
+    check_dir "$raw/small-$m" data/vrp/cvrp E-n13-k4
+  else
+    cpu_run "$raw/small-$m.txt" "$gmaponet" route --cvrp-dir data/vrp/cvrp --method "$m" --seeds "$seeds" \
+      --time-limit-s "$limit" --out "$raw/small-$m"
+    check_dir "$raw/small-$m" data/vrp/cvrp
+  fi
+  small+=("$raw/small-$m/results.csv")
+done
+table cvrp-small "${small[@]}"
+
+# X instances (Uchoa et al. 2017), best known solutions.
+seeds=1,2,3 limit=60
+((quick)) && seeds=1 limit=1
+instances=(X-n106-k14 X-n125-k30 X-n148-k46 X-n162-k11 X-n181-k23)
+((quick)) && instances=(X-n106-k14)
+xs=()
+for m in "${methods[@]}"; do
+  for x in "${instances[@]}"; do
+    cpu_run "$raw/$x-$m.txt" "$gmaponet" route --cvrp "data/vrp/cvrp-x/$x.vrp" --sol "data/vrp/cvrp-x/$x.sol" \
+      --method "$m" --seeds "$seeds" --time-limit-s "$limit" --out "$raw/$x-$m"
+    check_dir "$raw/$x-$m" data/vrp/cvrp-x "$x"
+    xs+=("$raw/$x-$m/results.csv")
+  done
+done
+table cvrp-x "${xs[@]}"
+
+# Solomon VRPTW, distance only.
+solomon=(C101 R101)
+((quick)) && solomon=(C101)
+ss=()
+for m in "${methods[@]}"; do
+  for s in "${solomon[@]}"; do
+    cpu_run "$raw/$s-$m.txt" "$gmaponet" route --vrptw "data/vrp/solomon/$s.txt" --sol "data/vrp/solomon/$s.sol" \
+      --method "$m" --seeds "$seeds" --time-limit-s "$limit" --out "$raw/$s-$m"
+    ss+=("$raw/$s-$m/results.csv")
+  done
+done
+table solomon data/vrp/solomon "${ss[@]}"
+echo "routing: $(grep -c MATCH "$raw/check.log" || true) CVRPLIB solutions re-checked (raw/check.log)" >&2
