@@ -27,7 +27,9 @@ for mode in paper full; do
     echo "$mode seed $s: $cpu_s CPU s" >>"$raw/cpu.log"
   done
   # Aggregate over every seed (reuses every unit: nothing is trained again).
-  cpu_run "$raw/$mode-all.json" "$gmaponet" experiment --preset "$presets" --seeds "1-$seeds" --observation "$mode" \
-    "${extra[@]}" --out "$raw/$mode"
+  if ((seeds > 1)); then
+    cpu_run "$raw/$mode-all.json" "$gmaponet" experiment --preset "$presets" --seeds "1-$seeds" --observation "$mode" \
+      "${extra[@]}" --out "$raw/$mode"
+  fi
 done
 table study "$raw/paper" "$raw/full"

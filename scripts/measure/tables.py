@@ -156,11 +156,12 @@ def astar_speed(out, bench_json):
                      f"{sig(e['median_query_ms'])} ms", f"{sig(e['mean_query_ms'])} ms",
                      f"{sig(e['expanded_per_s'] / 1e6)} M"])
         extra.append([problems, passes, e["median_query_ms"], e["mean_query_ms"], e["expanded_per_s"],
-                      bench_ms(e) / passes])
+                      bench_ms(e), bench_ms(e) / problems])
     if not rows:
         raise InputError(f"{bench_json}: no BM_AStar_* entry")
     write(out, "astar-speed", ["map", "problems", "median query", "mean query", "expanded nodes / s"], rows,
-          ["problems_n", "passes", "median_query_ms", "mean_query_ms", "expanded_per_s", "cpu_ms_per_pass"], extra)
+          ["problems_n", "passes", "median_query_ms", "mean_query_ms", "expanded_per_s", "cpu_ms_per_pass",
+           "mean_cpu_ms_per_query"], extra)
 
 
 PLANNER_NAMES = {"astar": "A* (exact)", "rrtstar": "RRT*", "informed_rrtstar": "Informed RRT*", "bitstar": "BIT*",
@@ -365,7 +366,7 @@ def smoother_sizes(out, bench_json, sizes):
         slsqp_rows = find_bench(entries, "BM_NloptAllRowsWith/slsqp", n)
         rows.append([n, smoother_cell(ip), smoother_cell(all_rows, rows=True), smoother_cell(lbfgs),
                      smoother_cell(slsqp, show_iterations=False), smoother_cell(slsqp_rows, show_iterations=False),
-                     f"{ip['F_before']:.2f} → {sig(ip['F_after'], 4)}"])
+                     f"{ip['F_before']:.2f} → {ip['F_after']:.2f}"])
         extra.append([bench_ms(e) if e else "" for e in (ip, all_rows, lbfgs, slsqp, slsqp_rows)] +
                      [ip["F_before"], ip["F_after"]])
     write(out, "smoother-sizes", ["waypoints", "Ipopt, default", "Ipopt, all rows (mover rows)", "Ipopt L-BFGS",
