@@ -40,7 +40,8 @@ fly() {  # DIR fly-options...: one gmaponet fly run, skipped when DIR/summary.js
   shift
   [[ -f $dir/summary.json ]] && return 0
   echo "closed-loop: $*" >&2
-  cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --policy "$policy" "$@" \
+  # exit 1: no flight of the run arrived (a family every planner fails); its table shows that.
+  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --policy "$policy" "$@" \
     "${fly_extra[@]}" --out "$dir"
 }
 

@@ -3,8 +3,8 @@
 # paper-flight (HGS and construction routers, smoothed and flown as planned), the deadline instance
 # (lateness weight 0 / 10, 3 / 5 UAVs: MTCR on the flown sorties) and fleet deconfliction (none,
 # delay, reroute, auto). CPU s = user + sys of each solve command. QUICK=1 runs P-n16-k8 end to end
-# and the deadline instance with 3 UAVs (weights 0 and 10) and the fleet table's P-n16-k8 rows with
-# 3 UAVs.
+# (flown as planned), the deadline instance as shipped (weight 10, 3 UAVs) and P-n16-k8 with 3 UAVs
+# undeconflicted and `auto`.
 #
 #   scripts/measure/delivery.sh [--quick] OUT_DIR
 #
@@ -17,12 +17,8 @@ cd "$measure_root"
 solve() {  # NAME solve-options...: DIR raw/NAME, CPU seconds in raw/NAME.cpu
   local name=$1
   shift
-  ALLOW_FAIL=1 cpu_run "$raw/$name.txt" "$gmaponet" solve "$@" --out "$raw/$name"
-  if ((rc > 1)); then
-    echo "delivery: exit $rc from solve $*" >&2
-    tail -n 20 "$raw/stderr.log" >&2
-    exit 1
-  fi
+  # exit 1: a leg failed or a drop missed its window; the report says which, and the table shows it.
+  OK_CODES="0 1" cpu_run "$raw/$name.txt" "$gmaponet" solve "$@" --out "$raw/$name"
   echo "$cpu_s" >"$raw/$name.cpu"
 }
 
@@ -32,7 +28,7 @@ inst=A-n32-k5 fleet_n=3
 rows=()
 for run in hgs:ipopt construction:ipopt hgs:none; do
   router=${run%:*} smooth=${run#*:}
-  ((quick)) && [[ $run == construction:ipopt ]] && continue
+  ((quick)) && [[ $run != hgs:none ]] && continue
   solve "e2e-$router-$smooth" --cvrp "data/vrp/cvrp/$inst.vrp" --builtin paper-flight --fleet "$fleet_n" \
     --capacity-kg 3 --router "$router" --smooth "$smooth"
   rows+=("$inst, $fleet_n UAVs|$router|$smooth=$raw/e2e-$router-$smooth/delivery.json,$raw/e2e-$router-$smooth.cpu")
@@ -44,7 +40,7 @@ base=data/vrp/delivery/A-n32-k5-deadlines.json
 rows=()
 for w in 0 10; do
   for uavs in 3 5; do
-    ((quick)) && ((uavs == 5)) && continue
+    ((quick)) && ((uavs == 5 || w == 0)) && continue
     file="$raw/deadlines-w$w-u$uavs.json"
     /usr/bin/python3 - "$base" "$file" "$w" "$uavs" <<'EOF'
 import json, sys

@@ -83,7 +83,8 @@ bench_exe() {
 
 # cpu_run STDOUT_FILE CMD...: runs CMD (prefixed by RUNNER) with its stdout in STDOUT_FILE and its
 # stderr appended to raw/stderr.log; sets cpu_s to the user + sys CPU seconds of CMD and its children,
-# and rc to its exit code. Exits the script when CMD fails, unless ALLOW_FAIL=1 is set for the call.
+# and rc to its exit code. Exits the script when the exit code is not one of OK_CODES (default "0";
+# e.g. OK_CODES="0 1" for a command that exits 1 when no flight or leg succeeds).
 cpu_run() {
   local stdout=$1 t TIMEFORMAT='%3U %3S'
   shift
@@ -92,7 +93,7 @@ cpu_run() {
   rc=0
   t=$({ time "${runner[@]}" "$@" >"$stdout" 2>>"$raw/stderr.log"; } 2>&1) || rc=$?
   cpu_s=$(awk '{ printf "%.3f", $1 + $2 }' <<<"${t##*$'\n'}")
-  if ((rc != 0)) && [[ ${ALLOW_FAIL:-0} != 1 ]]; then
+  if [[ " ${OK_CODES:-0} " != *" $rc "* ]]; then
     echo "$measure_name: exit $rc from: $*" >&2
     tail -n 20 "$raw/stderr.log" >&2
     exit 1
@@ -104,5 +105,5 @@ table() {
   local name=$1
   shift
   /usr/bin/python3 "$measure_root/scripts/measure/tables.py" "$name" "$out" "$@"
-  echo "$measure_name: wrote $out/$name.md" >&2
+  echo "$measure_name: table $name written to $out" >&2
 }

@@ -13,11 +13,14 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init planners "$@"
 cd "$measure_root"
 policy=models/gmaponet-3d
+astar_bench=$(bench_exe bench_astar)
+ompl_bench=$(bench_exe bench_ompl)
+rl_bench=$(bench_exe bench_rl)
 
 # A* speed: every den312d problem 20 times, 100 seeded A1 problems once.
 filter=.
 ((quick)) && filter=den312d
-cpu_run "$raw/astar.json" "$(bench_exe bench_astar)" --benchmark_filter="$filter" --benchmark_format=json
+cpu_run "$raw/astar.json" "$astar_bench" --benchmark_filter="$filter" --benchmark_format=json
 table astar-speed "$raw/astar.json"
 
 # Benchmark planners on the built-ins and A1 (10 seeded runs each; 20 A1 problems).
@@ -35,7 +38,7 @@ maps=(A1.3dmap Simple.3dmap)
 ((quick)) && maps=(Simple.3dmap)
 ompl=()
 for m in "${maps[@]}"; do
-  cpu_run "$raw/ompl-$m.txt" "$(bench_exe bench_ompl)" --scen "data/movingai/3d/$m.3dscen" --max-problems "$problems" \
+  cpu_run "$raw/ompl-$m.txt" "$ompl_bench" --scen "data/movingai/3d/$m.3dscen" --max-problems "$problems" \
     --planners rrtstar,informed_rrtstar,bitstar "${budget[@]}" \
     --config after=region=query --config before=region=map,root=start
   ompl+=("$raw/ompl-$m.txt")
@@ -99,5 +102,5 @@ table policy-vs-planners "$raw/bench-16x16x6.json" "$raw/bench-32x32x8.json" "16
 # Decision times: training throughput and per-decision latency of every algorithm.
 filter=.
 ((quick)) && filter='/0/0$'
-cpu_run "$raw/rl.json" "$(bench_exe bench_rl)" --benchmark_filter="$filter" --benchmark_format=json
+cpu_run "$raw/rl.json" "$rl_bench" --benchmark_filter="$filter" --benchmark_format=json
 table decision-speed "$raw/rl.json"

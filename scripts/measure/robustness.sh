@@ -30,7 +30,7 @@ if ((missing)); then
 fi
 echo "target,cpu_s" >"$raw/cpu.csv"
 for t in "${targets[@]}"; do
-  ALLOW_FAIL=1 cpu_run "$raw/$t.txt" fuzz/run.sh --no-build --build "$build" --runs "$runs" --out "$raw/$t" "$t"
+  OK_CODES="0 1" cpu_run "$raw/$t.txt" fuzz/run.sh --no-build --build "$build" --runs "$runs" --out "$raw/$t" "$t"
   echo "$t,$cpu_s" >>"$raw/cpu.csv"
   ((rc == 0)) || echo "robustness: $t found something (exit $rc): see $raw/$t/" >&2
 done

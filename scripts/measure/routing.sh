@@ -2,7 +2,7 @@
 # The tables of docs/results/routing.md: `gmaponet route` on the small CVRPLIB instances (proven
 # optima, 5 seeds, 1 s), the five X instances (3 seeds, 60 s of search-thread CPU each) and Solomon
 # C101 / R101 (3 seeds, 60 s); one route process at a time, then every solution.sol re-checked by
-# scripts/check_cvrp_sol.py (CVRPLIB). Several hours in full; QUICK=1 routes E-n13-k4, X-n106-k14 and
+# scripts/check_cvrp_sol.py (CVRPLIB). Several hours in full; QUICK=1 routes A-n32-k5, X-n106-k14 and
 # C101 with one seed and a 1 s limit.
 #
 #   scripts/measure/routing.sh [--quick] OUT_DIR
@@ -14,12 +14,17 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init routing "$@"
 cd "$measure_root"
 read -r -a methods <<<"${METHODS:-hgs}"
+: >"$raw/check.log"
 
 check_dir() {  # re-check every .sol under DIR against its .vrp in VRP_DIR
   local dir=$1 vrp_dir=$2 sol inst
   while IFS= read -r sol; do
     inst=$(basename "$sol" .sol)
     [[ $inst == solution ]] && inst=$3
+    if ! grep -Eq 'EDGE_WEIGHT_TYPE[[:space:]]*:[[:space:]]*EUC_2D' "$vrp_dir/$inst.vrp"; then
+      echo "$sol: not checked (check_cvrp_sol.py reads EUC_2D instances only)" >>"$raw/check.log"
+      continue
+    fi
     /usr/bin/python3 scripts/check_cvrp_sol.py "$vrp_dir/$inst.vrp" "$sol" >>"$raw/check.log"
   done < <(find "$dir" -name '*.sol' | sort)
 }
@@ -30,9 +35,9 @@ seeds=1,2,3,4,5 limit=1
 small=()
 for m in "${methods[@]}"; do
   if ((quick)); then
-    cpu_run "$raw/small-$m.txt" "$gmaponet" route --cvrp data/vrp/cvrp/E-n13-k4.vrp --sol data/vrp/cvrp/E-n13-k4.sol \
+    cpu_run "$raw/small-$m.txt" "$gmaponet" route --cvrp data/vrp/cvrp/A-n32-k5.vrp --sol data/vrp/cvrp/A-n32-k5.sol \
       --method "$m" --seeds "$seeds" --time-limit-s "$limit" --out "$raw/small-$m"
-    check_dir "$raw/small-$m" data/vrp/cvrp E-n13-k4
+    check_dir "$raw/small-$m" data/vrp/cvrp A-n32-k5
   else
     cpu_run "$raw/small-$m.txt" "$gmaponet" route --cvrp-dir data/vrp/cvrp --method "$m" --seeds "$seeds" \
       --time-limit-s "$limit" --out "$raw/small-$m"
@@ -70,4 +75,4 @@ for m in "${methods[@]}"; do
   done
 done
 table solomon data/vrp/solomon "${ss[@]}"
-echo "routing: $(grep -c MATCH "$raw/check.log" || true) CVRPLIB solutions re-checked (raw/check.log)" >&2
+echo "routing: $(grep -c " MATCH" "$raw/check.log" || true) CVRPLIB solutions re-checked, $(grep -c MISMATCH "$raw/check.log" || true) mismatches (raw/check.log)" >&2

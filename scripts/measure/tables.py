@@ -169,6 +169,14 @@ PLANNER_NAMES = {"astar": "A* (exact)", "rrtstar": "RRT*", "informed_rrtstar": "
                  "gmaponet_shield": "G-MAPONet + safety shield (`gmaponet_shield`)"}
 
 
+PLANNER_ORDER = ["astar", "gmaponet", "gmaponet_shield", "rrtstar", "informed_rrtstar", "bitstar", "apf"]
+
+
+def planner_order(summary):
+    """The planners of a bench summary in the pages' order (the JSON object's keys are sorted)."""
+    return sorted(summary, key=lambda p: (PLANNER_ORDER.index(p) if p in PLANNER_ORDER else len(PLANNER_ORDER), p))
+
+
 def bench_cell(s, mean_when_far=False, mean_always=False):
     text = f"{s['solved']}/{s['problems']}, {s['mean_length_ratio']:.3f}, "
     med, mean = s["median_time_ms"], s["mean_time_ms"]
@@ -198,7 +206,7 @@ def planners_builtin(out, summary_json, a1_problems, repeats):
     head = ["planner", "paper-3d: success, ratio, time", "paper-flight",
             f"A1.3dmap ({a1_problems} problems × {repeats})"]
     rows, extra = [], []
-    for planner in summary:
+    for planner in planner_order(summary):
         cells = [PLANNER_NAMES.get(planner, planner)]
         raw = [planner]
         for m in ("paper-3d", "paper-flight", "A1.3dmap"):
@@ -210,6 +218,11 @@ def planners_builtin(out, summary_json, a1_problems, repeats):
     ehead = ["planner_id"] + [f"{m}_{k}" for m in ("paper3d", "paperflight", "a1")
                               for k in ("solved", "problems", "ratio", "median_ms", "mean_ms")]
     write(out, "planners-builtin", head, rows, ehead, extra)
+
+
+def ms1(x):
+    """bench_ompl's milliseconds as the page prints them: one decimal below 100, none above."""
+    return f"{x:.1f}" if x < 100 else f"{x:.0f}"
 
 
 def ompl_levers(out, *texts):
@@ -245,8 +258,8 @@ def ompl_levers(out, *texts):
         solved = lambda r: r[0].split("/")[0]
         ratios = lambda r: " / ".join(f"{x[1]:.3f}" for x in r[4])
         rows.append([map_name.split(".")[0], names.get(planner, planner), f"{solved(b)} → **{solved(a)}**",
-                     f"{sig(b[1])} / {sig(b[2], 3)} → {sig(a[1])} / {sig(a[2], 3)}",
-                     f"{sig(b[3], 3)} → {sig(a[3], 3)}", ratios(b), ratios(a)])
+                     f"{ms1(b[1])} / {ms1(b[2])} → {ms1(a[1])} / {ms1(a[2])}",
+                     f"{ms1(b[3])} → {ms1(a[3])}", ratios(b), ratios(a)])
         extra.append([b[0], a[0], b[1], b[2], a[1], a[2], b[3], a[3]])
     write(out, "ompl-levers", head, rows,
           ["success_before", "success_after", "first_md_before", "first_mean_before", "first_md_after",
@@ -258,7 +271,7 @@ def policy_vs_planners(out, small_json, large_json, small_label, large_label):
     small, large = read_json(small_json), read_json(large_json)
     head = ["planner", f"{small_label}: success, length / optimum, median (mean) time", large_label]
     rows, extra = [], []
-    for planner in small:
+    for planner in planner_order(small):
         if planner not in large:
             raise InputError(f"{large_json}: no planner '{planner}'")
         name = "A* (exact, space–time)" if planner == "astar" else PLANNER_NAMES.get(planner, planner)
@@ -420,7 +433,7 @@ def builtin_smoothing(out, *triples):
         name, paths = t.split("=", 1)
         ip_path, nl_path = paths.split(",")
         ip, nl = smoother_of(read_json(ip_path), ip_path), smoother_of(read_json(nl_path), nl_path)
-        solver = nl.get("solver", "nlopt")
+        solver = nl.get("solver", "nlopt").split(":")[-1]
         unit = "iterations" if "ipopt" in ip.get("solver", "ipopt") else "evaluations"
         fb, fa = ip["objective_before"]["F"], ip["objective"]["F"]
         rows.append([name, ip["waypoints"], f"{ip['solve_ms']:.0f} ms, {ip['iterations']} {unit}",

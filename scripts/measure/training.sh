@@ -5,7 +5,8 @@
 # loop (a 960-episode closed-loop checkpoint flown on the 14 traffic families of the closed-loop
 # sweep, paired with the shipped policy and replanning A*). Training CPU s = user + sys of each
 # train process, beside the wall time summary.json records. Several hours in full; QUICK=1 trains
-# two algorithms for 32 episodes on 8x8x3 maps, evaluates on 5 and flies one family of 2 episodes.
+# one algorithm per table for 16 episodes (8x8x3 maps, or paper-2d), evaluates on 3 and flies one
+# family of 2 episodes.
 #
 #   scripts/measure/training.sh [--quick] OUT_DIR
 #
@@ -20,7 +21,7 @@ env=(--env procedural --size 16x16x6 --density 0.2 --moving 6)
 shipped_episodes=8000 episodes=1500 eval_episodes=200 paper_episodes=160 seeds=(1 2 3) closed_episodes=960
 if ((quick)); then
   env=(--env procedural --size 8x8x3 --density 0.2 --moving 2)
-  shipped_episodes=32 episodes=32 eval_episodes=5 paper_episodes=32 seeds=(1) closed_episodes=32
+  shipped_episodes=16 episodes=16 eval_episodes=3 paper_episodes=16 seeds=(1) closed_episodes=16
 fi
 
 train() {  # DIR train-options...: CPU seconds in DIR.cpu
@@ -49,7 +50,7 @@ rows=(
   "a3c (mlp; A3C's loss, synchronous A2C updates, 5-step returns)|--algo a3c"
   "dqn (mlp; Double DQN, replay, target net, ε 1 → 0.05 over 500 episodes)|--algo dqn"
   "gmaponet, \`--policy-step normalized\` (eq 11, lr 1e-3), 160 episodes|--algo gmaponet --policy-step normalized|160")
-((quick)) && rows=("${rows[0]}" "${rows[8]}")
+((quick)) && rows=("${rows[0]}")
 specs=()
 i=0
 for r in "${rows[@]}"; do
@@ -69,7 +70,7 @@ table ablation "${specs[@]}"
 
 # Experiment 1 on paper-2d: the six attention variants, seeds 1-3.
 algos=(self_grpo inter_grpo pos_grpo gat_grpo mha_grpo gmaponet)
-((quick)) && algos=(self_grpo gmaponet)
+((quick)) && algos=(gmaponet)
 specs=()
 for a in "${algos[@]}"; do
   dirs=()
@@ -96,7 +97,7 @@ for f in "${families[@]}"; do
       for who in shipped:models/gmaponet-3d:gmaponet,gmaponet_shield,astar_replan closed-loop:$raw/closed-loop:gmaponet,gmaponet_shield; do
         IFS=: read -r tag pol planners <<<"$who"
         [[ -f $raw/fly-$tag/$fam/summary.json ]] && continue
-        cpu_run "$raw/fly-$tag-$fam.out" "$gmaponet" fly --procedural "$size" --density 0.2 --moving "$m" --map-seed 1000 \
+        OK_CODES="0 1" cpu_run "$raw/fly-$tag-$fam.out" "$gmaponet" fly --procedural "$size" --density 0.2 --moving "$m" --map-seed 1000 \
           --count "$count" --seed 1 --deviation "$d" --planners "$planners" --policy "$pol" --out "$raw/fly-$tag/$fam"
       done
     done
