@@ -19,6 +19,7 @@
 # see scripts/measure/lib.sh for GMAPONET and RUNNER (the sweep behind the page ran with
 # RUNNER="nice -n 10").
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 MEASURE_MORE_ARGS=1 measure_init closed-loop "$@"
 cd "$measure_root"

@@ -10,6 +10,7 @@
 #
 # Writes OUT_DIR/{end-to-end,deadlines,fleet}.{csv,md}; see scripts/measure/lib.sh for GMAPONET, RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init delivery "$@"
 cd "$measure_root"

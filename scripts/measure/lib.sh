@@ -92,6 +92,7 @@ cpu_run() {
   echo >>"$raw/commands.log"
   rc=0
   t=$({ time "${runner[@]}" "$@" >"$stdout" 2>>"$raw/stderr.log"; } 2>&1) || rc=$?
+  # shellcheck disable=SC2034  # cpu_s and rc are the callers'
   cpu_s=$(awk '{ printf "%.3f", $1 + $2 }' <<<"${t##*$'\n'}")
   if [[ " ${OK_CODES:-0} " != *" $rc "* ]]; then
     echo "$measure_name: exit $rc from: $*" >&2

@@ -9,6 +9,7 @@
 # Writes OUT_DIR/{astar-speed,planners-builtin,ompl-levers,policy-eval,policy-vs-planners,shield,
 # decision-speed}.{csv,md}; see scripts/measure/lib.sh for GMAPONET, BENCH_DIR, RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init planners "$@"
 cd "$measure_root"
@@ -89,13 +90,13 @@ done
 table shield "${shields[@]}"
 
 # The policy against the benchmark planners on 100 unseen maps per family (map seeds 1000-1099).
-count=100 budget=500
-((quick)) && count=2 budget=50
+count=100 budget_ms=500
+((quick)) && count=2 budget_ms=50
 for fam in 16x16x6:6 32x32x8:8; do
   size=${fam%:*} movers=${fam#*:}
   cpu_run "$raw/bench-$size.json" "$gmaponet" bench --procedural "$size" --count "$count" --density 0.2 \
     --moving "$movers" --map-seed 1000 --planners astar,gmaponet,gmaponet_shield,rrtstar,informed_rrtstar,bitstar,apf \
-    --policy "$policy" --time-budget-ms "$budget" --out "$raw/bench-$size-rows.csv"
+    --policy "$policy" --time-budget-ms "$budget_ms" --out "$raw/bench-$size-rows.csv"
 done
 table policy-vs-planners "$raw/bench-16x16x6.json" "$raw/bench-32x32x8.json" "16×16×6, 6 movers" "32×32×8, 8 movers"
 

@@ -11,6 +11,7 @@
 # RUNS (default 1000000) executions per target. Writes OUT_DIR/fuzz-campaign.{csv,md}; see
 # scripts/measure/lib.sh for RUNNER (the campaign behind the page ran with RUNNER="nice -n 19").
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init robustness "$@"
 cd "$measure_root"

@@ -10,6 +10,7 @@
 # METHODS (default "hgs"; "hgs construction" adds the construction router's rows). Writes
 # OUT_DIR/{cvrp-small,cvrp-x,solomon}.{csv,md}; see scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init routing "$@"
 cd "$measure_root"

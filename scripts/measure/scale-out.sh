@@ -12,6 +12,7 @@
 # Writes OUT_DIR/scale-out.{csv,md} (and raw/rounds.csv); see scripts/measure/lib.sh for GMAPONET.
 # Wall time is the point of sharding, so the table gives wall seconds beside CPU seconds.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init scale-out "$@"
 src=$measure_root

@@ -11,6 +11,7 @@
 # interrupted run resumes. Writes OUT_DIR/study-tables.md and OUT_DIR/study.csv (both modes'
 # results.csv); see scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init study "$@"
 cd "$measure_root"

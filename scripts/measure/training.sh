@@ -13,6 +13,7 @@
 # Writes OUT_DIR/{shipped,ablation,paper-2d,closed-loop-training}.{csv,md}; the policies stay in
 # OUT_DIR/raw/ (never over models/). See scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init training "$@"
 cd "$measure_root"

@@ -10,6 +10,7 @@
 # Writes OUT_DIR/{smoother-sizes,nlopt-scaling,builtin-smoothing,ipopt-levers,ipopt-quiet,
 # ipopt-options}.{csv,md}; see scripts/measure/lib.sh for GMAPONET, BENCH_DIR, RUNNER.
 set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 measure_init trajectory "$@"
 cd "$measure_root"
