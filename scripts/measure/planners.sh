@@ -102,6 +102,6 @@ table policy-vs-planners "$raw/bench-16x16x6.json" "$raw/bench-32x32x8.json" "16
 
 # Decision times: training throughput and per-decision latency of every algorithm.
 filter=.
-((quick)) && filter='/0/0$'
+((quick)) && filter='/0/0/'
 cpu_run "$raw/rl.json" "$rl_bench" --benchmark_filter="$filter" --benchmark_format=json
 table decision-speed "$raw/rl.json"
