@@ -1,0 +1,151 @@
+"""The tables of docs/results/routing.md and docs/results/delivery.md."""
+import math
+import statistics
+from pathlib import Path
+
+from table_io import InputError, cpu_of, read_csv, read_json, t_half_width, write
+
+
+def route_rows(paths):
+    rows = []
+    for p in paths:
+        rows += read_csv(p)
+    if not rows:
+        raise InputError(f"{paths[0]}: no rows")
+    return rows
+
+
+def by_instance(rows):
+    out = {}
+    for r in rows:
+        out.setdefault(r["instance"], []).append(r)
+    return out
+
+
+def cpu_cell(x):
+    return "< 0.001" if x < 0.001 else (f"{x:.3f}" if x < 0.1 else f"{x:.2f}" if x < 1 else f"{x:.1f}")
+
+
+def cvrp_small(out, *results):
+    rows, extra = [], []
+    for inst, rs in by_instance(route_rows(results)).items():
+        costs = [float(r["cost"]) for r in rs]
+        gaps = [float(r["gap_pct"]) for r in rs if r["gap_pct"] != ""]
+        best_cpu = max(float(r["best_cpu_s"]) for r in rs)
+        rows.append([inst, rs[0]["n"], rs[0]["best_known"], f"{statistics.mean(costs):.1f}",
+                     f"{statistics.mean(gaps):.2f} %" if gaps else "—", cpu_cell(best_cpu)])
+        extra.append([len(rs), statistics.mean(costs), best_cpu])
+    write(out, "cvrp-small", ["instance", "n", "optimum", f"mean cost ({len(rs)} seeds)", "gap",
+                              "CPU s to the optimum (max over seeds)"], rows, ["seeds", "mean_cost", "max_best_cpu_s"],
+          extra)
+
+
+def cvrp_x(out, *results):
+    rows, extra = [], []
+    seeds = 0
+    for inst, rs in by_instance(route_rows(results)).items():
+        seeds = len(rs)
+        costs = [float(r["cost"]) for r in rs]
+        gaps = [float(r["gap_pct"]) for r in rs]
+        cpu = [float(r["best_cpu_s"]) for r in rs]
+        hw = t_half_width(gaps)
+        routes = sorted({r["routes"] for r in rs})
+        rows.append([inst, rs[0]["n"], rs[0]["best_known"], f"{statistics.mean(costs):.1f}",
+                     f"{statistics.mean(gaps):.2f}" + (f" ± {hw:.2f}" if not math.isnan(hw) else ""),
+                     "–".join(routes), f"{statistics.mean(cpu):.1f}, {max(cpu):.1f}"])
+        extra.append([rs[0]["method"], len(rs), statistics.mean(costs), statistics.mean(gaps), hw])
+    write(out, "cvrp-x", ["instance", "n", "best known", f"mean cost ({seeds} seeds)", "mean gap % (95 % CI)", "routes",
+                          "CPU s to that cost (mean, max)"], rows,
+          ["method", "seeds", "mean_cost", "mean_gap_pct", "gap_half_width"], extra)
+
+
+def solomon_fleet(path):
+    """VEHICLE section of a Solomon file: NUMBER CAPACITY on the line after the header."""
+    lines = Path(path).read_text().splitlines()
+    for i, line in enumerate(lines):
+        if line.strip().upper().startswith("NUMBER"):
+            for nxt in lines[i + 1:]:
+                if nxt.strip():
+                    return nxt.split()[0]
+    return "?"
+
+
+def solomon(out, data_dir, *results):
+    rows, extra = [], []
+    for inst, rs in by_instance(route_rows(results)).items():
+        costs = [float(r["cost"]) for r in rs]
+        gaps = [float(r["gap_pct"]) for r in rs]
+        cpu = [float(r["best_cpu_s"]) for r in rs]
+        hw = t_half_width(gaps)
+        fleet = solomon_fleet(Path(data_dir) / f"{inst}.txt")
+        routes = "–".join(sorted({r["routes"] for r in rs}))
+        cpu_text = cpu_cell(cpu[0]) if len(cpu) == 1 else f"{statistics.mean(cpu):.2f} (mean), {max(cpu):.2f} (max)"
+        rows.append([inst, rs[0]["n"], rs[0]["best_known"], f"{statistics.mean(costs):.1f}",
+                     f"{statistics.mean(gaps):.2f}" + (f" ± {hw:.2f}" if not math.isnan(hw) else ""),
+                     f"{routes} ({fleet})", len(rs), cpu_text])
+        extra.append([statistics.mean(costs), statistics.mean(gaps), max(cpu)])
+    write(out, "solomon", ["instance", "n", "best known distance", "mean cost", "gap %", "vehicles (the file's fleet)",
+                           "seeds", "CPU s to that cost"], rows, ["mean_cost", "mean_gap_pct", "max_best_cpu_s"], extra)
+
+
+def solve_row(path):
+    s = read_json(path)
+    if "F" not in s:
+        raise InputError(f"{path}: no F (not solve's summary.json)")
+    return s
+
+
+def end_to_end(out, *specs):
+    """LABEL=SUMMARY.json,CPU_FILE; LABEL is 'instance|router|smooth'."""
+    rows, extra = [], []
+    for spec in specs:
+        label, paths = spec.split("=", 1)
+        summary, cpu = paths.split(",")
+        s = solve_row(summary)
+        d = s.get("deconfliction", {})
+        inst, router, smooth = label.split("|")
+        sep = s.get("min_separation_m")
+        rows.append([inst, router, smooth, f"{s['F']:.1f}", f"{s['time_s']:.1f}", f"{s['energy']:.2f}",
+                     f"{s['distance_m']:.0f}", f"{s['makespan_s']:.1f}", "—" if sep is None else f"{sep:.1f}",
+                     f"{d.get('delayed_sorties', 0)} / {d.get('rerouted_sorties', 0)}", f"{cpu_of(cpu):.1f}"])
+        extra.append([s["status"], s["all_valid"], s.get("matrix_ms"), s.get("routing_ms"), s.get("planning_ms")])
+    write(out, "end-to-end", ["instance", "router", "smooth", "F (eq 32)", "time s", "energy", "distance m",
+                              "makespan s", "min separation m", "delayed / rerouted", "CPU s"], rows,
+          ["status", "all_valid", "matrix_ms", "routing_ms", "planning_ms"], extra)
+
+
+def deadlines(out, *specs):
+    """LABEL=SUMMARY.json,CPU_FILE; LABEL is 'instance|weight|uavs'."""
+    rows, extra = [], []
+    for spec in specs:
+        label, paths = spec.split("=", 1)
+        summary, cpu = paths.split(",")
+        s = solve_row(summary)
+        t = s["timeliness"]
+        inst, weight, uavs = label.split("|")
+        rows.append([inst, weight, uavs, f"{t['mtcr']:.2f} ({t['on_time']}/{t['customers_with_deadline']})",
+                     f"{t['lateness_s']:.1f}", f"{s['F']:.1f}", f"{s['time_s']:.1f}", f"{s['energy']:.2f}",
+                     f"{s['distance_m']:.0f}", f"{s['makespan_s']:.1f}", f"{cpu_of(cpu):.1f}"])
+        extra.append([s["status"], s["all_valid"], t["mtcr"], t["lateness_s"]])
+    write(out, "deadlines", ["instance", "lateness weight", "UAVs", "MTCR", "late s (sum)", "F (eq 32)", "time s",
+                             "energy", "distance m", "makespan s", "CPU s"], rows,
+          ["status", "all_valid", "mtcr_value", "lateness_s"], extra)
+
+
+def fleet(out, *specs):
+    """LABEL=SUMMARY.json; LABEL is 'instance, UAVs|mode'."""
+    rows, extra = [], []
+    for spec in specs:
+        label, summary = spec.split("=", 1)
+        s = read_json(summary)
+        d = s["deconfliction"]
+        inst, mode = label.split("|")
+        sep = s.get("min_separation_m")
+        moved = "–" if mode == "none" else f"{d['delayed_sorties']} / {d['rerouted_sorties']}"
+        rows.append([inst, mode, len(s["sorties"]), f"{s['F']:.1f}", f"{s['makespan_s']:.1f}",
+                     "—" if sep is None else f"{sep:.1f}", f"{d['conflicts']} / {d['pad_conflicts']}", moved,
+                     f"{d['total_delay_s']:.0f}"])
+        extra.append([s["status"], s["all_valid"], d["unresolved_sorties"]])
+    write(out, "fleet", ["instance, UAVs", "mode", "sorties", "F (eq 32)", "makespan s", "min separation m",
+                         "conflicts air / pad", "delayed / rerouted", "ground delay s"], rows,
+          ["status", "all_valid", "unresolved_sorties"], extra)
