@@ -3,7 +3,8 @@
 #  1. a separate AddressSanitizer + UndefinedBehaviorSanitizer build (gcc) of the parsers' libraries
 #     (core, logistics), their unit tests and the fuzz replays; runs the parser tests and replays every
 #     seed and regression corpus under the sanitizers;
-#  2. when clang-14 is installed, a short libFuzzer smoke of every target (fuzz/run.sh, 20 s each).
+#  2. when clang-14 is installed, a short libFuzzer smoke of every target (fuzz/run.sh, 20 s each),
+#     then the fuzzing-campaign script of docs/results/robustness.md in quick mode.
 #
 #   scripts/sanitize.sh [--no-smoke] [--smoke-seconds N]
 set -euo pipefail
@@ -38,6 +39,8 @@ if ((smoke)); then
     "${here}/fuzz/run.sh" --time "${seconds}" --out "${here}/build-fuzz/runs/smoke"
     t3=$(date +%s)
     echo "sanitize: fuzz smoke (build + ${seconds} s per target) $((t3 - t2)) s"
+    # The campaign table's script (docs/results/robustness.md) in quick mode, on the fuzzers just built.
+    QUICK=1 FUZZ_BUILD="${here}/build-fuzz" "${here}/scripts/measure/robustness.sh" "${here}/build-fuzz/runs/measure"
   else
     echo "sanitize: clang++-14 not installed, fuzz smoke skipped"
   fi

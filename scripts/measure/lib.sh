@@ -57,11 +57,13 @@ measure_init() {
     exit 2
   fi
   gmaponet=${GMAPONET:-$measure_root/build/cli/gmaponet}
-  if [[ ! -x $gmaponet ]]; then
-    echo "$measure_name: $gmaponet is not an executable (build it, or set GMAPONET)" >&2
-    exit 2
+  if [[ ${MEASURE_NO_GMAPONET:-0} != 1 ]]; then  # robustness.sh runs the fuzzers only
+    if [[ ! -x $gmaponet ]]; then
+      echo "$measure_name: $gmaponet is not an executable (build it, or set GMAPONET)" >&2
+      exit 2
+    fi
+    gmaponet="$(cd "$(dirname "$gmaponet")" && pwd)/$(basename "$gmaponet")"
   fi
-  gmaponet="$(cd "$(dirname "$gmaponet")" && pwd)/$(basename "$gmaponet")"
   bench_dir=${BENCH_DIR:-$(dirname "$(dirname "$gmaponet")")/bench}
   read -r -a runner <<<"${RUNNER:-}"
   mkdir -p "$out/raw"

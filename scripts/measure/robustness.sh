@@ -10,10 +10,11 @@
 #
 # RUNS (default 1000000) executions per target. Writes OUT_DIR/fuzz-campaign.{csv,md}; see
 # scripts/measure/lib.sh for RUNNER (the campaign behind the page ran with RUNNER="nice -n 19").
+# It needs no gmaponet build (scripts/sanitize.sh runs its quick mode after the fuzz smoke).
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-measure_init robustness "$@"
+MEASURE_NO_GMAPONET=1 measure_init robustness "$@"
 cd "$measure_root"
 build=${FUZZ_BUILD:-$measure_root/build-fuzz}
 runs=${RUNS:-1000000}
