@@ -168,7 +168,8 @@ endif()
 
 # scripts/measure/: every measurement script of docs/results/ in quick mode writes each table of its
 # page (CSV + Markdown with the page's header). A few seconds each; skipped (77) when the script
-# needs what the build lacks (the benchmark executables, a fuzzer build).
+# needs what the build lacks (the benchmark executables; a fuzzer build, which FUZZ_BUILD names and
+# scripts/sanitize.sh makes).
 if(TARGET gmaponet)
   set(GMAPONET_BENCH_DIR "")
   if(TARGET bench_astar)
