@@ -30,6 +30,10 @@ if(GMAPONET_PARSERS_ONLY)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+# Install layout: <prefix>/bin/gmaponet and its shipped data under <prefix>/share/gmaponet
+# (cmake/GmaponetInstall.cmake; the program finds the data from its own location, core/data_root.hpp).
+include(GNUInstallDirs)
+set(GMAPONET_INSTALL_DATA_DIR "${CMAKE_INSTALL_DATADIR}/gmaponet")
 include(GmaponetDependencies)
 include(GmaponetWarnings)
 
@@ -52,6 +56,10 @@ if(NOT GMAPONET_PARSERS_ONLY)
   add_subdirectory(study)
   add_subdirectory(delivery)
   add_subdirectory(cli)
+endif()
+
+if(NOT GMAPONET_PARSERS_ONLY)
+  include(GmaponetInstall)
 endif()
 
 if(GMAPONET_BUILD_BENCHMARKS)

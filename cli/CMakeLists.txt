@@ -16,6 +16,8 @@ add_executable(gmaponet
   progress.cpp
   rl_env_options.cpp
   scenario_source.cpp
+  seed_options.cpp
 )
 target_link_libraries(gmaponet PRIVATE gmaponet::pipeline gmaponet::study gmaponet::delivery gmaponet::sim CLI11::CLI11)
 gmaponet_warnings(gmaponet)
+target_compile_definitions(gmaponet PRIVATE GMAPONET_VERSION="${PROJECT_VERSION}")

@@ -6,6 +6,8 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
+#include "cli/seed_options.hpp"
+#include "core/data_root.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
 #include "pipeline/evaluate.hpp"
@@ -28,8 +30,10 @@ struct EvalOptions {
 
 int runEval(const EvalOptions& o) {
   if (o.episodes < 1) throw core::InputError("command line", "--episodes", "must be >= 1");
-  const rl::Policy policy = rl::Policy::load(o.policy_dir);
-  pipeline::checkPolicyObservation(policy.config(), o.observation, o.policy_dir);
+  // No --policy: the shipped one (core/data_root.hpp).
+  const std::string policy_dir = o.policy_dir.empty() ? core::defaultPolicyDir().string() : o.policy_dir;
+  const rl::Policy policy = rl::Policy::load(policy_dir);
+  pipeline::checkPolicyObservation(policy.config(), o.observation, policy_dir);
   const rl::EpisodeSource source = o.env.resolve();
   Progress progress("eval");
   pipeline::EvalSummary summary;
@@ -45,7 +49,7 @@ int runEval(const EvalOptions& o) {
   nlohmann::json out = pipeline::evalJson(summary);
   out["env"] = source.describe();
   out["seed"] = o.seed;
-  out["policy"] = o.policy_dir;
+  out["policy"] = policy_dir;
   if (!o.out_csv.empty()) core::writeFileAtomic(o.out_csv, pipeline::evalCsv(summary));
   std::cout << out.dump() << std::endl;
   return 0;
@@ -56,11 +60,10 @@ int runEval(const EvalOptions& o) {
 CommandFn addEvalCommand(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Evaluate a trained policy (greedy) against exact A*; JSON on stdout");
-  cmd->add_option("--policy", o->policy_dir, "Policy folder (from gmaponet train --out)")->required();
+  cmd->add_option("--policy", o->policy_dir, "Policy folder (from gmaponet train --out; default: the shipped one)");
   o->env.addOptions(*cmd, true);
   cmd->add_option("--episodes", o->episodes, "Evaluation episodes")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the evaluation maps (a stream disjoint from training maps)")
-      ->capture_default_str();
+  addSeedOption(*cmd, o->seed, "Seed of the evaluation maps (a stream disjoint from training maps)");
   cmd->add_option("--out", o->out_csv, "CSV file with one row per episode");
   cmd->add_option("--observation", o->observation,
                   "full or paper: exit 2 unless the policy was trained with it (default: the policy's own)");

@@ -13,6 +13,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
+#include "cli/seed_options.hpp"
 #include "core/error.hpp"
 #include "core/stop_request.hpp"
 #include "rl/trainer.hpp"
@@ -33,7 +34,6 @@ struct ExperimentOptions {
   std::string ne;
   int episodes = 0;
   int eval_episodes = 20;
-  bool list = false;
   bool list_units = false;
   std::string shard;
   int resume_every = 50;
@@ -114,10 +114,6 @@ int runExperiment(const ExperimentOptions& o) {
   if (!o.shard.empty()) run_options.shard = option("--shard", [&] { return sweep::parseShard(o.shard); });
   if (o.resume_every < 0) throw core::InputError("command line", "--resume-every", "must be >= 0");
   run_options.resume_every_episodes = o.resume_every;
-  if (o.list) {
-    for (const auto& r : runs) std::cout << r.id() << '\n';
-    return 0;
-  }
   if (o.list_units) {
     for (std::size_t i : sweep::shardUnits(runs.size(), run_options.shard))
       std::cout << i << '\t' << runs[i].id() << '\n';
@@ -192,7 +188,7 @@ CommandFn addExperimentCommand(CLI::App& app) {
   cmd->add_option(
       "--algos", o->algos,
       "Custom study: ablation, attention, baselines, all, or a list a,b,c (with --env; add apf for the benchmark)");
-  cmd->add_option("--seeds", o->seeds, "Seeds: 1-10, 3, 1,4,9")->capture_default_str();
+  addSeedListOption(*cmd, o->seeds, "Seeds of every run");
   cmd->add_option("--observation", o->observation,
                   "paper (only the paper's state, straight-line shaping) or full (ours, with map-derived features)")
       ->capture_default_str();
@@ -201,9 +197,9 @@ CommandFn addExperimentCommand(CLI::App& app) {
   cmd->add_option("--eval-episodes", o->eval_episodes,
                   "Greedy evaluation episodes per checkpoint (a fixed map: later and later start times)")
       ->capture_default_str();
-  cmd->add_flag("--list", o->list, "Print the run list (one id per line) and exit");
-  cmd->add_flag("--list-units", o->list_units,
-                "Print the units of work (index, tab, run id; only the shard's with --shard) and exit");
+  cmd->add_flag("--list-units,--list", o->list_units,
+                "Print the units of work, the runs (index, tab, run id; only the shard's with --shard), and exit "
+                "(--list: deprecated alias)");
   cmd->add_option("--shard", o->shard,
                   "Run only the units whose index is I modulo N (I/N, 0 <= I < N), into a folder shards may share; "
                   "`gmaponet merge DIR` then writes the reports");
@@ -211,7 +207,7 @@ CommandFn addExperimentCommand(CLI::App& app) {
                   "Save a training run's state every this many episodes, so that a killed run resumes there (0: at "
                   "its checkpoints only)")
       ->capture_default_str();
-  cmd->add_option("--out", o->out_dir, "Study folder (required unless --list)");
+  cmd->add_option("--out", o->out_dir, "Study folder (required unless --list-units)");
   return [o] { return runExperiment(*o); };
 }
 

@@ -10,6 +10,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/scenario_source.hpp"
+#include "cli/seed_options.hpp"
 #include "core/builtin_scenarios.hpp"
 #include "core/error.hpp"
 #include "core/io/scenario_json.hpp"
@@ -216,7 +217,7 @@ CommandFn addFlyCommand(CLI::App& app) {
   std::string names;
   for (const auto& n : pipeline::pilotNames()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--planners", o->planners, "Comma-separated: " + names)->delimiter(',');
-  cmd->add_option("--policy", o->policy_dir, "Learned planners: folder of the trained policy");
+  cmd->add_option("--policy", o->policy_dir, "Learned planners: folder of the trained policy (default: the shipped one)");
   cmd->add_option("--time-per-step-ms", o->time_per_step_ms,
                   "Per-step decision budget, thread CPU ms (0: none); a planner over it holds its plan for the step")
       ->capture_default_str();
@@ -231,7 +232,7 @@ CommandFn addFlyCommand(CLI::App& app) {
   cmd->add_option("--safety-radius-cells", o->safety_radius_cells, "Closer to a mover than this is a near miss, cells")
       ->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Step limit of a flight (0: 4 (nx + ny + nz))")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Traffic seed of the first episode (episode i: seed + i)")->capture_default_str();
+  addSeedOption(*cmd, o->seed, "Traffic seed of the first episode (episode i: seed + i)");
   cmd->add_option("--connectivity", o->connectivity, "The UAV's moves: 4 or 8 (2D), 6, 18 or 26 (3D); default 8 / 26");
   cmd->add_flag("--no-paths", o->no_paths, "Do not write paths.csv (the flown cells)");
   cmd->add_option("--out", o->out_dir, "Output folder: flights.csv, summary.csv, paths.csv, summary.json")->required();

@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/seed_options.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
 #include "delivery/routing.hpp"
+#include "study/study.hpp"
 #include "logistics/cvrplib.hpp"
 
 namespace gmaponet::cli {
@@ -28,7 +30,7 @@ struct RouteOptions {
   std::int64_t iterations = 0;
   std::int64_t no_improvement = 20000;
   bool wall_clock = false;
-  std::vector<std::uint64_t> seeds{1};
+  std::string seeds = "1";  ///< --seeds / --seed (cli/seed_options.hpp)
   std::string solomon_distance = "truncated";
   std::string out_dir;
 };
@@ -76,7 +78,6 @@ logistics::RouterSettings routerSettings(const RouteOptions& o) {
                                                                       : "--method";
     throw core::InputError("command line", flag, what);
   }
-  if (o.seeds.empty()) throw core::InputError("command line", "--seeds", "needs at least one seed");
   return s;
 }
 
@@ -100,13 +101,19 @@ std::string describe(const delivery::RoutingRun& r) {
 
 int runRoute(const RouteOptions& o) {
   const logistics::RouterSettings base = routerSettings(o);
+  std::vector<std::uint64_t> seeds;
+  try {
+    seeds = study::parseSeedList(o.seeds);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--seeds", e.what());
+  }
   const std::vector<delivery::RoutingInstance> list = instances(o);
   std::vector<delivery::RoutingRun> runs;
   core::OutputSet out(o.out_dir);
-  const bool single = list.size() == 1 && o.seeds.size() == 1;
+  const bool single = list.size() == 1 && seeds.size() == 1;
   bool all_feasible = true;
   for (const auto& inst : list) {
-    for (std::uint64_t seed : o.seeds) {
+    for (std::uint64_t seed : seeds) {
       logistics::RouterSettings s = base;
       s.seed = seed;
       runs.push_back(delivery::runRouting(inst, s));
@@ -163,7 +170,7 @@ CommandFn addRouteCommand(CLI::App& app) {
                   "HGS: iterations without a better solution before stopping (restarting under --time-limit-s)")
       ->capture_default_str();
   cmd->add_flag("--wall-clock", o->wall_clock, "HGS: the time limit counts wall-clock time, not the search's CPU time");
-  cmd->add_option("--seeds", o->seeds, "One run per seed")->delimiter(',')->capture_default_str();
+  addSeedListOption(*cmd, o->seeds, "One run per seed");
   cmd->add_option("--solomon-distance", o->solomon_distance,
                   "Solomon edges: truncated (to one decimal, the convention of the published optima) or exact")
       ->capture_default_str();

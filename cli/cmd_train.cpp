@@ -12,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
+#include "cli/seed_options.hpp"
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
 #include "core/stop_request.hpp"
@@ -372,7 +373,7 @@ CommandFn addTrainCommand(CLI::App& app) {
                   "Override the algorithm's encoder: mlp, gat, mha, gat_mha, self, inter or pos");
   cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of weights, sampling and training maps")->capture_default_str();
+  addSeedOption(*cmd, o->seed, "Seed of weights, sampling and training maps");
   cmd->add_option("--out", o->out_dir, "Policy folder")->required();
   cmd->add_flag("--resume", o->resume,
                 "Continue from DIR/policy.pt with its settings: an option that shapes the run (--env, --algo, --lr, "

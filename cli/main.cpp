@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   using namespace gmaponet;
   CLI::App app{"gmaponet: learned + optimised path planning for logistics UAVs (G-MAPONet, Drones 2025, 9, 871)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "gmaponet 0.1.0");
+  app.set_version_flag("--version", "gmaponet " GMAPONET_VERSION);  // project() version (cli/CMakeLists.txt)
   app.footer(
       "Exit codes: 0 success; 1 no solution (plan: no path or no usable trajectory; solve: a leg or a check failed; "
       "bench, fly: nothing solved; route: a solution infeasible); 2 bad input or usage (one message on stderr naming "

@@ -1,5 +1,6 @@
 #include "cli/planner_options.hpp"
 
+#include "cli/seed_options.hpp"
 #include "core/error.hpp"
 
 namespace gmaponet::cli {
@@ -7,9 +8,9 @@ namespace gmaponet::cli {
 void PlannerCliOptions::addOptions(CLI::App& app) {
   app.add_option("--connectivity", connectivity, "Grid moves: 4 or 8 (2D), 6, 18 or 26 (3D); default 8 / 26");
   app.add_option("--time-budget-ms", time_budget_ms, "Time budget of sampling planners, ms")->capture_default_str();
-  app.add_option("--seed", seed, "Seed of randomised planners")->capture_default_str();
+  addSeedOption(app, seed, "Seed of randomised planners");
   app.add_flag("--ignore-movers", ignore_movers, "Plan as if moving obstacles did not exist");
-  app.add_option("--policy", policy_dir, "Learned planners: folder of the trained policy");
+  app.add_option("--policy", policy_dir, "Learned planners: folder of the trained policy (default: the shipped one)");
   app.add_option("--observation", observation,
                  "Learned planners: full or paper; exit 2 unless the policy was trained with it (default: its own)");
 }

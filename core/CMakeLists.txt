@@ -1,6 +1,7 @@
 add_library(gmaponet_core
   builtin_scenarios.cpp
   coarse_grid.cpp
+  data_root.cpp
   geometry.cpp
   grid_moves.cpp
   moving_obstacle.cpp
@@ -37,6 +38,16 @@ target_link_libraries(gmaponet_core
 target_compile_features(gmaponet_core PUBLIC cxx_std_17)
 set_target_properties(gmaponet_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 gmaponet_warnings(gmaponet_core)
+
+# Where the program finds its shipped data (core/data_root.hpp): the installed folder relative to the
+# installed executable (the install layout of the top-level CMakeLists.txt), then this source tree.
+if(IS_ABSOLUTE "${GMAPONET_INSTALL_DATA_DIR}")
+  set(_gmaponet_data_from_bin "${GMAPONET_INSTALL_DATA_DIR}")
+else()
+  file(RELATIVE_PATH _gmaponet_data_from_bin "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${GMAPONET_INSTALL_DATA_DIR}")
+endif()
+set_source_files_properties(data_root.cpp PROPERTIES COMPILE_DEFINITIONS
+  "GMAPONET_INSTALL_DATA_FROM_BIN=\"${_gmaponet_data_from_bin}\";GMAPONET_SOURCE_TREE=\"${PROJECT_SOURCE_DIR}\"")
 
 # The code version (git commit) recorded in sweep fingerprints: regenerated at every build, rewritten
 # only when it changes (cmake/GmaponetBuildInfo.cmake).

@@ -6,6 +6,7 @@
 #include "baselines/apf.hpp"
 #include "baselines/astar.hpp"
 #include "baselines/ompl_planner.hpp"
+#include "core/data_root.hpp"
 #include "core/error.hpp"
 #include "rl/policy_planner.hpp"
 
@@ -31,12 +32,10 @@ Factory omplFactory(baselines::OmplAlgorithm algorithm) {
 
 // The trained policy; connectivity and movers come from how it was trained.
 std::unique_ptr<core::Planner> policyPlanner(const PlannerOptions& o, bool shield) {
-  if (o.policy_dir.empty()) {
-    throw core::InputError("command line", "--policy",
-                           "the gmaponet planner needs a policy folder (e.g. models/gmaponet-3d)");
-  }
-  rl::Policy policy = rl::Policy::load(o.policy_dir);
-  checkPolicyObservation(policy.config(), o.observation, o.policy_dir);
+  // No --policy: the shipped one (core/data_root.hpp).
+  const std::string dir = o.policy_dir.empty() ? core::defaultPolicyDir().string() : o.policy_dir;
+  rl::Policy policy = rl::Policy::load(dir);
+  checkPolicyObservation(policy.config(), o.observation, dir);
   if (o.connectivity && *o.connectivity != policy.config().connectivity) {
     throw core::InputError("command line", "--connectivity",
                            "the policy was trained with connectivity " + core::toString(policy.config().connectivity));

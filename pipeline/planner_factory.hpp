@@ -24,7 +24,7 @@ struct PlannerOptions {
   double time_budget_ms = 1000.0;                  ///< sampling planners and searches: wall-time budget
   std::uint64_t seed = 1;                          ///< randomised planners
   bool time_aware = true;                          ///< respect moving obstacles where the planner can
-  std::string policy_dir;                          ///< learned planners: checkpoint folder
+  std::string policy_dir;                          ///< learned planners: checkpoint folder (empty: the shipped one)
   /// Learned planners: the observation mode (full | paper) the policy must have been trained with;
   /// empty accepts the policy's own. The policy always runs with its own mode.
   std::string observation;

@@ -11,6 +11,7 @@
 #include "baselines/apf.hpp"
 #include "baselines/astar.hpp"
 #include "baselines/ompl_planner.hpp"
+#include "core/data_root.hpp"
 #include "core/error.hpp"
 #include "core/raycast.hpp"
 #include "sim/policy_pilot.hpp"
@@ -304,11 +305,8 @@ class ContinuousPilot : public Pilot {
 }  // namespace
 
 std::unique_ptr<Pilot> makePolicyPilot(const PilotOptions& o, bool shield) {
-  if (o.policy_dir.empty()) {
-    throw core::InputError("command line", "--policy",
-                           "the gmaponet planners need a policy folder (e.g. models/gmaponet-3d)");
-  }
-  rl::Policy policy = rl::Policy::load(o.policy_dir);
+  // No --policy: the shipped one (core/data_root.hpp).
+  rl::Policy policy = rl::Policy::load(o.policy_dir.empty() ? core::defaultPolicyDir().string() : o.policy_dir);
   if (o.connectivity && *o.connectivity != policy.config().connectivity) {
     throw core::InputError("command line", "--connectivity",
                            "the policy was trained with connectivity " + core::toString(policy.config().connectivity));

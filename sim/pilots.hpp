@@ -55,7 +55,7 @@ ReplanTrigger parseReplanTrigger(const std::string& text);
 /// Options of the pilots, as `gmaponet fly` exposes them.
 struct PilotOptions {
   std::optional<core::Connectivity> connectivity;   ///< the UAV's moves; empty: 8 in 2D, 26 in 3D
-  std::string policy_dir;                           ///< learned pilots: the trained policy's folder
+  std::string policy_dir;                           ///< learned pilots: the trained policy's folder (empty: the shipped one)
   ReplanTrigger replan = ReplanTrigger::EveryStep;  ///< astar_replan, apf, rrtstar
   /// RRT*'s wall-time budget per step when the flight has no per-step budget, ms (with one, RRT*
   /// gets 80 % of it, leaving the rest for turning its path into moves).

@@ -24,6 +24,7 @@ endfunction()
 gmaponet_test_suite(core_tests
   SOURCES
     core/coarse_grid_test.cpp
+    core/data_root_test.cpp
     core/grid_moves_test.cpp
     core/moving_obstacle_test.cpp
     core/movingai_io_test.cpp
@@ -145,6 +146,16 @@ if(TARGET gmaponet)
     LABELS shard)
   target_compile_definitions(shard_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>")
   add_dependencies(shard_cli_tests gmaponet)
+
+  # The install rules and the data lookup of the installed program (docs/install.md), and the one
+  # spelling of the options shared by several commands (--seed / --seeds, --list-units).
+  gmaponet_test_suite(install_cli_tests
+    SOURCES cli/install_test.cpp cli/option_alias_test.cpp
+    LIBS gmaponet::core nlohmann_json::nlohmann_json)
+  target_compile_definitions(install_cli_tests PRIVATE GMAPONET_EXE="$<TARGET_FILE:gmaponet>"
+                                                       GMAPONET_BUILD_DIR="${PROJECT_BINARY_DIR}"
+                                                       CMAKE_COMMAND="${CMAKE_COMMAND}")
+  add_dependencies(install_cli_tests gmaponet)
 
   gmaponet_test_suite(opt_cli_tests
     SOURCES opt/cli_flight_test.cpp
