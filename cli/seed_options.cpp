@@ -18,7 +18,7 @@ bool allDigits(const std::string& s) {
 }  // namespace
 
 CLI::Option* addSeedOption(CLI::App& app, std::uint64_t& seed, const std::string& description) {
-  CLI::Option* opt = app.add_option("--seed,--seeds", seed, description + " (--seeds: accepted with one seed)");
+  CLI::Option* opt = app.add_option("--seed,--seeds", seed, description + " (--seeds: the same, naming one seed)");
   opt->capture_default_str();
   // A plain number converts as before; a list must name exactly one seed.
   opt->transform(CLI::Validator(

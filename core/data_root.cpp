@@ -57,9 +57,9 @@ fs::path defaultPolicyDir() {
   const fs::path dir = root.path / "models" / "gmaponet-3d";
   std::error_code ec;
   if (!fs::is_regular_file(dir / "policy.pt", ec)) {
-    throw InputError(root.origin == kDataDirVariable ? "environment" : "data folder", "--policy",
-                     "no shipped policy (policy.pt) in " + dir.string() + " (data folder: " + root.origin +
-                         "); give --policy DIR, or set " + kDataDirVariable + " to a folder holding models/gmaponet-3d/");
+    throw InputError(dir.string(), "policy.pt",
+                     "no shipped policy here (data folder: " + root.origin + "); give --policy DIR, or set " +
+                         kDataDirVariable + " to a folder holding models/gmaponet-3d/");
   }
   return dir;
 }

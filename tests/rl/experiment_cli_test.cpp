@@ -171,13 +171,16 @@ TEST(ExperimentCli, BadInputExitsTwoNamingTheOptionAndWritesNothing) {
   }
 }
 
-TEST(ExperimentCli, ListPrintsTheRunsOfThePresetsAndWritesNothing) {
+TEST(ExperimentCli, ListUnitsPrintsTheRunsOfThePresetsAndWritesNothing) {
   TempDir tmp;
-  const RunResult r = runGmaponet("experiment --preset table1,table2,table3 --seeds 1-10 --list", tmp);
+  const RunResult r = runGmaponet("experiment --preset table1,table2,table3 --seeds 1-10 --list-units", tmp);
   ASSERT_EQ(r.code, 0) << r.err;
   std::vector<std::string> ids;
   std::istringstream in(r.out);
-  for (std::string line; std::getline(in, line);) ids.push_back(line);
+  for (std::string line; std::getline(in, line);) {
+    EXPECT_EQ(line.substr(0, line.find('\t')), std::to_string(ids.size()));  // index, tab, run id
+    ids.push_back(line.substr(line.find('\t') + 1));
+  }
   ASSERT_EQ(ids.size(), 90u);  // 4 + 4 + 1 algorithms (GRPO and G-MAPONet shared) × 10 seeds
   EXPECT_EQ(ids.front(), "paper-flight-coarse.paper.grpo.s1");
   EXPECT_EQ(ids.back(), "paper-flight-coarse.paper.apf.s10");

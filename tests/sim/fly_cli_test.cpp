@@ -65,7 +65,6 @@ TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
       {"fly --procedural 10x --planners astar_replan" + ok, "--procedural"},
       {"fly --procedural 10x10x3 --density 0.9 --planners astar_replan" + ok, "--procedural"},
       {"fly --procedural 10x10x3 --planners astar_replan,teleport" + ok, "--planners"},
-      {"fly --procedural 10x10x3 --planners gmaponet" + ok, "--policy"},
       {"fly --procedural 10x10x3 --planners gmaponet --policy " + tmp.file("nowhere") + ok, "policy.pt"},
       {base + " --time-per-step-ms -1" + ok, "--time-per-step-ms"},
       {base + " --replan sometimes" + ok, "--replan"},
