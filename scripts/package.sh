@@ -15,9 +15,12 @@ mkdir -p "${out_dir}"
 out_dir="$(cd "${out_dir}" && pwd)"
 
 die() { echo "package: $*" >&2; exit 1; }
+# Exit 77 (a skipped CTest) when the Debian tools are missing.
+for tool in cpack dpkg-deb dpkg-shlibdeps; do
+  command -v "${tool}" >/dev/null || { echo "package: ${tool} not found (dpkg-shlibdeps: Debian package dpkg-dev)" >&2; exit 77; }
+done
 [[ -f "${build_dir}/CPackConfig.cmake" ]] || die "${build_dir} is not a configured build tree (no CPackConfig.cmake)"
 [[ -x "${build_dir}/cli/gmaponet" ]] || die "build the program first: cmake --build ${build_dir}"
-command -v dpkg-shlibdeps >/dev/null || die "dpkg-shlibdeps not found (Debian package dpkg-dev)"
 
 version="$(sed -n 's/^set(CPACK_PACKAGE_VERSION "\(.*\)")$/\1/p' "${build_dir}/CPackConfig.cmake")"
 [[ -n "${version}" ]] || die "no CPACK_PACKAGE_VERSION in ${build_dir}/CPackConfig.cmake"

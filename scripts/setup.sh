@@ -10,6 +10,8 @@ build_dir="${1:-${here}/build}"
 
 packages=(
   build-essential cmake pkg-config git
+  # cpack -G DEB (scripts/package.sh): dpkg-shlibdeps computes the package's dependencies.
+  dpkg-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev libgeographiclib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev

@@ -194,6 +194,16 @@ if(TARGET gmaponet)
   endforeach()
 endif()
 
+# The .deb of this build tree (scripts/package.sh: cpack -G DEB into a folder of the build tree, then
+# its control fields and files checked; about 10 s on a built tree).
+if(TARGET gmaponet)
+  add_test(NAME Package.DebNamesItsDependenciesAndHoldsTheProgramAndThePolicy
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/package.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/package-test)
+  set_tests_properties(Package.DebNamesItsDependenciesAndHoldsTheProgramAndThePolicy
+                       PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS package)
+endif()
+
 # The figure script (Debian's python3-matplotlib, installed by scripts/setup.sh).
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
