@@ -162,7 +162,9 @@ TEST(TrainCli, BadInputExitsWithCode2AndWritesNothing) {
   const RunResult r = runGmaponet("eval --policy " + dir + " --env paper-2d", tmp);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("policy.pt"), std::string::npos) << r.err;
-  EXPECT_EQ(runGmaponet("plan --builtin paper-2d --planner gmaponet --out " + tmp.file("p"), tmp).code, 2);
+  // Without --policy the planner flies the shipped one (tests/cli/install_test.cpp); a missing one is bad input.
+  EXPECT_EQ(runGmaponet("plan --builtin paper-2d --planner gmaponet --policy " + dir + " --out " + tmp.file("p"), tmp).code,
+            2);
 }
 
 // `--closed-loop`: episodes against `gmaponet fly`'s stochastic traffic; the source (and so a resume)
