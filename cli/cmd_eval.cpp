@@ -63,7 +63,7 @@ CommandFn addEvalCommand(CLI::App& app) {
   cmd->add_option("--policy", o->policy_dir, "Policy folder (from gmaponet train --out; default: the shipped one)");
   o->env.addOptions(*cmd, true);
   cmd->add_option("--episodes", o->episodes, "Evaluation episodes")->capture_default_str();
-  addSeedOption(*cmd, o->seed, "Seed of the evaluation maps (a stream disjoint from training maps)");
+  addSeedOption(*cmd, o->seed, "Seed of the evaluation maps, a stream disjoint from the training maps");
   cmd->add_option("--out", o->out_csv, "CSV file with one row per episode");
   cmd->add_option("--observation", o->observation,
                   "full or paper: exit 2 unless the policy was trained with it (default: the policy's own)");
