@@ -2,11 +2,14 @@
 // names the loop when a planner is asked for in the other one.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <set>
 #include <string>
 
+#include "core/data_root.hpp"
 #include "core/error.hpp"
 #include "pipeline/planner_factory.hpp"
+#include "tests/test_util.hpp"
 
 namespace gmaponet::pipeline {
 namespace {
@@ -59,9 +62,18 @@ TEST(PlannerRegistry, APlannerAskedForInTheOtherLoopIsRefusedNamingItsLoop) {
   EXPECT_NE(unknown.find("unknown planner 'teleport' (choose from astar, "), std::string::npos) << unknown;
 }
 
+// Without a policy folder both loops load the shipped one (core/data_root.hpp); where the data folder
+// holds none, both say how to give one.
 TEST(PlannerRegistry, TheLearnedPlannersNeedAPolicyInBothLoops) {
-  EXPECT_NE(messageOf([] { makePlanner("gmaponet", {}); }).find("--policy"), std::string::npos);
-  EXPECT_NE(messageOf([] { makePilot("gmaponet_shield", {}); }).find("--policy"), std::string::npos);
+  EXPECT_NE(makePlanner("gmaponet", {}), nullptr);
+  EXPECT_EQ(makePilot("gmaponet_shield", {})->name(), "gmaponet_shield");
+  const test::TempDir empty;  // a data folder without models/
+  setenv(core::kDataDirVariable, empty.path().c_str(), 1);
+  const std::string planner = messageOf([] { makePlanner("gmaponet", {}); });
+  const std::string pilot = messageOf([] { makePilot("gmaponet_shield", {}); });
+  unsetenv(core::kDataDirVariable);
+  EXPECT_NE(planner.find("--policy"), std::string::npos) << planner;
+  EXPECT_NE(pilot.find("--policy"), std::string::npos) << pilot;
   PlannerOptions po;
   po.policy_dir = std::string(GMAPONET_SOURCE_DIR) + "/models/gmaponet-3d";
   EXPECT_NE(makePlanner("gmaponet", po), nullptr);
