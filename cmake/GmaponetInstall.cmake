@@ -9,6 +9,11 @@
 # are read only from paths given on the command line (--scen, --map, --cvrp, --vrptw, ...), so they
 # stay in the source tree and are not installed.
 
+# Installing and packaging copy what is built and never build: `make install` and cpack's preinstall
+# step do not depend on `all`, so the Package test's cpack cannot relink the program while other
+# tests run it. Build first (scripts/setup.sh, cmake --build).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 install(TARGETS gmaponet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/gmaponet-3d DESTINATION ${GMAPONET_INSTALL_DATA_DIR}/models)
 
