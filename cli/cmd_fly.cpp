@@ -33,7 +33,18 @@ struct FlyOptions {
   int count = 20;
   std::vector<double> deviation{0.0};
   double noncooperative = 0.2;
-  std::vector<std::string> planners{"gmaponet", "gmaponet_shield", "astar_replan", "astar_static", "apf"};
+  std::vector<std::string> planners{"gmaponet", "sipp", "astar_replan", "astar_static", "apf"};
+  std::vector<std::string> prediction{"safe"};
+  std::vector<std::string> shield{"on"};
+  double delta = 0.05;
+  double conformance_tolerance_cells = 0.5;
+  int guard_steps = 3;
+  int reach_steps = 1;
+  double max_mover_speed_cells = 0.0;
+  int calibration_rollouts = 4;
+  int shield_steps = 3;
+  int window = 16;
+  long long max_expansions = 20000;
   std::string policy_dir;
   double time_per_step_ms = 0.0;
   std::string replan = "every";
@@ -157,6 +168,34 @@ int runFly(const FlyOptions& o) {
   if (!(o.safety_radius_cells >= 0.0)) throw core::InputError("command line", "--safety-radius-cells", "must be >= 0");
   if (o.max_steps < 0) throw core::InputError("command line", "--max-steps", "must be >= 0 (0: 4 (nx + ny + nz))");
   s.flight.max_steps = o.max_steps;
+  s.predictions.clear();
+  for (const auto& p : o.prediction) {
+    checked("--prediction", [&] { s.predictions.push_back(traffic::parsePredictionModel(p)); });
+  }
+  s.shields.clear();
+  for (const auto& v : o.shield) {
+    if (v != "on" && v != "off")
+      throw core::InputError("command line", "--shield", "must be 'on' or 'off' (or both: on,off), got '" + v + "'");
+    s.shields.push_back(v == "on");
+  }
+  s.flight.prediction.delta = o.delta;
+  checked("--delta", [&] { s.flight.prediction.validate(); });
+  s.flight.prediction.guard_steps = o.guard_steps;
+  checked("--guard-steps", [&] { s.flight.prediction.validate(); });
+  s.flight.prediction.reach_steps = o.reach_steps;
+  checked("--reach-steps", [&] { s.flight.prediction.validate(); });
+  s.flight.prediction.max_mover_speed_cells = o.max_mover_speed_cells;
+  checked("--max-mover-speed-cells", [&] { s.flight.prediction.validate(); });
+  s.flight.sensing.conformance_tolerance_cells = o.conformance_tolerance_cells;
+  checked("--conformance-tolerance-cells", [&] { s.flight.sensing.validate(); });
+  if (o.calibration_rollouts < 1) throw core::InputError("command line", "--calibration-rollouts", "must be >= 1");
+  s.calibration_rollouts = o.calibration_rollouts;
+  if (o.shield_steps < 1) throw core::InputError("command line", "--shield-steps", "must be >= 1");
+  s.shield_lookahead_steps = o.shield_steps;
+  if (o.window < 1) throw core::InputError("command line", "--window", "must be >= 1");
+  s.pilots.sipp_window_steps = o.window;
+  if (o.max_expansions < 1) throw core::InputError("command line", "--max-expansions", "must be >= 1");
+  s.pilots.sipp_max_expansions = static_cast<std::uint64_t>(o.max_expansions);
   for (const auto& name : o.planners) (void)pipeline::makePilot(name, s.pilots);
   const std::vector<sim::Family> families = buildFamilies(o);
   // The first map of every family decides whether --connectivity fits (all maps of a family have its size).
@@ -217,6 +256,33 @@ CommandFn addFlyCommand(CLI::App& app) {
   std::string names;
   for (const auto& n : pipeline::pilotNames()) names += (names.empty() ? "" : ", ") + n;
   cmd->add_option("--planners", o->planners, "Comma-separated: " + names)->delimiter(',');
+  cmd->add_option("--prediction", o->prediction,
+                  "How movers are predicted: cv, intent or safe (a list: every planner flown with each)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--shield", o->shield, "The safety layer for every planner: on, off, or on,off (both)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--shield-steps", o->shield_steps, "Safety layer: steps a move and its continuation are checked over")
+      ->capture_default_str();
+  cmd->add_option("--delta", o->delta, "safe: the calibrated radius covers the realised position w.p. >= 1 - delta")
+      ->capture_default_str();
+  cmd->add_option("--guard-steps", o->guard_steps, "safe: steps ahead grown by the calibrated radius")
+      ->capture_default_str();
+  cmd->add_option("--reach-steps", o->reach_steps,
+                  "safe: steps ahead that hold the reachable sets of silent and non-conforming movers")
+      ->capture_default_str();
+  cmd->add_option("--max-mover-speed-cells", o->max_mover_speed_cells,
+                  "safe: the movers' speed bound, cells per step (0: twice the fastest announced speed)")
+      ->capture_default_str();
+  cmd->add_option("--calibration-rollouts", o->calibration_rollouts,
+                  "safe: traffic rollouts per episode behind the calibrated radii")
+      ->capture_default_str();
+  cmd->add_option("--conformance-tolerance-cells", o->conformance_tolerance_cells,
+                  "A cooperative mover farther than this from its operational intent is non-conforming, cells")
+      ->capture_default_str();
+  cmd->add_option("--window", o->window, "sipp: the search window, steps")->capture_default_str();
+  cmd->add_option("--max-expansions", o->max_expansions, "sipp: expansion cap per search")->capture_default_str();
   cmd->add_option("--policy", o->policy_dir, "Learned planners: folder of the trained policy (default: the shipped one)");
   cmd->add_option("--time-per-step-ms", o->time_per_step_ms,
                   "Per-step decision budget, thread CPU ms (0: none); a planner over it holds its plan for the step")

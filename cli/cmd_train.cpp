@@ -253,10 +253,17 @@ rl::EpisodeSource applyEnvOptions(const RlEnvOptions& env, const Given& given, r
   if (given("--deviation")) s.closed_loop.deviation = env.deviation;
   if (given("--noncooperative")) s.closed_loop.noncooperative_share = env.noncooperative;
   if (given("--sensing-radius-cells")) s.closed_loop.sensing_radius_cells = env.sensing_radius_cells;
+  if (given("--prediction")) {
+    try {
+      s.closed_loop.prediction = traffic::parsePredictionModel(env.prediction);
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError("command line", "--prediction", e.what());
+    }
+  }
   if (!s.closed_loop.enabled) {
     // An open-loop source has no closed-loop parameters to set (its JSON leaves them out, so the
     // comparison with the checkpoint would not see them).
-    for (const char* name : {"--deviation", "--noncooperative", "--sensing-radius-cells"}) {
+    for (const char* name : {"--deviation", "--noncooperative", "--sensing-radius-cells", "--prediction"}) {
       if (given(name)) throw core::InputError("command line", name, "needs --closed-loop");
     }
   }

@@ -26,6 +26,9 @@ void RlEnvOptions::addOptions(CLI::App& app, bool env_required) {
           ->capture_default_str(),
       app.add_option("--sensing-radius-cells", sensing_radius_cells,
                      "Closed loop: radius within which silent movers are seen, cells (>= 2)")
+          ->capture_default_str(),
+      app.add_option("--prediction", prediction,
+                     "Closed loop: how the observation predicts the movers, cv, intent or safe (as in fly)")
           ->capture_default_str()};
 }
 
@@ -39,6 +42,11 @@ rl::EpisodeSource RlEnvOptions::resolve() const {
   s.closed_loop.deviation = deviation;
   s.closed_loop.noncooperative_share = noncooperative;
   s.closed_loop.sensing_radius_cells = sensing_radius_cells;
+  try {
+    s.closed_loop.prediction = traffic::parsePredictionModel(prediction);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("command line", "--prediction", e.what());
+  }
   if (closed_loop) {
     const auto check = [](bool ok, const std::string& option, const std::string& rule) {
       if (!ok) throw InputError("command line", option, rule);

@@ -20,11 +20,12 @@ struct RlEnvOptions {
   double deviation = 1.0;
   double noncooperative = 0.2;
   double sensing_radius_cells = 3.0;
+  std::string prediction = "cv";  ///< cv | intent | safe (traffic/prediction.hpp)
   /// The closed-loop options other than --closed-loop, to reject them without it.
   std::vector<CLI::Option*> closed_loop_options;
 
   /// Adds --env, --size, --density, --moving, and --closed-loop with --deviation, --noncooperative
-  /// and --sensing-radius-cells. `env_required` false makes --env optional.
+  /// --sensing-radius-cells and --prediction. `env_required` false makes --env optional.
   void addOptions(CLI::App& app, bool env_required);
   bool given() const { return !env.empty(); }
   /// Throws core::InputError naming the option.

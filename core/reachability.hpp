@@ -44,12 +44,14 @@ class MoverTimeline {
   /// True when a moving obstacle overlaps the open cube of cell c at time t (core::boxOverlapsCell);
   /// for the world's own movers the same answer as World::movingOccupied(c, t).
   bool occupied(const Cell& c, double t_s);
+  /// Every cell a moving obstacle overlaps at time t (computed once per time; the reference stays
+  /// valid until the cache is cleared, after 65536 distinct times).
+  const std::vector<Cell>& cellsAt(double t_s);
   /// False when nothing moves: then no move collides.
   bool active() const { return active_; }
   const World& world() const { return *world_; }
 
  private:
-  const std::vector<Cell>& cellsAt(double t_s);
   const World* world_;
   MoverBoxesAt boxes_;
   bool active_;

@@ -99,8 +99,9 @@ void GridEnv::reset(std::shared_ptr<const EpisodeMap> map) {
     sensor_.reset();
   }
   sensed_step_ = -1;
-  predicted_.reset();
   predicted_movers_.reset();
+  prediction_.reset();
+  predicted_ = nullptr;
   map_ = std::move(map);
   agent_ = map_->start;
   steps_ = 0;
@@ -185,9 +186,12 @@ void GridEnv::predictNow() {
     sensor_->sense(k, grid.center(at));
   }
   sensed_step_ = steps_;
-  predicted_ = std::make_unique<core::World>(
-      traffic::predictedWorld(sensor_->knownGrid(), sensor_->movers(), world.timeStep(), max_steps_, world.origin()));
-  predicted_movers_ = std::make_unique<core::MoverTimeline>(*predicted_);
+  const ClosedLoopEpisode& loop = *map_->closed_loop;
+  prediction_ = traffic::predict(sensor_->knownGrid(), sensor_->movers(), loop.prediction, loop.calibration.get(),
+                                 world.timeStep(), max_steps_, traffic::reachSpeedMps(world, loop.prediction),
+                                 world.origin());
+  predicted_ = &prediction_->world();
+  predicted_movers_ = std::make_unique<core::MoverTimeline>(prediction_->occupancy());
 }
 
 void GridEnv::observe(const ObservationView& out) {

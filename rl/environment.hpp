@@ -14,6 +14,8 @@
 #include "core/world.hpp"
 #include "rl/geodesic.hpp"
 #include "rl/observation.hpp"
+#include "traffic/calibration.hpp"
+#include "traffic/prediction.hpp"
 #include "traffic/sensing.hpp"
 #include "traffic/traffic.hpp"
 
@@ -69,6 +71,9 @@ struct EnvSettings {
 struct ClosedLoopEpisode {
   traffic::Traffic traffic;          ///< the realised tracks, sampled at least to the step limit
   traffic::SensingSettings sensing;  ///< map Known only (the geodesic field is computed once per map)
+  /// How the observation predicts the movers (traffic/prediction.hpp); `cv` unless set.
+  traffic::PredictionSettings prediction{traffic::PredictionModel::ConstantVelocity};
+  std::shared_ptr<const traffic::Calibration> calibration;  ///< the radii of `safe` (null: none)
 };
 
 /// One map of an episode: world, start, goal and the goal's geodesic field, shared by the
@@ -167,7 +172,8 @@ class GridEnv {
   // Closed loop only: the sensor, the last step it sensed, and the world predicted at that step.
   std::unique_ptr<traffic::Sensor> sensor_;
   int sensed_step_ = -1;
-  std::unique_ptr<core::World> predicted_;
+  std::unique_ptr<traffic::Prediction> prediction_;
+  const core::World* predicted_ = nullptr;  ///< prediction_'s nominal world
   std::unique_ptr<core::MoverTimeline> predicted_movers_;
   core::Cell agent_;
   int steps_ = 0;

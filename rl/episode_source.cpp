@@ -1,5 +1,7 @@
 #include "rl/episode_source.hpp"
 
+#include "traffic/calibration.hpp"
+
 #include <sstream>
 #include <stdexcept>
 
@@ -33,6 +35,9 @@ std::string EpisodeSource::describe() const {
   if (closed_loop.enabled) {
     s << ", closed loop deviation " << closed_loop.deviation << " noncooperative " << closed_loop.noncooperative_share
       << " sensing " << closed_loop.sensing_radius_cells;
+    if (closed_loop.prediction != traffic::PredictionModel::ConstantVelocity) {
+      s << " prediction " << traffic::toString(closed_loop.prediction);
+    }
   }
   return s.str();
 }
@@ -56,6 +61,10 @@ nlohmann::json EpisodeSource::toJson() const {
     j["closed_loop"] = {{"deviation", closed_loop.deviation},
                         {"noncooperative_share", closed_loop.noncooperative_share},
                         {"sensing_radius_cells", closed_loop.sensing_radius_cells}};
+    // Written only when it is not the default, so that checkpoints of cv training stay as they were.
+    if (closed_loop.prediction != traffic::PredictionModel::ConstantVelocity) {
+      j["closed_loop"]["prediction"] = traffic::toString(closed_loop.prediction);
+    }
   }
   return j;
 }
@@ -89,6 +98,9 @@ EpisodeSource EpisodeSource::fromJson(const nlohmann::json& j) {
       s.closed_loop.deviation = c.at("deviation").get<double>();
       s.closed_loop.noncooperative_share = c.at("noncooperative_share").get<double>();
       s.closed_loop.sensing_radius_cells = c.at("sensing_radius_cells").get<double>();
+      if (c.contains("prediction")) {
+        s.closed_loop.prediction = traffic::parsePredictionModel(c.at("prediction").get<std::string>());
+      }
       s.closed_loop.validate();
     }
   } catch (const nlohmann::json::exception& e) {
@@ -161,6 +173,12 @@ std::shared_ptr<const EpisodeMap> EpisodeMaps::withTraffic(std::shared_ptr<const
       traffic::simulateTraffic(*map->world, traffic::DeviationSettings::fromLevel(c.deviation, c.noncooperative_share),
                                env_.maxStepsFor(map->world->grid()), seed);
   auto out = std::make_shared<EpisodeMap>(*map);  // shares the world; copies the field
+  loop->prediction.model = c.prediction;
+  if (c.prediction == traffic::PredictionModel::Safe) {
+    loop->calibration = std::make_shared<const traffic::Calibration>(traffic::calibrate(
+        *map->world, traffic::DeviationSettings::fromLevel(c.deviation, c.noncooperative_share), loop->prediction,
+        loop->sensing.conformance_tolerance_cells, env_.maxStepsFor(map->world->grid()), seed));
+  }
   out->closed_loop = std::move(loop);
   return out;
 }

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "traffic/prediction.hpp"
+
 #include "core/procedural.hpp"
 #include "core/scenario.hpp"
 #include "rl/environment.hpp"
@@ -28,6 +30,9 @@ struct ClosedLoopSource {
   double deviation = 1.0;             ///< traffic::DeviationSettings::fromLevel, [0, 1] (gmaponet fly --deviation)
   double noncooperative_share = 0.2;  ///< share of movers that broadcast nothing, [0, 1] (fly --noncooperative)
   double sensing_radius_cells = 3.0;  ///< where silent movers become visible, >= 2 (fly --sensing-radius-cells)
+  /// How the policy's observation predicts the movers (fly --prediction): `cv` by default, the model
+  /// the shipped policy was trained with; `safe` calibrates its radii per episode.
+  traffic::PredictionModel prediction = traffic::PredictionModel::ConstantVelocity;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;

@@ -6,6 +6,8 @@ add_library(gmaponet_sim
   hindsight.cpp
   pilots.cpp
   policy_pilot.cpp
+  shield.cpp
+  sipp_pilot.cpp
 )
 add_library(gmaponet::sim ALIAS gmaponet_sim)
 target_link_libraries(gmaponet_sim PUBLIC gmaponet::traffic gmaponet::core gmaponet::baselines gmaponet::rl

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "sim/hindsight.hpp"
+#include "sim/shield.hpp"
+#include "traffic/calibration.hpp"
 #include "traffic/seeds.hpp"
 
 namespace gmaponet::sim {
@@ -20,6 +22,10 @@ void CampaignSettings::validate() const {
   if (!(noncooperative_share >= 0.0 && noncooperative_share <= 1.0)) {
     throw std::invalid_argument("campaign.noncooperative_share must lie in [0, 1]");
   }
+  if (predictions.empty()) throw std::invalid_argument("campaign.predictions must not be empty");
+  if (shields.empty()) throw std::invalid_argument("campaign.shields must not be empty");
+  if (calibration_rollouts < 1) throw std::invalid_argument("campaign.calibration_rollouts must be >= 1");
+  ShieldSettings{shield_lookahead_steps, {}}.validate();
   pilots.validate();
   flight.validate();
 }
@@ -32,7 +38,8 @@ std::pair<double, double> wilson95(std::size_t k, std::size_t n) {
   const double denom = 1.0 + z * z / nn;
   const double centre = (p + z * z / (2.0 * nn)) / denom;
   const double half = z * std::sqrt(p * (1.0 - p) / nn + z * z / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // Exact ends at k = 0 and k = n (the formula leaves rounding there).
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double quantile(std::vector<double> values, double q) {
@@ -57,13 +64,42 @@ int hoverCount(const std::vector<core::Cell>& cells) {
 
 }  // namespace
 
+namespace {
+
+// One planner in one configuration.
+struct Config {
+  std::string label;
+  std::string planner;
+  traffic::PredictionModel prediction;
+  bool shield;
+  std::unique_ptr<Pilot> pilot;
+};
+
+}  // namespace
+
 std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const CampaignSettings& settings,
                                 const PilotMaker& make_pilot, const CampaignProgress& progress) {
   settings.validate();
-  std::vector<std::unique_ptr<Pilot>> pilots;
-  for (const auto& name : settings.planners) pilots.push_back(make_pilot(name, settings.pilots));
+  std::vector<Config> configs;
+  for (const auto& name : settings.planners) {
+    for (traffic::PredictionModel model : settings.predictions) {
+      for (bool shield : settings.shields) {
+        Config c{name, name, model, shield, make_pilot(name, settings.pilots)};
+        if (settings.predictions.size() > 1) c.label += "/" + traffic::toString(model);
+        if (settings.shields.size() > 1) c.label += shield ? "/shield" : "/noshield";
+        if (shield) {
+          c.pilot = std::make_unique<ShieldedPilot>(std::move(c.pilot),
+                                                    ShieldSettings{settings.shield_lookahead_steps,
+                                                                   settings.flight.connectivity});
+        }
+        configs.push_back(std::move(c));
+      }
+    }
+  }
+  const bool any_safe = std::find(settings.predictions.begin(), settings.predictions.end(),
+                                  traffic::PredictionModel::Safe) != settings.predictions.end();
   std::vector<FlyRow> rows;
-  const std::size_t total = families.size() * static_cast<std::size_t>(settings.episodes) * pilots.size();
+  const std::size_t total = families.size() * static_cast<std::size_t>(settings.episodes) * configs.size();
   std::size_t done = 0;
   for (const Family& family : families) {
     const traffic::DeviationSettings deviation =
@@ -74,14 +110,27 @@ std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const Campa
       const core::VoxelGrid& grid = scenario.world.grid();
       const int max_steps = settings.flight.maxStepsFor(grid);
       const traffic::Traffic traffic = traffic::simulateTraffic(scenario.world, deviation, max_steps, traffic_seed);
-      const Mission mission{scenario.name, &scenario.world, scenario.start, scenario.goal};
+      std::optional<traffic::Calibration> calibration;
+      if (any_safe) {
+        calibration = traffic::calibrate(scenario.world, deviation, settings.flight.prediction,
+                                         settings.flight.sensing.conformance_tolerance_cells, max_steps, traffic_seed,
+                                         settings.calibration_rollouts);
+      }
+      Mission mission{scenario.name, &scenario.world, scenario.start, scenario.goal};
+      mission.calibration = calibration ? &*calibration : nullptr;
       const HindsightOptimum best =
           hindsightOptimum(mission, traffic, settings.flight.connectivityFor(grid), max_steps);
-      for (auto& pilot : pilots) {
+      for (Config& config : configs) {
+        FlightSettings flight = settings.flight;
+        flight.prediction.model = config.prediction;
         const FlightResult f =
-            fly(mission, traffic, *pilot, settings.flight, traffic::mixSeed(traffic_seed, 0x70696c6f74ULL));
+            fly(mission, traffic, *config.pilot, flight, traffic::mixSeed(traffic_seed, 0x70696c6f74ULL));
         FlyRow r;
-        r.planner = pilot->name();
+        r.planner = config.label;
+        r.base_planner = config.planner;
+        r.prediction = traffic::toString(config.prediction);
+        r.shield = config.shield;
+        r.collision = f.collision;
         r.family = family.label;
         r.map = family.map;
         r.moving = family.moving;
@@ -185,7 +234,7 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
     }
   }
   s.collisions = {{"static", 0}, {"left_map", 0}, {"mover", 0}, {"noncooperative_mover", 0}};
-  std::size_t success = 0, collided = 0, near = 0, step_limit = 0;
+  std::size_t success = 0, collided = 0, near = 0, step_limit = 0, avoidable = 0;
   std::vector<double> length_ratio, time_ratio, cost_ratio, near_counts, replans, cpu, wall;
   for (const FlyRow* r : rows) {
     success += r->success ? 1 : 0;
@@ -194,6 +243,7 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
       ++collided;
       ++s.collisions[r->collided_with];
     }
+    avoidable += r->collision && r->collision->avoidable ? 1 : 0;
     near += r->near_miss_steps > 0 ? 1 : 0;
     near_counts.push_back(r->near_miss_steps);
     replans.push_back(r->replans);
@@ -218,6 +268,10 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
   s.success_ci95 = wilson95(success, s.episodes);
   s.collision_rate = rate(collided);
   s.collision_ci95 = wilson95(collided, s.episodes);
+  s.cooperative_collision_rate = rate(s.collisions["mover"]);
+  s.silent_collision_rate = rate(s.collisions["noncooperative_mover"]);
+  s.avoidable_collision_rate = rate(avoidable);
+  s.feasible_rate = all.empty() ? 0.0 : static_cast<double>(rows.size()) / static_cast<double>(all.size());
   s.step_limit_rate = rate(step_limit);
   s.near_miss_rate = rate(near);
   s.near_miss_ci95 = wilson95(near, s.episodes);
@@ -250,6 +304,10 @@ nlohmann::json toJson(const FlySummary& s) {
       {"collision_rate", s.collision_rate},
       {"collision_rate_ci95", pair(s.collision_ci95)},
       {"collisions", s.collisions},
+      {"cooperative_collision_rate", s.cooperative_collision_rate},
+      {"silent_collision_rate", s.silent_collision_rate},
+      {"avoidable_collision_rate", s.avoidable_collision_rate},
+      {"feasible_rate", s.feasible_rate},
       {"step_limit_rate", s.step_limit_rate},
       {"near_miss_rate", s.near_miss_rate},
       {"near_miss_rate_ci95", pair(s.near_miss_ci95)},
@@ -334,7 +392,7 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
   os << "planner,family,map,moving,deviation,episodes,infeasible,success_rate,success_lo,success_hi,collision_rate,"
         "collision_lo,collision_hi,near_miss_rate,near_miss_lo,near_miss_hi,mean_length_ratio,length_ratio_lo,"
         "length_ratio_hi,mean_time_ratio,mean_cost_ratio,median_step_ms,p99_step_ms,p99_step_lo,p99_step_hi,"
-        "max_step_ms,mean_replans,budget_miss_rate\n";
+        "max_step_ms,mean_replans,budget_miss_rate,cooperative_collision_rate,silent_collision_rate,feasible_rate\n";
   for (const FlySummary& s : summaries) {
     if (s.family.empty()) continue;
     os << s.planner << ',' << s.family << ',' << s.map << ',' << s.moving << ',' << number(s.deviation) << ','
@@ -346,7 +404,8 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
        << number(s.length_ratio_ci95.second) << ',' << number(s.mean_time_ratio) << ',' << number(s.mean_cost_ratio)
        << ',' << number(s.median_step_ms) << ',' << number(s.p99_step_ms) << ',' << number(s.p99_step_ci95.first) << ','
        << number(s.p99_step_ci95.second) << ',' << number(s.max_step_ms) << ',' << number(s.mean_replans) << ','
-       << number(s.budget_miss_rate) << '\n';
+       << number(s.budget_miss_rate) << ',' << number(s.cooperative_collision_rate) << ','
+       << number(s.silent_collision_rate) << ',' << number(s.feasible_rate) << '\n';
   }
   return os.str();
 }
@@ -356,7 +415,9 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
   os << "planner,family,map,moving,deviation,episode,map_seed,traffic_seed,end,feasible,success,collided_with,"
         "end_step,steps,length_m,flight_time_s,optimal_length_m,optimal_steps,length_ratio,time_ratio,"
         "near_miss_steps,min_separation_cells,decisions,replans,budget_misses,planner_failures,vetoes,"
-        "median_step_ms,p99_step_ms,max_step_ms,median_step_wall_ms,max_step_wall_ms\n";
+        "median_step_ms,p99_step_ms,max_step_ms,median_step_wall_ms,max_step_wall_ms,base_planner,prediction,shield,"
+        "collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
+        "collision_avoidable,collision_avoidable_step_before\n";
   for (const FlyRow& r : rows) {
     const bool ratio = r.success && r.optimal_length_m > 0.0;
     std::vector<double> cpu = cpuTimes(r);
@@ -374,7 +435,15 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
        << r.near_miss_steps << ',' << number(r.min_separation_cells) << ',' << r.decisions << ',' << r.replans << ','
        << r.budget_misses << ',' << r.planner_failures << ',' << r.vetoes << ',' << number(quantile(cpu, 0.5)) << ','
        << number(quantile(cpu, 0.99)) << ',' << number(max_of(cpu)) << ',' << number(quantile(wall, 0.5)) << ','
-       << number(max_of(wall)) << '\n';
+       << number(max_of(wall)) << ',' << r.base_planner << ',' << r.prediction << ',' << (r.shield ? 1 : 0);
+    if (r.collision) {
+      const CollisionReport& c = *r.collision;
+      os << ',' << c.mover << ',' << (c.cooperative ? 1 : 0) << ',' << (c.known ? 1 : 0) << ','
+         << (c.conforming ? 1 : 0) << ',' << c.steps_known << ',' << (c.avoidable ? 1 : 0) << ','
+         << (c.avoidable_step_before ? 1 : 0) << '\n';
+    } else {
+      os << ",,,,,,,\n";
+    }
   }
   return os.str();
 }

@@ -2,6 +2,12 @@
 /// @file Many closed-loop flights: every planner on every episode of every family, one row per
 /// planner and episode, summaries with confidence intervals — `gmaponet fly` and its family sweep.
 ///
+/// Every planner is flown in every configuration of prediction model × safety layer asked for
+/// (`predictions` × `shields`); a configuration is named "<planner>" when there is one, else
+/// "<planner>/<prediction>/<shield|noshield>" (with only the part that varies). The `safe` model's
+/// radii are calibrated once per episode on the episode's world and traffic model, from seeds of
+/// their own (traffic/calibration.hpp).
+///
 /// Episode i of a family uses the family's scenario i (procedural families: map seed first + i) and
 /// the traffic seed seed + i, so the same episode index gives the same map and the same random
 /// numbers in every family: families that differ only in deviation level or traffic compare on
@@ -16,6 +22,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +48,11 @@ struct Family {
 /// What a campaign runs.
 struct CampaignSettings {
   std::vector<std::string> planners;
+  /// Prediction models to fly every planner with (the model in `flight.prediction` is replaced).
+  std::vector<traffic::PredictionModel> predictions{traffic::PredictionModel::Safe};
+  std::vector<bool> shields{true};  ///< with and / or without the safety layer (sim/shield.hpp)
+  int shield_lookahead_steps = 3;   ///< the safety layer's lookahead
+  int calibration_rollouts = 4;     ///< traffic rollouts per episode behind the `safe` radii
   PilotOptions pilots;
   FlightSettings flight;
   double noncooperative_share = 0.0;  ///< of every family's movers
@@ -54,7 +66,10 @@ struct CampaignSettings {
 
 /// One flight of one planner on one episode.
 struct FlyRow {
-  std::string planner;
+  std::string planner;     ///< the configuration's name (see the file comment)
+  std::string base_planner;  ///< the planner's registry name
+  std::string prediction;    ///< cv, intent, safe
+  bool shield = true;
   std::string family;
   std::string map;
   int moving = 0;
@@ -66,6 +81,7 @@ struct FlyRow {
   bool feasible = true;  ///< the hindsight optimum exists
   bool success = false;
   std::string collided_with;  ///< "", "static", "left_map", "mover", "noncooperative_mover"
+  std::optional<CollisionReport> collision;  ///< a mover collision explained
   int end_step = 0;
   int steps = 0;
   double length_m = 0.0;
@@ -100,6 +116,10 @@ struct FlySummary {
   double collision_rate = 0.0;
   std::pair<double, double> collision_ci95;
   std::map<std::string, std::size_t> collisions;  ///< by what: static, left_map, mover, noncooperative_mover
+  double cooperative_collision_rate = 0.0;  ///< flights that hit a broadcasting mover
+  double silent_collision_rate = 0.0;       ///< flights that hit a silent mover
+  double avoidable_collision_rate = 0.0;    ///< flights whose mover collision some move at its step avoided
+  double feasible_rate = 0.0;               ///< episodes with a hindsight optimum, of all episodes
   double step_limit_rate = 0.0;
   double near_miss_rate = 0.0;  ///< episodes with at least one near miss
   std::pair<double, double> near_miss_ci95;

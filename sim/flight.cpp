@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "core/reachability.hpp"
@@ -27,6 +28,7 @@ void FlightSettings::validate() const {
     throw std::invalid_argument("flight.safety_radius_cells must be >= 0");
   }
   if (prediction_horizon_steps < 0) throw std::invalid_argument("flight.prediction_horizon_steps must be >= 0");
+  prediction.validate();
 }
 
 int FlightSettings::maxStepsFor(const core::VoxelGrid& grid) const {
@@ -113,6 +115,54 @@ std::size_t moverHit(const traffic::Traffic& traffic, const core::World& world, 
   return 0;
 }
 
+bool legalAndClear(const core::VoxelGrid& grid, core::MoverTimeline& real, const Cell& from, const core::Move& m,
+                   double t0_s) {
+  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
+  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+  return grid.inBounds(to) && core::moveLegal(from, m, blocked) && !core::moveCollidesWithMovers(real, from, m, t0_s);
+}
+
+// Every move of the connectivity and hovering.
+std::vector<core::Move> movesAndWait(core::Connectivity conn) {
+  std::vector<core::Move> moves = core::movesFor(conn);
+  core::Move wait;
+  wait.length_cells = 0.0;
+  moves.insert(moves.begin(), wait);
+  return moves;
+}
+
+CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& traffic, const core::VoxelGrid& grid,
+                        core::MoverTimeline& real, core::Connectivity conn, std::size_t mover, int step,
+                        const Cell& agent, const std::vector<Cell>& cells, double dt) {
+  CollisionReport c;
+  c.mover = mover;
+  c.cooperative = traffic.movers[mover].cooperative;
+  for (const traffic::MoverEstimate& e : sensor.movers()) {
+    if (e.mover != mover) continue;
+    c.known = true;
+    c.conforming = e.conforming;
+  }
+  const int first = sensor.firstSeen(mover);
+  c.steps_known = first < 0 ? -1 : step - first;
+  const std::vector<core::Move> moves = movesAndWait(conn);
+  for (const core::Move& m : moves) c.avoidable = c.avoidable || legalAndClear(grid, real, agent, m, step * dt);
+  if (step >= 1 && cells.size() >= 2) {
+    const Cell& before = cells[cells.size() - 2];
+    for (const core::Move& m1 : moves) {
+      if (c.avoidable_step_before) break;
+      if (!legalAndClear(grid, real, before, m1, (step - 1) * dt)) continue;
+      const Cell mid{before.x + m1.dx, before.y + m1.dy, before.z + m1.dz};
+      for (const core::Move& m2 : moves) {
+        if (legalAndClear(grid, real, mid, m2, step * dt)) {
+          c.avoidable_step_before = true;
+          break;
+        }
+      }
+    }
+  }
+  return c;
+}
+
 void checkPlan(const std::vector<Cell>& plan, const Cell& agent, core::Connectivity conn, const std::string& pilot) {
   if (plan.empty() || plan.front() != agent) {
     throw std::invalid_argument("pilot " + pilot + " handed over a plan that does not start at the UAV's cell");
@@ -150,6 +200,7 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
 
   traffic::Sensor sensor(truth, traffic, settings.sensing);
   core::MoverTimeline real = traffic.timeline(truth);
+  const double reach_speed = traffic::reachSpeedMps(truth, settings.prediction);
   pilot.reset();
   FlightResult result;
   result.min_separation_m = std::numeric_limits<double>::infinity();
@@ -160,9 +211,12 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
   for (int k = 0; k < max_steps && !ended; ++k) {
     const Vec3 uav = grid.center(agent);
     const bool changed = sensor.sense(k, uav);
-    const core::World seen = traffic::predictedWorld(sensor.knownGrid(), sensor.movers(), dt, horizon, truth.origin());
+    const std::unique_ptr<traffic::Prediction> prediction =
+        traffic::predict(sensor.knownGrid(), sensor.movers(), settings.prediction, mission.calibration, dt, horizon,
+                         reach_speed, truth.origin());
     PilotInput in;
-    in.world = &seen;
+    in.world = &prediction->world();
+    in.prediction = prediction.get();
     in.agent = agent;
     in.goal = mission.goal;
     in.step = k;
@@ -200,6 +254,7 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
       const std::size_t hit = moverHit(traffic, truth, agent, move, k * dt);
       result.collided_mover = hit;
       result.collided_cooperative = traffic.movers[hit].cooperative;
+      result.collision = explain(sensor, traffic, grid, real, conn, hit, k, agent, result.cells, dt);
     }
     if (isCollision(result.end)) {
       result.end_step = k;

@@ -4,7 +4,8 @@
 ///
 /// At every step k (time k · timeStep() from the start):
 /// 1. sense (traffic/sensing.hpp): the known static map and the movers' broadcast or sensed states;
-/// 2. predict (traffic/prediction.hpp): the world the pilot sees, its clock starting now;
+/// 2. predict (traffic/prediction.hpp, the model of FlightSettings::prediction): the nominal world
+///    the pilot sees, its clock starting now, and the space–time occupancy it searches against;
 /// 3. decide: the pilot keeps the plan being flown or hands over a new one. The time of the call is
 ///    measured as CPU time of the calling thread (CLOCK_THREAD_CPUTIME_ID; wall time is recorded
 ///    beside it): when other processes load the machine, the thread's CPU time does not count the time they
@@ -17,7 +18,9 @@
 ///    core::moveCollidesWithMovers on the realised tracks (MoverCollision) ends the flight at this
 ///    step; otherwise the closest approach to every mover box during the move (both linear over the
 ///    step) is measured, and one below the safety radius is a near miss.
-/// The flight ends at the goal, on a collision, or at the step limit.
+/// The flight ends at the goal, on a collision, or at the step limit. A collision with a mover is
+/// explained (CollisionReport): which mover, whether it broadcasts and kept to its intent, how long
+/// the UAV had known it, and whether some move would have avoided it on the realised tracks.
 
 #include <cstdint>
 #include <functional>
@@ -29,6 +32,8 @@
 #include "core/grid_moves.hpp"
 #include "core/world.hpp"
 #include "sim/pilot.hpp"
+#include "traffic/calibration.hpp"
+#include "traffic/prediction.hpp"
 #include "traffic/sensing.hpp"
 #include "traffic/traffic.hpp"
 
@@ -40,6 +45,9 @@ struct Mission {
   const core::World* world = nullptr;
   core::Cell start;
   core::Cell goal;
+  /// The radii of the `safe` prediction for this world and traffic model (traffic/calibration.hpp);
+  /// null: `safe` without calibrated radii (reachable sets only). Must outlive the flight.
+  const traffic::Calibration* calibration = nullptr;
 };
 
 /// How a flight is run.
@@ -51,6 +59,8 @@ struct FlightSettings {
   double safety_radius_cells = 1.0;                ///< closest approach to a mover box below this is a near miss
   /// Predictions reach this many steps ahead; 0: the step limit.
   int prediction_horizon_steps = 0;
+  /// How the movers are predicted.
+  traffic::PredictionSettings prediction;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -86,12 +96,28 @@ struct StepRecord {
   double min_separation_m = 0.0;  ///< closest approach to a mover box during the move (∞ without movers)
 };
 
+/// Why a flight hit a mover.
+struct CollisionReport {
+  std::size_t mover = 0;    ///< index into World::movers()
+  bool cooperative = true;  ///< it broadcasts
+  bool known = false;       ///< the UAV knew of it at the step of the collision
+  bool conforming = false;  ///< cooperative and keeping to its intent at that step
+  int steps_known = -1;     ///< steps since the UAV first knew of it (−1: never)
+  /// Some move of the UAV at the collision step (hovering included) was statically legal and met no
+  /// mover on the realised tracks: the collision was avoidable at that step.
+  bool avoidable = false;
+  /// From the cell of the step before, some sequence of two moves met no mover on the realised
+  /// tracks (false at step 0).
+  bool avoidable_step_before = false;
+};
+
 /// A whole flight.
 struct FlightResult {
   FlightEnd end = FlightEnd::StepLimit;
   int end_step = 0;  ///< the step whose move ended the flight (collision: the move that collided)
   std::optional<std::size_t> collided_mover;  ///< MoverCollision: the mover hit (index into World::movers())
   bool collided_cooperative = true;           ///< MoverCollision: whether that mover broadcasts
+  std::optional<CollisionReport> collision;   ///< MoverCollision: why
   std::vector<core::Cell> cells;              ///< start first, one cell per completed move
   double length_m = 0.0;                      ///< flown, metres
   int steps = 0;                              ///< moves completed

@@ -12,14 +12,20 @@
 
 #include "core/geometry.hpp"
 #include "core/planner.hpp"
+#include "core/reachability.hpp"
 #include "core/world.hpp"
+#include "traffic/prediction.hpp"
 
 namespace gmaponet::sim {
 
 /// What a pilot sees at one step.
 struct PilotInput {
-  /// The known static map and the predicted movers (traffic/prediction.hpp); time 0 is now.
+  /// The known static map and the nominal motion of the predicted movers (traffic/prediction.hpp);
+  /// time 0 is now.
   const core::World* world = nullptr;
+  /// The whole prediction, whose occupancy (occupancy() below) every discrete check reads; null:
+  /// the movers of `world` as they are.
+  const traffic::Prediction* prediction = nullptr;
   core::Cell agent;
   core::Cell goal;
   int step = 0;       ///< steps flown so far
@@ -31,6 +37,19 @@ struct PilotInput {
   double budget_ms = 0.0;    ///< the per-step budget (0: none), for planners that take a budget
   std::uint64_t seed = 1;    ///< for randomised planners: differs per episode and step
 };
+
+/// The space–time occupancy a pilot searches against: the prediction's (with its uncertainty, where
+/// the model has one), or `world`'s movers. A fresh timeline: one per search.
+/// `conservative` false: the nominal boxes only, the fallback when the conservative occupancy
+/// leaves no way (the freezing-robot problem: a planner that finds nothing safe for certain should
+/// still take the way the nominal prediction leaves rather than none).
+inline core::MoverTimeline occupancy(const PilotInput& in, bool conservative = true) {
+  return in.prediction != nullptr ? in.prediction->occupancy(conservative) : core::MoverTimeline(*in.world);
+}
+/// True when the prediction has uncertainty (then occupancy(in, false) differs).
+inline bool hasUncertainty(const PilotInput& in) {
+  return in.prediction != nullptr && in.prediction->hasUncertainty();
+}
 
 /// What a pilot decided.
 struct PilotDecision {

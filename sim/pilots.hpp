@@ -14,6 +14,11 @@
 ///   map blocks it; before every move a safety check against the predictions: a move that would
 ///   collide becomes a hover, or, when hovering would collide too, the safe move that gets closest
 ///   to the goal, followed by a new static plan from there.
+/// - `sipp`: windowed safe-interval path planning (baselines::Sipp) against the prediction's
+///   occupancy, over `sipp_window_steps` steps, with the exact static distance field (the policy's,
+///   rl::GeodesicField) beyond the window and an RTAA* heuristic update; half the per-step budget
+///   (thread CPU) and an expansion cap bound each search; the held plan is reused while it reaches
+///   the goal or half a window and meets nothing the occupancy predicts.
 /// - `apf`: the artificial potential field (baselines::ApfPlanner) from the current cell against
 ///   the predictions, every step (reactive) or on conflict; its path is flown as grid moves.
 /// - `rrtstar`: OMPL RRT* (baselines::OmplPlanner) against the predictions with a per-step budget,
@@ -63,6 +68,8 @@ struct PilotOptions {
   /// RRT*'s iteration cap per step (0: none); with it and no time budget binding, RRT* is
   /// deterministic (tests).
   std::uint64_t sampling_max_iterations = 0;
+  int sipp_window_steps = 16;                ///< sipp: the window W, steps (≥ 1)
+  std::uint64_t sipp_max_expansions = 20000;  ///< sipp: expansion cap per search (≥ 1)
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -74,6 +81,7 @@ struct PilotOptions {
 std::unique_ptr<Pilot> makePolicyPilot(const PilotOptions& options, bool shield);  ///< gmaponet[_shield]
 std::unique_ptr<Pilot> makeAStarReplanPilot(const PilotOptions& options);          ///< astar_replan
 std::unique_ptr<Pilot> makeStaticAStarPilot(const PilotOptions& options);          ///< astar_static
+std::unique_ptr<Pilot> makeSippPilot(const PilotOptions& options);                 ///< sipp
 std::unique_ptr<Pilot> makeApfPilot(const PilotOptions& options);                  ///< apf
 std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& options);              ///< rrtstar
 

@@ -11,7 +11,7 @@ PilotDecision PolicyPilot::decide(const PilotInput& in) {
   if (full && (!field_ || in.map_changed || field_->goal() != in.goal)) {
     field_.emplace(world.grid(), in.goal, policy_.config().connectivity);
   }
-  core::MoverTimeline movers(world);
+  core::MoverTimeline movers = occupancy(in);
   rl::DecisionState state;
   state.world = &world;
   state.field = full ? &*field_ : nullptr;

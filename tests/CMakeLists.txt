@@ -86,13 +86,14 @@ if(TARGET gmaponet)
 endif()
 
 gmaponet_test_suite(traffic_tests
-  SOURCES traffic/traffic_test.cpp
+  SOURCES traffic/traffic_test.cpp traffic/prediction_test.cpp
   LIBS gmaponet::traffic)
 
 gmaponet_test_suite(sim_tests
   SOURCES
     sim/closed_loop_training_test.cpp
     sim/flight_test.cpp
+    sim/safety_test.cpp
   LIBS gmaponet::sim gmaponet::pipeline)
 
 if(TARGET gmaponet)

@@ -2,7 +2,9 @@
 # (broadcasts, sensing radius), prediction, independent seeds. Depends on core only, so that rl/
 # trains in the same closed loop the simulator flies (rl::EpisodeSource::closed_loop).
 add_library(gmaponet_traffic
+  intent.cpp
   prediction.cpp
+  calibration.cpp
   sensing.cpp
   traffic.cpp
 )

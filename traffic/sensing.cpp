@@ -22,11 +22,26 @@ void SensingSettings::validate() const {
   if (!(radius_cells >= 2.0) || !std::isfinite(radius_cells)) {
     throw std::invalid_argument("sensing.radius_cells must be >= 2 (every cell a move can reach is then seen)");
   }
+  if (!(conformance_tolerance_cells > 0.0) || !std::isfinite(conformance_tolerance_cells)) {
+    throw std::invalid_argument("sensing.conformance_tolerance_cells must be > 0");
+  }
 }
 
 Sensor::Sensor(const core::World& truth, const Traffic& traffic, const SensingSettings& settings)
-    : truth_(&truth), traffic_(&traffic), settings_(settings), last_seen_(traffic.movers.size(), -2) {
+    : truth_(&truth),
+      traffic_(&traffic),
+      settings_(settings),
+      last_seen_(traffic.movers.size(), -2),
+      first_seen_(traffic.movers.size(), -1) {
   settings_.validate();
+  if (truth.movers().size() != traffic.movers.size()) throw std::invalid_argument("traffic has a track per mover");
+  monitors_.resize(traffic.movers.size());
+  for (std::size_t i = 0; i < traffic.movers.size(); ++i) {
+    if (traffic.movers[i].cooperative) {
+      monitors_[i] = ConformanceMonitor(truth.movers()[i], settings_.conformance_tolerance_cells * truth.cellSize(),
+                                        traffic.time_step_s, truth.cellSize());
+    }
+  }
   const core::VoxelGrid& g = truth.grid();
   if (settings_.map == MapKnowledge::Known) {
     known_ = g;
@@ -73,12 +88,27 @@ bool Sensor::sense(int step, const Vec3& uav_m) {
     const Vec3& before = track.at(step - 1);
     bool known = track.cooperative;
     Vec3 velocity = (now - before) / dt;
+    bool has_velocity = true;
     if (!track.cooperative) {
       known = boxDistance(uav_m, now, track.half_extent_m) <= radius_m;
-      if (known && last_seen_[i] != step - 1) velocity = Vec3::Zero();
+      if (known && last_seen_[i] != step - 1) {
+        velocity = Vec3::Zero();
+        has_velocity = false;
+      }
       if (known) last_seen_[i] = step;
     }
-    if (known) movers_.push_back({i, now, velocity, track.half_extent_m, track.cooperative});
+    if (!known) continue;
+    if (first_seen_[i] < 0) first_seen_[i] = step;
+    MoverEstimate e{i, now, velocity, track.half_extent_m, track.cooperative};
+    e.first_seen_step = first_seen_[i];
+    e.has_velocity = has_velocity;
+    if (track.cooperative) {
+      ConformanceMonitor& m = monitors_[i];
+      e.intent = m.intent();
+      e.conforming = m.update(step, now, velocity);
+      e.intent_progress_s = m.progressS();
+    }
+    movers_.push_back(e);
   }
   return changed;
 }

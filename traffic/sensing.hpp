@@ -11,6 +11,9 @@
 /// - Static map, Discovered: cells are unknown until their centre comes within the sensing radius of
 ///   the UAV; unknown cells are taken as free (the optimistic assumption of exploration planners).
 ///   The map's bounds are known. Known: the true map from the start.
+/// - Operational intents (traffic/intent.hpp): every cooperative mover also shares its announced
+///   route and timing; a conformance monitor per cooperative mover says whether it keeps to it (within
+///   `conformance_tolerance_cells`) and where on it it is.
 
 #include <cstddef>
 #include <string>
@@ -19,6 +22,7 @@
 #include "core/geometry.hpp"
 #include "core/voxel_grid.hpp"
 #include "core/world.hpp"
+#include "traffic/intent.hpp"
 #include "traffic/traffic.hpp"
 
 namespace gmaponet::traffic {
@@ -40,6 +44,8 @@ struct SensingSettings {
   /// Sensing radius in cells (static map discovery, non-cooperative movers), ≥ 2 so that every
   /// cell a move can reach is always seen before the move.
   double radius_cells = 3.0;
+  /// A cooperative mover farther than this from its operational intent is non-conforming, cells (> 0).
+  double conformance_tolerance_cells = 0.5;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;
@@ -52,6 +58,13 @@ struct MoverEstimate {
   core::Vec3 velocity_mps;  ///< broadcast or estimated velocity
   core::Vec3 half_extent_m;
   bool cooperative = true;
+  /// Cooperative movers: the operational intent (the announced motion); silent movers: none.
+  const core::MovingObstacle* intent = nullptr;
+  bool conforming = false;        ///< keeps to its intent (traffic::ConformanceMonitor); false without one
+  double intent_progress_s = 0.0;  ///< where on its intent it is (conforming movers)
+  int first_seen_step = 0;        ///< the first step the UAV knew of it (cooperative: 0)
+  /// Whether a velocity was measured (a silent mover first seen has none: velocity_mps is then zero).
+  bool has_velocity = true;
 };
 
 /// The UAV's sensors over one flight. sense() is called once per step, in order.
@@ -67,6 +80,8 @@ class Sensor {
   const core::VoxelGrid& knownGrid() const { return known_; }
   /// The movers known now (cooperative ones always, non-cooperative ones when seen).
   const std::vector<MoverEstimate>& movers() const { return movers_; }
+  /// The first step mover i was known (−1: never yet).
+  int firstSeen(std::size_t mover) const { return first_seen_[mover]; }
 
  private:
   const core::World* truth_;
@@ -74,7 +89,9 @@ class Sensor {
   SensingSettings settings_;
   core::VoxelGrid known_;
   std::vector<std::uint8_t> revealed_;
-  std::vector<int> last_seen_;  ///< per mover, the last step it was seen (−2: never)
+  std::vector<int> last_seen_;   ///< per mover, the last step it was seen (−2: never)
+  std::vector<int> first_seen_;  ///< per mover, the first step it was seen (−1: never)
+  std::vector<ConformanceMonitor> monitors_;  ///< per mover (cooperative ones used)
   std::vector<MoverEstimate> movers_;
 };
 

@@ -35,7 +35,7 @@ TEST(PlannerRegistry, EveryNameIsUniqueAndRunsInAtLeastOneLoop) {
 TEST(PlannerRegistry, TheOpenAndClosedLoopListsComeFromTheOneTable) {
   const std::vector<std::string> open{"astar", "rrtstar",  "informed_rrtstar", "bitstar",
                                       "apf",   "gmaponet", "gmaponet_shield"};
-  const std::vector<std::string> closed{"astar_replan", "astar_static", "rrtstar",
+  const std::vector<std::string> closed{"astar_replan", "astar_static", "sipp",           "rrtstar",
                                         "apf",          "gmaponet",     "gmaponet_shield"};
   EXPECT_EQ(plannerNames(), open);
   EXPECT_EQ(pilotNames(), closed);

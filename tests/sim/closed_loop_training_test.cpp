@@ -43,12 +43,17 @@ rl::Policy untrainedPaperPolicy() {
 
 std::shared_ptr<const rl::EpisodeMap> closedLoopMap(const std::shared_ptr<const core::Scenario>& sc,
                                                     core::Connectivity conn, const traffic::Traffic& traffic,
-                                                    double sensing_radius_cells) {
+                                                    double sensing_radius_cells,
+                                                    const traffic::PredictionSettings& prediction = {
+                                                        traffic::PredictionModel::ConstantVelocity},
+                                                    std::shared_ptr<const traffic::Calibration> calibration = {}) {
   const std::shared_ptr<const core::World> world(sc, &sc->world);
   auto map = std::make_shared<rl::EpisodeMap>(*rl::makeEpisodeMap(world, sc->start, sc->goal, conn));
   auto loop = std::make_shared<rl::ClosedLoopEpisode>();
   loop->traffic = traffic;
   loop->sensing.radius_cells = sensing_radius_cells;
+  loop->prediction = prediction;
+  loop->calibration = std::move(calibration);
   map->closed_loop = loop;
   return map;
 }
@@ -69,7 +74,8 @@ FlightEnd asFlightEnd(rl::StepEvent e) {
 }
 
 // A closed-loop rollout of a policy is its flight through `gmaponet fly` (PolicyPilot): every cell,
-// the end, and the shield's vetoes -- in both observation modes, with silent movers and deviation.
+// the end, and the shield's vetoes -- in both observation modes, with silent movers and deviation,
+// with the constant-velocity prediction and with the calibrated one.
 TEST(ClosedLoopTraining, TheEnvironmentFliesWhatTheSimulatorFlies) {
   const std::vector<rl::Policy> policies{rl::Policy::load(shippedPolicy()), untrainedPaperPolicy()};
   int flights = 0;
@@ -78,16 +84,22 @@ TEST(ClosedLoopTraining, TheEnvironmentFliesWhatTheSimulatorFlies) {
   for (const rl::Policy& policy : policies) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
       const auto sc = std::make_shared<const core::Scenario>(test::proceduralScenario(14, 14, 5, 24, 40 + seed));
+      for (traffic::PredictionModel model : {traffic::PredictionModel::ConstantVelocity, traffic::PredictionModel::Safe}) {
       FlightSettings fs;
       fs.sensing.radius_cells = 3.0;
+      fs.prediction.model = model;
       const int steps = fs.maxStepsFor(sc->world.grid());
-      const traffic::Traffic traffic =
-          traffic::simulateTraffic(sc->world, traffic::DeviationSettings::fromLevel(1.0, 0.5), steps, seed);
-      const auto map = closedLoopMap(sc, policy.config().connectivity, traffic, fs.sensing.radius_cells);
-      const Mission mission{sc->name, &sc->world, sc->start, sc->goal};
+      const auto deviation = traffic::DeviationSettings::fromLevel(1.0, 0.5);
+      const traffic::Traffic traffic = traffic::simulateTraffic(sc->world, deviation, steps, seed);
+      const auto calibration = std::make_shared<const traffic::Calibration>(
+          traffic::calibrate(sc->world, deviation, fs.prediction, fs.sensing.conformance_tolerance_cells, steps, seed));
+      const auto map = closedLoopMap(sc, policy.config().connectivity, traffic, fs.sensing.radius_cells, fs.prediction,
+                                     calibration);
+      Mission mission{sc->name, &sc->world, sc->start, sc->goal};
+      mission.calibration = calibration.get();
       for (bool shield : {false, true}) {
         const std::string where = rl::toString(policy.config().env.observation.mode) + " seed " + std::to_string(seed) +
-                                  (shield ? " shield" : "");
+                                  (shield ? " shield " : " ") + traffic::toString(model);
         rl::RolloutOptions options;
         options.shield = shield;
         const rl::PolicyRollout r = policy.rollout(map, options);
@@ -100,9 +112,10 @@ TEST(ClosedLoopTraining, TheEnvironmentFliesWhatTheSimulatorFlies) {
         mover_collisions += f.end == FlightEnd::MoverCollision ? 1 : 0;
         vetoes += f.vetoes;
       }
+      }
     }
   }
-  EXPECT_EQ(flights, 16);
+  EXPECT_EQ(flights, 32);
   // Not vacuous: some flights hit a mover, and the shield vetoed somewhere.
   EXPECT_GT(mover_collisions, 0);
   EXPECT_GT(vetoes, 0);

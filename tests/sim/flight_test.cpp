@@ -40,6 +40,7 @@ PilotOptions testPilotOptions() {
 
 struct Seen {
   core::World world;
+  std::vector<std::vector<Cell>> occupied;  ///< the occupancy's cells at steps 0 … 3 ahead
   Cell agent;
   PilotDecision decision;
 };
@@ -47,19 +48,29 @@ struct Seen {
 std::vector<Seen> flyAndWatch(const Mission& m, const traffic::Traffic& t, Pilot& p, const FlightSettings& s) {
   std::vector<Seen> seen;
   fly(m, t, p, s, 7, [&](int, const PilotInput& in, const PilotDecision& d) {
-    seen.push_back({*in.world, in.agent, d});
+    core::MoverTimeline occ = in.prediction->occupancy();
+    std::vector<std::vector<Cell>> cells;
+    for (int k = 0; k <= 3; ++k) cells.push_back(occ.cellsAt(k * in.world->timeStep()));
+    seen.push_back({*in.world, cells, in.agent, d});
   });
   return seen;
 }
 
-// Changing where the movers go after step k changes nothing any planner sees or decides up to k.
+// Changing where the movers go after step k changes nothing any planner sees or decides up to k,
+// under every prediction model (the calibration comes from rollouts of the model, not the episode).
 TEST(Flight, PredictionsNeverReadTheMoversFuture) {
   const core::Scenario sc = test::proceduralScenario(12, 12, 4, 12, 21);
-  const Mission mission{sc.name, &sc.world, sc.start, sc.goal};
+  Mission mission{sc.name, &sc.world, sc.start, sc.goal};
+  for (traffic::PredictionModel model :
+       {traffic::PredictionModel::ConstantVelocity, traffic::PredictionModel::Intent, traffic::PredictionModel::Safe})
   for (traffic::MapKnowledge knowledge : {traffic::MapKnowledge::Known, traffic::MapKnowledge::Discovered}) {
     FlightSettings fs;
     fs.sensing.map = knowledge;
+    fs.prediction.model = model;
     const int steps = fs.maxStepsFor(sc.world.grid());
+    const traffic::Calibration calibration = traffic::calibrate(
+        sc.world, traffic::DeviationSettings::fromLevel(1.0, 0.3), fs.prediction, 0.5, steps, 77);
+    mission.calibration = &calibration;
     const traffic::Traffic a =
         traffic::simulateTraffic(sc.world, traffic::DeviationSettings::fromLevel(1.0, 0.3), steps, 9);
     const traffic::Traffic other =
@@ -78,10 +89,11 @@ TEST(Flight, PredictionsNeverReadTheMoversFuture) {
         const std::size_t common = std::min({seen_a.size(), seen_b.size(), static_cast<std::size_t>(cut) + 1});
         ASSERT_GE(common, 1u);
         for (std::size_t k = 0; k < common; ++k) {
-          const std::string where =
-              name + " " + toString(knowledge) + " cut " + std::to_string(cut) + " step " + std::to_string(k);
+          const std::string where = name + " " + traffic::toString(model) + " " + toString(knowledge) + " cut " +
+                                    std::to_string(cut) + " step " + std::to_string(k);
           EXPECT_EQ(seen_a[k].agent, seen_b[k].agent) << where;
           EXPECT_TRUE(seen_a[k].world == seen_b[k].world) << where;
+          EXPECT_EQ(seen_a[k].occupied, seen_b[k].occupied) << where;
           EXPECT_EQ(seen_a[k].decision.keep, seen_b[k].decision.keep) << where;
           EXPECT_EQ(seen_a[k].decision.plan, seen_b[k].decision.plan) << where;
         }
@@ -289,6 +301,9 @@ struct TrapCorridor {
   static constexpr int kSteps = 96;  // 4 (18 + 5 + 1), the default step limit
   TrapCorridor() : world(makeWorld()), traffic(test::parkedTraffic(world, kSteps, Vec3::Zero())) {
     mission = {"trap", &world, {3, 2, 0}, {15, 2, 0}};
+    // The tracks below are written apart from the announcements (which no one keeps to here):
+    // constant velocity is the model that fits them.
+    settings.prediction.model = traffic::PredictionModel::ConstantVelocity;
     for (int k = -1; k <= kSteps; ++k) {
       traffic.movers[0].positions_m[static_cast<std::size_t>(k + 1)] = Vec3(10.0 * (17 - k) + 5.0, 25.0, 5.0);
       traffic.movers[1].positions_m[static_cast<std::size_t>(k + 1)] = Vec3(10.0 * (k + 1) + 5.0, 25.0, 5.0);

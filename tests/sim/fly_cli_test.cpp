@@ -55,6 +55,37 @@ TEST(FlyCli, EveryPlannerFliesAndTheSummaryIsKeyedByPlanner) {
   EXPECT_GT(lines(paths), 24u);
 }
 
+// Every planner in every prediction model, with and without the safety layer: one summary per
+// configuration, with the safety figures, and collisions explained in flights.csv.
+TEST(FlyCli, PredictionsAndShieldMultiplyThePlanners) {
+  test::TempDir tmp;
+  const std::string out = tmp.file("fly");
+  const auto r = runGmaponet(
+      "fly --procedural 12x12x4 --moving 10 --count 2 --deviation 1 --noncooperative 0.3 "
+      "--planners sipp,astar_replan --prediction cv,intent,safe --shield on,off --out " + out,
+      tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* p : {"sipp", "astar_replan"}) {
+    for (const char* m : {"cv", "intent", "safe"}) {
+      for (const char* sh : {"shield", "noshield"}) {
+        const std::string name = std::string(p) + "/" + m + "/" + sh;
+        ASSERT_TRUE(j.contains(name)) << name;
+        for (const char* key : {"success_rate", "collision_rate", "cooperative_collision_rate",
+                                "silent_collision_rate", "feasible_rate", "budget_miss_rate", "median_step_ms",
+                                "p99_step_ms"}) {
+          EXPECT_TRUE(j[name].contains(key)) << name << " " << key;
+        }
+      }
+    }
+  }
+  const std::string rows = test::readAll(out + "/flights.csv");
+  EXPECT_EQ(lines(rows), 1u + 2 * 3 * 2 * 2);
+  EXPECT_NE(rows.find("collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
+                      "collision_avoidable,collision_avoidable_step_before"),
+            std::string::npos);
+}
+
 TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
   test::TempDir tmp;
   const std::string ok = " --out " + tmp.file("out");
@@ -75,6 +106,19 @@ TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
       {base + " --noncooperative 2" + ok, "--noncooperative"},
       {base + " --connectivity 8" + ok, "--connectivity"},
       {base + " --rrt-budget-ms 0" + ok, "--rrt-budget-ms"},
+      {base + " --prediction foo" + ok, "--prediction"},
+      {base + " --prediction cv,foo" + ok, "--prediction"},
+      {base + " --delta -0.1" + ok, "--delta"},
+      {base + " --delta 1" + ok, "--delta"},
+      {base + " --window -3" + ok, "--window"},
+      {base + " --window 0" + ok, "--window"},
+      {base + " --max-expansions 0" + ok, "--max-expansions"},
+      {base + " --shield maybe" + ok, "--shield"},
+      {base + " --shield-steps 0" + ok, "--shield-steps"},
+      {base + " --guard-steps 0" + ok, "--guard-steps"},
+      {base + " --reach-steps -1" + ok, "--reach-steps"},
+      {base + " --conformance-tolerance-cells 0" + ok, "--conformance-tolerance-cells"},
+      {base + " --calibration-rollouts 0" + ok, "--calibration-rollouts"},
       {"fly --builtin paper-4d --planners astar_replan" + ok, "--builtin"},
       {"fly --builtin paper-3d --moving 3 --planners astar_replan" + ok, "--moving"},
       {"fly --planners astar_replan" + ok, "--procedural"},

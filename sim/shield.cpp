@@ -1,0 +1,174 @@
+#include "sim/shield.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "core/grid_moves.hpp"
+#include "sim/pilots.hpp"
+
+namespace gmaponet::sim {
+
+using core::Cell;
+
+void ShieldSettings::validate() const {
+  if (lookahead_steps < 1) throw std::invalid_argument("shield.lookahead_steps must be >= 1");
+}
+
+ShieldedPilot::ShieldedPilot(std::unique_ptr<Pilot> inner, ShieldSettings settings)
+    : inner_(std::move(inner)), settings_(std::move(settings)) {
+  settings_.validate();
+}
+
+void ShieldedPilot::reset() {
+  inner_->reset();
+  fallback_.clear();
+}
+
+namespace {
+
+// One step from `from` at step t is legal on the known map and meets no predicted box.
+bool stepClear(const core::World& world, core::MoverTimeline& occ, const Cell& from, const core::Move& m, int t) {
+  const core::VoxelGrid& g = world.grid();
+  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
+  const auto blocked = [&](const Cell& c) { return g.occupied(c); };
+  return g.inBounds(to) && core::moveLegal(from, m, blocked) &&
+         !core::moveCollidesWithMovers(occ, from, m, t * world.timeStep());
+}
+
+const std::vector<core::Move>& movesWithWait(core::Connectivity conn) {
+  static const auto build = [](core::Connectivity c) {
+    std::vector<core::Move> moves;
+    core::Move wait;
+    wait.length_cells = 0.0;
+    moves.push_back(wait);
+    for (const core::Move& m : core::movesFor(c)) moves.push_back(m);
+    return moves;
+  };
+  static const std::vector<core::Move> k4 = build(core::Connectivity::Four);
+  static const std::vector<core::Move> k8 = build(core::Connectivity::Eight);
+  static const std::vector<core::Move> k6 = build(core::Connectivity::Six);
+  static const std::vector<core::Move> k18 = build(core::Connectivity::Eighteen);
+  static const std::vector<core::Move> k26 = build(core::Connectivity::TwentySix);
+  switch (conn) {
+    case core::Connectivity::Four:
+      return k4;
+    case core::Connectivity::Eight:
+      return k8;
+    case core::Connectivity::Six:
+      return k6;
+    case core::Connectivity::Eighteen:
+      return k18;
+    default:
+      return k26;
+  }
+}
+
+// Depth-first: a safe sequence of `depth` steps from `at` at step t (hovering first).
+bool continuation(const core::World& world, core::MoverTimeline& occ, const Cell& at, int t, int depth,
+                  core::Connectivity conn, std::vector<Cell>& out) {
+  if (depth == 0) return true;
+  for (const core::Move& m : movesWithWait(conn)) {
+    if (!stepClear(world, occ, at, m, t)) continue;
+    const Cell next{at.x + m.dx, at.y + m.dy, at.z + m.dz};
+    out.push_back(next);
+    if (continuation(world, occ, next, t + 1, depth - 1, conn, out)) return true;
+    out.pop_back();
+  }
+  return false;
+}
+
+}  // namespace
+
+bool moveVerified(const core::World& world, core::MoverTimeline& occ, const Cell& from, const Cell& to,
+                  core::Connectivity conn, int lookahead_steps, std::vector<Cell>* cont) {
+  const core::Move* m = moveBetween(from, to, conn);
+  if (m == nullptr || !stepClear(world, occ, from, *m, 0)) return false;
+  std::vector<Cell> rest;
+  if (!continuation(world, occ, to, 1, lookahead_steps - 1, conn, rest)) return false;
+  if (cont != nullptr) *cont = std::move(rest);
+  return true;
+}
+
+PilotDecision ShieldedPilot::decide(const PilotInput& in) {
+  PilotDecision d = inner_->decide(in);
+  const core::World& world = *in.world;
+  const core::Connectivity conn = settings_.connectivity.value_or(core::defaultConnectivity(world.grid()));
+  const std::vector<Cell>& proposed = d.keep ? *in.held_plan : d.plan;
+  const Cell want = proposed.size() > 1 ? proposed[1] : in.agent;
+  const int look = settings_.lookahead_steps;
+  core::MoverTimeline conservative = occupancy(in);
+  std::optional<core::MoverTimeline> nominal;
+  if (hasUncertainty(in)) nominal.emplace(occupancy(in, false));
+  const auto h = [&](const Cell& c) { return core::gridHeuristic(conn, c, in.goal); };
+  const auto accept = [&](const std::vector<Cell>& rest) {
+    fallback_ = {in.agent, want};
+    fallback_.insert(fallback_.end(), rest.begin(), rest.end());
+    return d;
+  };
+  // The verified move (with its continuation) nearest the goal, hovering first among equals.
+  const auto bestVerified = [&](core::MoverTimeline& occ, int steps) {
+    std::vector<Cell> plan;
+    double best = std::numeric_limits<double>::infinity();
+    for (const core::Move& m : movesWithWait(conn)) {
+      const Cell to{in.agent.x + m.dx, in.agent.y + m.dy, in.agent.z + m.dz};
+      std::vector<Cell> cont;
+      if (h(to) < best - 1e-12 && moveVerified(world, occ, in.agent, to, conn, steps, &cont)) {
+        best = h(to);
+        plan = {in.agent, to};
+        plan.insert(plan.end(), cont.begin(), cont.end());
+      }
+    }
+    return plan;
+  };
+  std::vector<Cell> rest;
+  if (moveVerified(world, conservative, in.agent, want, conn, look, &rest)) return accept(rest);
+  // Unsafe under the conservative prediction: the safest way instead, degrading step by step.
+  std::vector<Cell> plan = bestVerified(conservative, look);
+  if (plan.empty() && nominal) {
+    if (moveVerified(world, *nominal, in.agent, want, conn, look, &rest)) return accept(rest);
+    plan = bestVerified(*nominal, look);
+  }
+  if (plan.empty() && fallback_.size() > 2 && fallback_[1] == in.agent) {
+    // The held fallback, one step on, while its next move still passes the one-step check.
+    const core::Move* m = moveBetween(in.agent, fallback_[2], conn);
+    if (m != nullptr && stepClear(world, conservative, in.agent, *m, 0)) {
+      plan.assign(fallback_.begin() + 1, fallback_.end());
+    }
+  }
+  if (plan.empty()) plan = bestVerified(conservative, 1);
+  if (plan.empty() && nominal) plan = bestVerified(*nominal, 1);
+  if (plan.empty()) {
+    // Nothing passes: the legal move whose arrival is farthest from every predicted box.
+    std::vector<core::MoverBox> boxes;
+    if (in.prediction != nullptr) {
+      in.prediction->boxesAt(world.timeStep(), boxes);
+    } else {
+      for (const auto& mo : world.movers()) boxes.push_back({mo.positionAt(world.timeStep()), mo.half_extent_m});
+    }
+    const auto blocked = [&](const Cell& c) { return world.grid().occupied(c); };
+    double far = -1.0;
+    for (const core::Move& m : movesWithWait(conn)) {
+      const Cell to{in.agent.x + m.dx, in.agent.y + m.dy, in.agent.z + m.dz};
+      if (!world.grid().inBounds(to) || !core::moveLegal(in.agent, m, blocked)) continue;
+      double clearance = std::numeric_limits<double>::infinity();
+      const core::Vec3 p = world.grid().center(to);
+      for (const auto& b : boxes) {
+        clearance = std::min(clearance, ((p - b.center_m).cwiseAbs() - b.half_extent_m).cwiseMax(0.0).norm());
+      }
+      if (clearance > far) {
+        far = clearance;
+        plan = {in.agent, to};
+      }
+    }
+  }
+  if (plan.empty()) plan = {in.agent, in.agent};
+  fallback_ = plan;
+  PilotDecision out = d;
+  out.keep = plan == *in.held_plan;
+  out.plan = out.keep ? std::vector<Cell>{} : plan;
+  out.vetoed = plan[1] != want || d.vetoed;
+  return out;
+}
+
+}  // namespace gmaponet::sim

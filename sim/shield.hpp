@@ -1,0 +1,64 @@
+#pragma once
+/// @file The one safety layer of the closed loop, the same for every planner (`gmaponet fly
+/// --shield on`): a planner proposes, the layer checks, the UAV flies only what the check passed.
+///
+/// Before a move is flown it is checked against the prediction's space–time occupancy
+/// (traffic/prediction.hpp) over the next `lookahead_steps` steps: the move must be statically legal
+/// and meet no predicted box by core::moveCollidesWithMovers, and from the cell it reaches there must
+/// be a continuation (hovering or moving, lookahead_steps − 1 steps) that does too — a move that
+/// only leaves the UAV cornered a step later is refused. This is a committed safe fallback in the
+/// sense of RMADER / contingency planning: every flown move comes with a sequence of moves known
+/// safe under the prediction, which the layer keeps.
+///
+/// With a prediction that has uncertainty (`safe`), the check is made against its conservative
+/// occupancy first. An unsafe move is replaced, in this order, by: the conservatively verified move
+/// (with its continuation) that ends nearest the goal, hovering first among equals; when none is,
+/// the proposed move, or else the nearest-goal move, verified against the nominal occupancy (the
+/// graceful degradation that keeps the UAV from freezing where nothing is certain); the held
+/// fallback's next move when it still passes the one-step check; a move that passes the one-step
+/// check only; and when nothing passes, the move whose arrival keeps the largest distance from the
+/// predicted boxes.
+/// The replacement is flown with its continuation as the held plan, so a planner that keeps plans
+/// replans from there.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/pilot.hpp"
+
+namespace gmaponet::sim {
+
+/// Options of the safety layer.
+struct ShieldSettings {
+  int lookahead_steps = 3;  ///< steps the move and its continuation are checked over (≥ 1)
+  std::optional<core::Connectivity> connectivity;  ///< the UAV's moves; empty: 8 in 2D, 26 in 3D
+
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// Wraps a pilot with the safety layer; its name is the wrapped pilot's.
+class ShieldedPilot : public Pilot {
+ public:
+  ShieldedPilot(std::unique_ptr<Pilot> inner, ShieldSettings settings);
+  std::string name() const override { return inner_->name(); }
+  void reset() override;
+  PilotDecision decide(const PilotInput& input) override;
+
+ private:
+  std::unique_ptr<Pilot> inner_;
+  ShieldSettings settings_;
+  std::vector<core::Cell> fallback_;  ///< the last verified move and continuation, fallback_[0] the cell it started from
+};
+
+/// True when `plan`'s first move (plan[0] → plan[1], hovering when plan has one cell) passes the
+/// layer's check against `occupancy` on the known map of `world`: legal, meeting no predicted box,
+/// and followed by a safe continuation of lookahead_steps − 1 steps; `continuation` receives it
+/// (the cells after the first move's arrival). Exposed for tests.
+bool moveVerified(const core::World& world, core::MoverTimeline& occupancy, const core::Cell& from,
+                  const core::Cell& to, core::Connectivity connectivity, int lookahead_steps,
+                  std::vector<core::Cell>* continuation = nullptr);
+
+}  // namespace gmaponet::sim
