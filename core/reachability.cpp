@@ -30,7 +30,19 @@ bool staticallyReachable(const World& world, const Cell& start, const Cell& goal
   return false;
 }
 
-const std::vector<Cell>& MoverTimeline::cellsAt(double t_s) {
+namespace {
+
+// Cells as one sortable key (coordinates offset so that the cells just outside the grid fit too).
+std::uint64_t packCell(const Cell& c) {
+  const auto u = [](int v) { return static_cast<std::uint64_t>(static_cast<std::uint32_t>(v + (1 << 20))) & 0x1fffffULL; };
+  return (u(c.z) << 42) | (u(c.y) << 21) | u(c.x);
+}
+
+}  // namespace
+
+const std::vector<Cell>& MoverTimeline::cellsAt(double t_s) { return coveredAt(t_s).cells; }
+
+const MoverTimeline::Covered& MoverTimeline::coveredAt(double t_s) {
   auto it = cache_.find(t_s);
   if (it != cache_.end()) return it->second;
   if (cache_.size() > 65536) cache_.clear();
@@ -55,13 +67,33 @@ const std::vector<Cell>& MoverTimeline::cellsAt(double t_s) {
           if (boxOverlapsCell(b.center_m, b.half_extent_m, c, cs)) cells.push_back(c);
         }
   }
-  return cache_.emplace(t_s, std::move(cells)).first->second;
+  Covered covered;
+  const VoxelGrid& g = world_->grid();
+  constexpr std::size_t kBitmapCells = std::size_t{1} << 20;
+  const bool bitmap = g.cellCount() <= kBitmapCells;
+  if (bitmap) covered.bits.assign((g.cellCount() + 63) / 64, 0);
+  for (const Cell& c : cells) {
+    if (bitmap && g.inBounds(c)) {
+      const std::size_t i = g.index(c);
+      covered.bits[i / 64] |= std::uint64_t{1} << (i % 64);
+    } else {
+      covered.keys.push_back(packCell(c));
+    }
+  }
+  std::sort(covered.keys.begin(), covered.keys.end());
+  covered.cells = std::move(cells);
+  return cache_.emplace(t_s, std::move(covered)).first->second;
 }
 
 bool MoverTimeline::occupied(const Cell& c, double t_s) {
   if (!active_) return false;
-  const auto& cells = cellsAt(t_s);
-  return std::find(cells.begin(), cells.end(), c) != cells.end();
+  const Covered& covered = coveredAt(t_s);
+  const VoxelGrid& g = world_->grid();
+  if (!covered.bits.empty() && g.inBounds(c)) {
+    const std::size_t i = g.index(c);
+    return (covered.bits[i / 64] >> (i % 64)) & 1U;
+  }
+  return std::binary_search(covered.keys.begin(), covered.keys.end(), packCell(c));
 }
 
 bool moveCollidesWithMovers(MoverTimeline& movers, const Cell& from, const Move& move, double t0_s) {

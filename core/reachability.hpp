@@ -2,6 +2,7 @@
 /// @file Yes/no reachability (breadth-first), used to guarantee that generated maps are solvable.
 /// The optimal planners live in baselines/; this only answers "is there any path".
 
+#include <cstdint>
 #include <functional>
 #include <unordered_map>
 #include <vector>
@@ -52,11 +53,19 @@ class MoverTimeline {
   const World& world() const { return *world_; }
 
  private:
+  struct Covered {
+    std::vector<Cell> cells;  ///< in the order the boxes gave them
+    /// Grids up to 2^20 cells: one bit per cell (occupied() reads one bit), and the covered cells
+    /// outside the grid as sorted keys; larger grids: every covered cell as a sorted key.
+    std::vector<std::uint64_t> bits;
+    std::vector<std::uint64_t> keys;
+  };
+  const Covered& coveredAt(double t_s);
   const World* world_;
   MoverBoxesAt boxes_;
   bool active_;
   std::vector<MoverBox> scratch_;
-  std::unordered_map<double, std::vector<Cell>> cache_;
+  std::unordered_map<double, Covered> cache_;
 };
 
 /// Rule shared by every discrete time-aware component: the move `from` (at time t0) → `to` (at

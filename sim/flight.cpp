@@ -225,6 +225,7 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
     in.map_changed = changed;
     in.budget_ms = settings.time_per_step_ms;
     in.seed = traffic::mixSeed(seed, static_cast<std::uint64_t>(k));
+    if (k == 0) pilot.preflight(in);
     const double cpu0 = threadCpuMs();
     const auto wall0 = std::chrono::steady_clock::now();
     PilotDecision d = pilot.decide(in);

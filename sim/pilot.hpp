@@ -23,8 +23,8 @@ struct PilotInput {
   /// The known static map and the nominal motion of the predicted movers (traffic/prediction.hpp);
   /// time 0 is now.
   const core::World* world = nullptr;
-  /// The whole prediction, whose occupancy (occupancy() below) every discrete check reads; null:
-  /// the movers of `world` as they are.
+  /// The whole prediction (world is its nominal world), whose occupancy (occupancy() below) every
+  /// discrete check reads. Always set by the loop.
   const traffic::Prediction* prediction = nullptr;
   core::Cell agent;
   core::Cell goal;
@@ -39,12 +39,12 @@ struct PilotInput {
 };
 
 /// The space–time occupancy a pilot searches against: the prediction's (with its uncertainty, where
-/// the model has one), or `world`'s movers. A fresh timeline: one per search.
+/// the model has one). One timeline per step, shared by the planner and the safety layer.
 /// `conservative` false: the nominal boxes only, the fallback when the conservative occupancy
 /// leaves no way (the freezing-robot problem: a planner that finds nothing safe for certain should
 /// still take the way the nominal prediction leaves rather than none).
-inline core::MoverTimeline occupancy(const PilotInput& in, bool conservative = true) {
-  return in.prediction != nullptr ? in.prediction->occupancy(conservative) : core::MoverTimeline(*in.world);
+inline core::MoverTimeline& occupancy(const PilotInput& in, bool conservative = true) {
+  return in.prediction->sharedOccupancy(conservative);
 }
 /// True when the prediction has uncertainty (then occupancy(in, false) differs).
 inline bool hasUncertainty(const PilotInput& in) {
@@ -68,6 +68,9 @@ class Pilot {
   virtual std::string name() const = 0;
   /// Forgets caches of the previous flight; called before each flight.
   virtual void reset() {}
+  /// Before take-off, untimed: what depends only on the known static map and the goal (a distance
+  /// field), computed once with the first step's input. Recomputations in flight count in the step.
+  virtual void preflight(const PilotInput& /*input*/) {}
   /// Decides one step. Never throws for an expected planning outcome.
   virtual PilotDecision decide(const PilotInput& input) = 0;
 };

@@ -136,7 +136,7 @@ class AStarReplanPilot : public Pilot {
     const Connectivity conn = connectivityOf(options_, *in.world);
     PilotDecision out;
     if (options_.replan == ReplanTrigger::OnConflict && hasPlan(in)) {
-      core::MoverTimeline movers = occupancy(in);
+      core::MoverTimeline& movers = occupancy(in);
       if (!planConflicts(*in.world, movers, *in.held_plan, conn)) return out;
     }
     baselines::AStarSettings s;
@@ -145,10 +145,10 @@ class AStarReplanPilot : public Pilot {
     if (!astar_ || astar_->settings().time_budget_ms != s.time_budget_ms || astar_->settings().connectivity != conn) {
       astar_.emplace(s);
     }
-    core::MoverTimeline movers = occupancy(in);
+    core::MoverTimeline& movers = occupancy(in);
     core::PlanResult r = astar_->plan(*in.world, {in.agent, in.goal, 0.0}, movers);
     if (r.status != core::PlanStatus::Success && r.status != core::PlanStatus::Timeout && hasUncertainty(in)) {
-      core::MoverTimeline nominal = occupancy(in, false);  // no way for certain: the nominal one
+      core::MoverTimeline& nominal = occupancy(in, false);  // no way for certain: the nominal one
       r = astar_->plan(*in.world, {in.agent, in.goal, 0.0}, nominal);
     }
     out.replanned = true;
@@ -174,7 +174,7 @@ class StaticAStarPilot : public Pilot {
   PilotDecision decide(const PilotInput& in) override {
     const core::World& world = *in.world;
     const Connectivity conn = connectivityOf(options_, world);
-    core::MoverTimeline movers = occupancy(in);
+    core::MoverTimeline& movers = occupancy(in);
     const core::World static_world(world.grid(), {}, {}, world.origin(), world.timeStep());
     PilotDecision out;
     std::vector<Cell> plan = *in.held_plan;
@@ -273,7 +273,7 @@ class ContinuousPilot : public Pilot {
     const Connectivity conn = connectivityOf(options_, *in.world);
     PilotDecision out;
     if (options_.replan == ReplanTrigger::OnConflict && hasPlan(in)) {
-      core::MoverTimeline movers = occupancy(in);
+      core::MoverTimeline& movers = occupancy(in);
       if (!planConflicts(*in.world, movers, *in.held_plan, conn)) return out;
     }
     const core::World world = grownMovers(*in.world, in.agent);
@@ -292,7 +292,7 @@ class ContinuousPilot : public Pilot {
     // The path was checked in the planner's motion model (a point at constant speed); the move the
     // loop flies is a grid move under the cell rule. A first move the predictions say collides under
     // that rule becomes a hover when hovering is predicted safe (counted as a veto).
-    core::MoverTimeline movers = occupancy(in);
+    core::MoverTimeline& movers = occupancy(in);
     if (plan.size() > 1 && planConflicts(*in.world, movers, {plan[0], plan[1]}, conn) &&
         !planConflicts(*in.world, movers, {in.agent, in.agent}, conn)) {
       plan.insert(plan.begin() + 1, in.agent);

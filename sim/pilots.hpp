@@ -16,7 +16,7 @@
 ///   to the goal, followed by a new static plan from there.
 /// - `sipp`: windowed safe-interval path planning (baselines::Sipp) against the prediction's
 ///   occupancy, over `sipp_window_steps` steps, with the exact static distance field (the policy's,
-///   rl::GeodesicField) beyond the window and an RTAA* heuristic update; half the per-step budget
+///   rl::GeodesicField) beyond the window and an RTAA* heuristic update; 40 % of the per-step budget
 ///   (thread CPU) and an expansion cap bound each search; the held plan is reused while it reaches
 ///   the goal or half a window and meets nothing the occupancy predicts.
 /// - `apf`: the artificial potential field (baselines::ApfPlanner) from the current cell against

@@ -4,14 +4,20 @@
 
 namespace gmaponet::sim {
 
+void PolicyPilot::preflight(const PilotInput& in) {
+  // The paper observation reads no geodesic field; the full one needs it over the known map.
+  if (policy_.config().env.observation.mode == rl::ObservationMode::Full) {
+    field_.emplace(in.world->grid(), in.goal, policy_.config().connectivity);
+  }
+}
+
 PilotDecision PolicyPilot::decide(const PilotInput& in) {
   const core::World& world = *in.world;
-  // The paper observation reads no geodesic field; the full one needs it over the known map.
   const bool full = policy_.config().env.observation.mode == rl::ObservationMode::Full;
   if (full && (!field_ || in.map_changed || field_->goal() != in.goal)) {
     field_.emplace(world.grid(), in.goal, policy_.config().connectivity);
   }
-  core::MoverTimeline movers = occupancy(in);
+  core::MoverTimeline& movers = occupancy(in);
   rl::DecisionState state;
   state.world = &world;
   state.field = full ? &*field_ : nullptr;

@@ -16,6 +16,7 @@ class PolicyPilot : public Pilot {
 
   std::string name() const override { return shield_ ? "gmaponet_shield" : "gmaponet"; }
   void reset() override { field_.reset(); }
+  void preflight(const PilotInput& input) override;
   PilotDecision decide(const PilotInput& input) override;
   const rl::Policy& policy() const { return policy_; }
 

@@ -97,9 +97,8 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
   const std::vector<Cell>& proposed = d.keep ? *in.held_plan : d.plan;
   const Cell want = proposed.size() > 1 ? proposed[1] : in.agent;
   const int look = settings_.lookahead_steps;
-  core::MoverTimeline conservative = occupancy(in);
-  std::optional<core::MoverTimeline> nominal;
-  if (hasUncertainty(in)) nominal.emplace(occupancy(in, false));
+  core::MoverTimeline& conservative = occupancy(in);
+  core::MoverTimeline* nominal = hasUncertainty(in) ? &occupancy(in, false) : nullptr;
   const auto h = [&](const Cell& c) { return core::gridHeuristic(conn, c, in.goal); };
   const auto accept = [&](const std::vector<Cell>& rest) {
     fallback_ = {in.agent, want};

@@ -45,6 +45,7 @@ class ShieldedPilot : public Pilot {
   ShieldedPilot(std::unique_ptr<Pilot> inner, ShieldSettings settings);
   std::string name() const override { return inner_->name(); }
   void reset() override;
+  void preflight(const PilotInput& input) override { inner_->preflight(input); }
   PilotDecision decide(const PilotInput& input) override;
 
  private:

@@ -24,17 +24,25 @@ class SippPilot : public Pilot {
     learned_.clear();
   }
 
-  PilotDecision decide(const PilotInput& in) override {
-    const core::World& world = *in.world;
-    const core::VoxelGrid& grid = world.grid();
+  void preflight(const PilotInput& in) override { updateField(in); }
+
+  void updateField(const PilotInput& in) {
+    const core::VoxelGrid& grid = in.world->grid();
     const core::Connectivity conn = options_.connectivity.value_or(core::defaultConnectivity(grid));
     if (!field_ || in.map_changed || field_->goal() != in.goal) {
       field_.emplace(grid, in.goal, conn);
       learned_.clear();
     }
+  }
+
+  PilotDecision decide(const PilotInput& in) override {
+    const core::World& world = *in.world;
+    const core::VoxelGrid& grid = world.grid();
+    const core::Connectivity conn = options_.connectivity.value_or(core::defaultConnectivity(grid));
+    updateField(in);
     const int w = options_.sipp_window_steps;
     PilotDecision out;
-    core::MoverTimeline occ = occupancy(in);
+    core::MoverTimeline& occ = occupancy(in);
     // Reuse: the held plan, while it reaches the goal or half a window and meets nothing predicted.
     const std::vector<Cell>& held = *in.held_plan;
     if (held.size() > 1 && (held.back() == in.goal || static_cast<int>(held.size()) > w / 2)) {
@@ -49,8 +57,8 @@ class SippPilot : public Pilot {
     s.connectivity = conn;
     s.window_steps = w;
     s.max_expansions = options_.sipp_max_expansions;
-    // Half the step's budget: the rest is for the safety layer and turning the result into a plan.
-    s.time_budget_ms = in.budget_ms > 0.0 ? 0.5 * in.budget_ms : 0.0;
+    // 40 % of the step's budget: the rest is for the safety layer and turning the result into a plan.
+    s.time_budget_ms = in.budget_ms > 0.0 ? 0.4 * in.budget_ms : 0.0;
     if (!sipp_ || sipp_->settings().window_steps != w || sipp_->settings().connectivity != conn ||
         sipp_->settings().time_budget_ms != s.time_budget_ms) {
       sipp_.emplace(s);
@@ -63,7 +71,7 @@ class SippPilot : public Pilot {
     };
     baselines::SippResult r = sipp_->plan(grid, occ, in.agent, in.goal, h);
     if (r.end == baselines::SippEnd::NoPath && hasUncertainty(in)) {
-      core::MoverTimeline nominal = occupancy(in, false);  // no way for certain: the nominal one
+      core::MoverTimeline& nominal = occupancy(in, false);  // no way for certain: the nominal one
       r = sipp_->plan(grid, nominal, in.agent, in.goal, h);
     }
     out.replanned = true;

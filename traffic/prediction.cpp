@@ -105,6 +105,12 @@ core::MoverTimeline Prediction::occupancy(bool conservative) const {
       world_, [this](double t_s, std::vector<core::MoverBox>& out) { boxesAt(t_s, out); }, !forecasts_.empty());
 }
 
+core::MoverTimeline& Prediction::sharedOccupancy(bool conservative) const {
+  auto& t = shared_[conservative ? 1 : 0];
+  if (!t) t = std::make_unique<core::MoverTimeline>(occupancy(conservative));
+  return *t;
+}
+
 std::unique_ptr<Prediction> predict(const core::VoxelGrid& known, const std::vector<MoverEstimate>& movers,
                                     const PredictionSettings& settings, const Calibration* calibration,
                                     double time_step_s, int horizon_steps, double reach_speed_mps,

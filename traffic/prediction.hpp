@@ -100,6 +100,9 @@ class Prediction {
   /// `conservative` false: the nominal boxes only (the same as true for models without uncertainty),
   /// the fallback of a planner for which the conservative occupancy leaves no way.
   core::MoverTimeline occupancy(bool conservative = true) const;
+  /// The same occupancy, one timeline per prediction shared by every reader of this step (the
+  /// planner and the safety layer query the same times; timelines cache what they computed).
+  core::MoverTimeline& sharedOccupancy(bool conservative = true) const;
   /// True when the conservative occupancy differs from the nominal one.
   bool hasUncertainty() const { return settings_.model == PredictionModel::Safe; }
   /// The calibrated radius, metres, of a forecast at step k (0 outside the guard or without one).
@@ -111,6 +114,7 @@ class Prediction {
   PredictionSettings settings_;
   const Calibration* calibration_;
   double reach_speed_mps_;
+  mutable std::unique_ptr<core::MoverTimeline> shared_[2];  ///< [conservative]
 };
 
 /// The prediction of one step from the known map and the movers known now, the nominal motions
