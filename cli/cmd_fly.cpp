@@ -38,7 +38,7 @@ struct FlyOptions {
   std::vector<std::string> shield{"on"};
   double delta = 0.05;
   double conformance_tolerance_cells = 0.5;
-  int guard_steps = 3;
+  int guard_steps = 1;
   int reach_steps = 1;
   double max_mover_speed_cells = 0.0;
   int calibration_rollouts = 4;

@@ -417,7 +417,7 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
         "near_miss_steps,min_separation_cells,decisions,replans,budget_misses,planner_failures,vetoes,"
         "median_step_ms,p99_step_ms,max_step_ms,median_step_wall_ms,max_step_wall_ms,base_planner,prediction,shield,"
         "collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
-        "collision_avoidable,collision_avoidable_step_before\n";
+        "collision_avoidable,collision_avoidable_step_before,collision_safety_level\n";
   for (const FlyRow& r : rows) {
     const bool ratio = r.success && r.optimal_length_m > 0.0;
     std::vector<double> cpu = cpuTimes(r);
@@ -440,9 +440,9 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
       const CollisionReport& c = *r.collision;
       os << ',' << c.mover << ',' << (c.cooperative ? 1 : 0) << ',' << (c.known ? 1 : 0) << ','
          << (c.conforming ? 1 : 0) << ',' << c.steps_known << ',' << (c.avoidable ? 1 : 0) << ','
-         << (c.avoidable_step_before ? 1 : 0) << '\n';
+         << (c.avoidable_step_before ? 1 : 0) << ',' << c.safety_level << '\n';
     } else {
-      os << ",,,,,,,\n";
+      os << ",,,,,,,,\n";
     }
   }
   return os.str();

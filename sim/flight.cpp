@@ -235,6 +235,7 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
     if (observer) observer(k, in, d);
     rec.replanned = d.replanned;
     rec.vetoed = d.vetoed;
+    rec.safety_level = rec.budget_miss ? -1 : d.safety_level;
     rec.status = d.status;
     rec.budget_miss = settings.time_per_step_ms > 0.0 && (rec.cpu_ms > settings.time_per_step_ms ||
                                                           (d.replanned && d.status == core::PlanStatus::Timeout));
@@ -256,6 +257,7 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
       result.collided_mover = hit;
       result.collided_cooperative = traffic.movers[hit].cooperative;
       result.collision = explain(sensor, traffic, grid, real, conn, hit, k, agent, result.cells, dt);
+      result.collision->safety_level = rec.safety_level;
     }
     if (isCollision(result.end)) {
       result.end_step = k;

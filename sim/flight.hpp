@@ -94,6 +94,7 @@ struct StepRecord {
   bool vetoed = false;          ///< a safety check changed the move
   core::PlanStatus status = core::PlanStatus::Success;  ///< of the planner run, when it ran
   double min_separation_m = 0.0;  ///< closest approach to a mover box during the move (∞ without movers)
+  int safety_level = -1;          ///< PilotDecision::safety_level of the decision
 };
 
 /// Why a flight hit a mover.
@@ -109,6 +110,7 @@ struct CollisionReport {
   /// From the cell of the step before, some sequence of two moves met no mover on the realised
   /// tracks (false at step 0).
   bool avoidable_step_before = false;
+  int safety_level = -1;  ///< how the safety layer had checked the move that collided (PilotDecision::safety_level)
 };
 
 /// A whole flight.

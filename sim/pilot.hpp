@@ -58,6 +58,11 @@ struct PilotDecision {
   bool replanned = false;        ///< the pilot ran its planner at this step (a search, or a policy decision)
   core::PlanStatus status = core::PlanStatus::Success;  ///< of that run (Timeout: its own budget ran out)
   bool vetoed = false;  ///< a safety check changed the move the plan or the policy wanted
+  /// The safety layer (sim/shield.hpp), when on: how the flown move was checked. 0: verified over
+  /// the lookahead against the conservative occupancy; 1: the first step against it, the
+  /// continuation against the nominal one; 2: the held fallback; 3: one step, conservative; 4: the
+  /// nominal occupancy only; 5: nothing passed (largest clearance). −1: no safety layer.
+  int safety_level = -1;
 };
 
 /// A planner in the loop. Deterministic given its inputs (seeds come in PilotInput).

@@ -81,11 +81,11 @@ bool continuation(const core::World& world, core::MoverTimeline& occ, const Cell
 }  // namespace
 
 bool moveVerified(const core::World& world, core::MoverTimeline& occ, const Cell& from, const Cell& to,
-                  core::Connectivity conn, int lookahead_steps, std::vector<Cell>* cont) {
+                  core::Connectivity conn, int lookahead_steps, std::vector<Cell>* cont, core::MoverTimeline* later) {
   const core::Move* m = moveBetween(from, to, conn);
   if (m == nullptr || !stepClear(world, occ, from, *m, 0)) return false;
   std::vector<Cell> rest;
-  if (!continuation(world, occ, to, 1, lookahead_steps - 1, conn, rest)) return false;
+  if (!continuation(world, later != nullptr ? *later : occ, to, 1, lookahead_steps - 1, conn, rest)) return false;
   if (cont != nullptr) *cont = std::move(rest);
   return true;
 }
@@ -100,19 +100,21 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
   core::MoverTimeline& conservative = occupancy(in);
   core::MoverTimeline* nominal = hasUncertainty(in) ? &occupancy(in, false) : nullptr;
   const auto h = [&](const Cell& c) { return core::gridHeuristic(conn, c, in.goal); };
-  const auto accept = [&](const std::vector<Cell>& rest) {
+  const auto accept = [&](const std::vector<Cell>& rest, int level) {
     fallback_ = {in.agent, want};
     fallback_.insert(fallback_.end(), rest.begin(), rest.end());
-    return d;
+    PilotDecision out = d;
+    out.safety_level = level;
+    return out;
   };
   // The verified move (with its continuation) nearest the goal, hovering first among equals.
-  const auto bestVerified = [&](core::MoverTimeline& occ, int steps) {
+  const auto bestVerified = [&](core::MoverTimeline& occ, int steps, core::MoverTimeline* later) {
     std::vector<Cell> plan;
     double best = std::numeric_limits<double>::infinity();
     for (const core::Move& m : movesWithWait(conn)) {
       const Cell to{in.agent.x + m.dx, in.agent.y + m.dy, in.agent.z + m.dz};
       std::vector<Cell> cont;
-      if (h(to) < best - 1e-12 && moveVerified(world, occ, in.agent, to, conn, steps, &cont)) {
+      if (h(to) < best - 1e-12 && moveVerified(world, occ, in.agent, to, conn, steps, &cont, later)) {
         best = h(to);
         plan = {in.agent, to};
         plan.insert(plan.end(), cont.begin(), cont.end());
@@ -121,23 +123,36 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
     return plan;
   };
   std::vector<Cell> rest;
-  if (moveVerified(world, conservative, in.agent, want, conn, look, &rest)) return accept(rest);
+  if (moveVerified(world, conservative, in.agent, want, conn, look, &rest)) return accept(rest, 0);
   // Unsafe under the conservative prediction: the safest way instead, degrading step by step.
-  std::vector<Cell> plan = bestVerified(conservative, look);
+  int level = 0;
+  std::vector<Cell> plan = bestVerified(conservative, look, nullptr);
   if (plan.empty() && nominal) {
-    if (moveVerified(world, *nominal, in.agent, want, conn, look, &rest)) return accept(rest);
-    plan = bestVerified(*nominal, look);
+    // Certain for the next step, the continuation by the nominal prediction.
+    level = 1;
+    if (moveVerified(world, conservative, in.agent, want, conn, look, &rest, nominal)) return accept(rest, 1);
+    plan = bestVerified(conservative, look, nominal);
   }
   if (plan.empty() && fallback_.size() > 2 && fallback_[1] == in.agent) {
+    level = 2;
     // The held fallback, one step on, while its next move still passes the one-step check.
     const core::Move* m = moveBetween(in.agent, fallback_[2], conn);
     if (m != nullptr && stepClear(world, conservative, in.agent, *m, 0)) {
       plan.assign(fallback_.begin() + 1, fallback_.end());
     }
   }
-  if (plan.empty()) plan = bestVerified(conservative, 1);
-  if (plan.empty() && nominal) plan = bestVerified(*nominal, 1);
   if (plan.empty()) {
+    level = 3;
+    plan = bestVerified(conservative, 1, nullptr);
+  }
+  if (plan.empty() && nominal) {
+    level = 4;
+    if (moveVerified(world, *nominal, in.agent, want, conn, look, &rest)) return accept(rest, 4);
+    plan = bestVerified(*nominal, look, nullptr);
+    if (plan.empty()) plan = bestVerified(*nominal, 1, nullptr);
+  }
+  if (plan.empty()) {
+    level = 5;
     // Nothing passes: the legal move whose arrival is farthest from every predicted box.
     std::vector<core::MoverBox> boxes;
     if (in.prediction != nullptr) {
@@ -167,6 +182,7 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
   out.keep = plan == *in.held_plan;
   out.plan = out.keep ? std::vector<Cell>{} : plan;
   out.vetoed = plan[1] != want || d.vetoed;
+  out.safety_level = level;
   return out;
 }
 

@@ -11,13 +11,16 @@
 /// safe under the prediction, which the layer keeps.
 ///
 /// With a prediction that has uncertainty (`safe`), the check is made against its conservative
-/// occupancy first. An unsafe move is replaced, in this order, by: the conservatively verified move
-/// (with its continuation) that ends nearest the goal, hovering first among equals; when none is,
-/// the proposed move, or else the nearest-goal move, verified against the nominal occupancy (the
-/// graceful degradation that keeps the UAV from freezing where nothing is certain); the held
-/// fallback's next move when it still passes the one-step check; a move that passes the one-step
-/// check only; and when nothing passes, the move whose arrival keeps the largest distance from the
-/// predicted boxes.
+/// occupancy first. An unsafe move is replaced, in this order (the level recorded per step), by:
+/// 0. the conservatively verified move (with its continuation) that ends nearest the goal, hovering
+///    first among equals;
+/// 1. the proposed move, or else the nearest-goal move, whose first step passes the conservative
+///    check and whose continuation passes the nominal one;
+/// 2. the held fallback's next move, when it still passes the conservative one-step check;
+/// 3. a move that passes the conservative one-step check only;
+/// 4. the proposed or nearest-goal move verified against the nominal occupancy alone (the graceful
+///    degradation that keeps the UAV from freezing where nothing is certain);
+/// 5. when nothing passes, the move whose arrival keeps the largest distance from the predicted boxes.
 /// The replacement is flown with its continuation as the held plan, so a planner that keeps plans
 /// replans from there.
 
@@ -58,8 +61,9 @@ class ShieldedPilot : public Pilot {
 /// layer's check against `occupancy` on the known map of `world`: legal, meeting no predicted box,
 /// and followed by a safe continuation of lookahead_steps − 1 steps; `continuation` receives it
 /// (the cells after the first move's arrival). Exposed for tests.
+/// `later`: the occupancy the continuation is checked against (null: `occupancy`).
 bool moveVerified(const core::World& world, core::MoverTimeline& occupancy, const core::Cell& from,
                   const core::Cell& to, core::Connectivity connectivity, int lookahead_steps,
-                  std::vector<core::Cell>* continuation = nullptr);
+                  std::vector<core::Cell>* continuation = nullptr, core::MoverTimeline* later = nullptr);
 
 }  // namespace gmaponet::sim

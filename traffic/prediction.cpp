@@ -94,7 +94,7 @@ void Prediction::boxesAt(double t_s, std::vector<core::MoverBox>& out) const {
     const double grow = radiusM(f, k);
     out.push_back({world_.movers()[i].positionAt(t_s), f.half_extent_m + core::Vec3::Constant(grow)});
     if (safe && f.reachable_set && t_s > 0.0 && k <= settings_.reach_steps) {
-      out.push_back({f.position_m, f.half_extent_m + core::Vec3::Constant(reach_speed_mps_ * t_s)});
+      out.push_back({f.position_m, f.half_extent_m + core::Vec3::Constant(f.reach_speed_mps * t_s)});
     }
   }
 }
@@ -131,6 +131,8 @@ std::unique_ptr<Prediction> predict(const core::VoxelGrid& known, const std::vec
     // The reachable set where the velocity is unknown (a first sighting) or the mover left its intent;
     // a silent mover with a measured velocity has its calibrated constant-velocity radius.
     f.reachable_set = !f.follows_intent && (!m.has_velocity || m.intent != nullptr);
+    f.reach_speed_mps = m.intent != nullptr && settings.max_mover_speed_cells <= 0.0 ? 2.0 * m.intent->speed_mps
+                                                                                      : reach_speed_mps;
     if (f.follows_intent) {
       core::MovingObstacle p = intentFrom(*m.intent, m.intent_progress_s);
       p.half_extent_m = m.half_extent_m;

@@ -56,12 +56,15 @@ struct PredictionSettings {
   PredictionModel model = PredictionModel::Safe;
   /// `safe`: the calibrated radius covers the realised position with probability ≥ 1 − delta, (0, 1).
   double delta = 0.05;
-  /// `safe`: steps 1 … guard_steps are grown by the calibrated radius (≥ 1).
-  int guard_steps = 3;
+  /// `safe`: steps 1 … guard_steps are grown by the calibrated radius (≥ 1). One step measured best
+  /// on the safety family (docs/results/safe-flight.md): longer guards detour far more for no
+  /// significant gain in collisions.
+  int guard_steps = 1;
   /// `safe`: steps 1 … reach_steps hold the reachable sets of silent and non-conforming movers (≥ 0).
   int reach_steps = 1;
-  /// Reachable sets: the movers' speed bound, cells per step (0: twice the fastest announced speed of
-  /// the world's movers, the largest speed factor of the traffic model).
+  /// Reachable sets: the movers' speed bound, cells per step (0: twice the announced speed, the
+  /// largest speed factor of the traffic model; for silent movers, whose speed is not announced,
+  /// twice the fastest announced speed of the world's movers).
   double max_mover_speed_cells = 0.0;
 
   /// Throws std::invalid_argument naming the field.
@@ -79,6 +82,9 @@ struct MoverForecast {
   core::Vec3 position_m;        ///< centre now
   core::Vec3 half_extent_m;
   bool reachable_set = false;   ///< holds its reachable set over the first reach_steps steps
+  /// The speed bound of its reachable set, m/s: a cooperative mover's from its intent (twice its
+  /// announced speed, the traffic model's largest speed factor), a silent one's the traffic's bound.
+  double reach_speed_mps = 0.0;
 };
 
 /// One step's prediction. Not copyable: occupancy timelines point into it.

@@ -19,6 +19,7 @@ import tables_learning as learning  # noqa: E402
 import tables_logistics as logistics  # noqa: E402
 import tables_ops as ops  # noqa: E402
 import tables_planners as planners  # noqa: E402
+import tables_safety as safety  # noqa: E402
 import tables_trajectory as trajectory  # noqa: E402
 
 TABLES = {
@@ -32,7 +33,7 @@ TABLES = {
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,
-    "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,
+    "safety": safety.safety, "safety-guard": safety.safety_guard, "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,
 }
 
 

@@ -36,6 +36,10 @@ case $area in
     tables=("cvrp-small.md|| instance | n | optimum | mean cost ("
       "cvrp-x.md|| instance | n | best known | mean cost ("
       "solomon.md|| instance | n | best known distance | mean cost | gap % | vehicles (the file's fleet) |") ;;
+  safe-flight)
+    tables=("safety.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "safety-guard.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "-paired.md|| family | episodes |") ;;
   delivery)
     tables=("-end-to-end.md|| instance | router | smooth | F (eq 32) |"
       "deadlines.md|| instance | lateness weight | UAVs | MTCR | late s (sum) | F (eq 32) |"

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The tables of docs/results/safe-flight.md: every closed-loop planner in every prediction model
+# (cv, intent, safe), with and without the safety layer, on the family of the safety targets
+# (32x32x8, 60 movers, deviation 1, 20 % silent, a per-step budget of 2 ms thread CPU), and at
+# deviation 0 with every mover cooperative; then the paired comparisons (scripts/fly_compare.py: the
+# exact sign test on the same episodes) of the safest configuration against the others.
+# QUICK=1 flies 16x16x6 with 10 movers, 2 episodes.
+#
+#   scripts/measure/safe-flight.sh [--quick] OUT_DIR [EPISODES] [extra gmaponet fly options...]
+#
+# EPISODES (default 100) per family; map seeds 1000.., traffic seeds 1.. (common random numbers).
+# PLANNERS (default sipp,astar_replan,astar_static,gmaponet) and BUDGET (default 2, ms) choose the
+# runs. Writes OUT_DIR/safety.{csv,md} (both families), OUT_DIR/safety-guard.{csv,md} (the guard of
+# the safe prediction, 1 to 3 steps), OUT_DIR/paired.md, and each run's folder
+# OUT_DIR/<family>/ (flights.csv, with every collision explained, and summary.json); a run whose
+# summary.json exists is skipped. See scripts/measure/lib.sh for GMAPONET and RUNNER.
+set -euo pipefail
+# shellcheck source=scripts/measure/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+MEASURE_MORE_ARGS=1 measure_init safe-flight "$@"
+cd "$measure_root"
+episodes=${measure_args[0]:-100}
+fly_extra=("${measure_args[@]:1}")
+planners=${PLANNERS:-sipp,astar_replan,astar_static,gmaponet}
+budget=${BUDGET:-2}
+size=32x32x8 movers=60
+if ((quick)); then
+  size=16x16x6 movers=10 episodes=2
+fi
+
+fly() {  # DIR fly-options...: one gmaponet fly run, skipped when DIR/summary.json exists
+  local dir=$1
+  shift
+  [[ -f $dir/summary.json ]] && return 0
+  echo "safe-flight: $*" >&2
+  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --no-paths \
+    --procedural "$size" --moving "$movers" --count "$episodes" --time-per-step-ms "$budget" "$@" \
+    "${fly_extra[@]}" --out "$dir"
+}
+
+d1="$out/$size-m$movers-d1-silent0.2"
+d0="$out/$size-m$movers-d0-cooperative"
+fly "$d1" --deviation 1 --noncooperative 0.2 --planners "$planners" --prediction cv,intent,safe --shield on,off
+fly "$d0" --deviation 0 --noncooperative 0 --planners sipp,astar_replan --prediction cv,intent --shield on,off
+table safety "$d1/summary.csv" "$d0/summary.csv"
+
+# The guard of the safe prediction (steps grown by the calibrated radius): 1 (the default), 2, 3.
+guards=()
+for g in 1 2 3; do
+  dir="$out/$size-m$movers-d1-silent0.2-guard$g"
+  fly "$dir" --deviation 1 --noncooperative 0.2 --planners sipp,gmaponet --prediction safe --guard-steps "$g"
+  guards+=("guard $g=$dir/summary.csv")
+done
+table safety-guard "${guards[@]}"
+
+# Paired on the same episodes: the safe, shielded SIPP against each planner as it flew before the
+# intent and the safety layer (cv, no shield), against SIPP with the intent alone, and against the
+# other planners with the same prediction and layer.
+args=("sipp/safe/shield=$d1:sipp/safe/shield" "sipp/intent/shield=$d1:sipp/intent/shield")
+for p in ${planners//,/ }; do
+  args+=("$p/cv/noshield=$d1:$p/cv/noshield")
+  [[ $p == sipp ]] || args+=("$p/safe/shield=$d1:$p/safe/shield")
+done
+/usr/bin/python3 scripts/fly_compare.py --markdown "${args[@]}" >"$out/paired.md"
+echo "safe-flight: wrote $out/paired.md" >&2

@@ -1,0 +1,49 @@
+"""The tables of docs/results/safe-flight.md: closed-loop safety by planner, prediction and safety layer."""
+from table_io import InputError, read_csv, sig, write
+
+
+def _f(row, key):
+    v = row.get(key, "")
+    return float(v) if v not in ("", None) else float("nan")
+
+
+def safety(out, *summaries, name="safety"):
+    """One row per configuration (planner / prediction / shield) and family of `gmaponet fly`'s
+    summary.csv files, most successful first within a family. An input LABEL=PATH prefixes its
+    families with LABEL (runs of one family with other options)."""
+    rows, extra = [], []
+    found = []
+    for p in summaries:
+        label, _, path = p.rpartition("=")
+        for r in read_csv(path):
+            if r.get("family"):
+                if label:
+                    r["family"] = f"{r['family']} {label}"
+                found.append(r)
+    if not found:
+        raise InputError(f"{summaries[0]}: no family rows")
+    found.sort(key=lambda r: (r["family"], -_f(r, "success_rate"), _f(r, "collision_rate"), r["planner"]))
+    for r in found:
+        rows.append([
+            r["family"], f"`{r['planner']}`", r["episodes"],
+            f"{sig(_f(r, 'success_rate'), 3)} [{sig(_f(r, 'success_lo'), 2)}, {sig(_f(r, 'success_hi'), 2)}]",
+            f"{sig(_f(r, 'collision_rate'), 2)} [{sig(_f(r, 'collision_lo'), 2)}, {sig(_f(r, 'collision_hi'), 2)}]",
+            sig(_f(r, "cooperative_collision_rate"), 2), sig(_f(r, "silent_collision_rate"), 2),
+            sig(_f(r, "mean_length_ratio"), 3),
+            f"{sig(_f(r, 'median_step_ms'), 2)} / {sig(_f(r, 'p99_step_ms'), 2)}",
+            sig(100 * _f(r, "budget_miss_rate"), 2) + " %",
+        ])
+        extra.append([r["success_rate"], r["collision_rate"], r["cooperative_collision_rate"],
+                      r["silent_collision_rate"], r["feasible_rate"], r["mean_length_ratio"], r["median_step_ms"],
+                      r["p99_step_ms"], r["budget_miss_rate"]])
+    write(out, name,
+          ["family", "configuration", "episodes", "success [95 % CI]", "collisions [95 % CI]", "with cooperative",
+           "with silent", "length / hindsight", "median / p99 step (ms CPU)", "budget misses"],
+          rows,
+          ["success_rate", "collision_rate", "cooperative_collision_rate", "silent_collision_rate", "feasible_rate",
+           "mean_length_ratio", "median_step_ms", "p99_step_ms", "budget_miss_rate"], extra)
+
+
+def safety_guard(out, *summaries):
+    """The same table over runs that differ in the guard of the `safe` prediction (LABEL=PATH)."""
+    safety(out, *summaries, name="safety-guard")
