@@ -116,7 +116,10 @@ def main(argv):
         if not path.is_file():
             fail(f"{path}: file not found")
         claims = path.read_text().splitlines()
-        table = [l for l in claims if l.startswith("|")]
+        # The summary table: the first run of table lines (the per-claim sections below are lists).
+        start = next((i for i, l in enumerate(claims) if l.startswith("|")), len(claims))
+        end = next((i for i in range(start, len(claims)) if not claims[i].startswith("|")), len(claims))
+        table = claims[start:end]
         print(f"\n**Claims, observation `{mode}`** ({folder}/claims.md)\n")
         print("\n".join(table))
     return 0

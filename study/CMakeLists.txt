@@ -10,6 +10,7 @@ add_library(gmaponet_study
   paper_reference.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/paper_reference_data.cpp
   study.cpp
+  claims_report.cpp
   study_report.cpp
   study_runner.cpp
   study_stats.cpp

@@ -8,8 +8,13 @@
 #include <sstream>
 
 #include "core/output_files.hpp"
+#include "study/report_format.hpp"
 
 namespace gmaponet::study {
+
+using report_format::fmt;
+using report_format::percent;
+using report_format::seedsText;
 
 namespace {
 
@@ -28,20 +33,6 @@ int paperNeOf(int ne, const std::vector<int>& study_ne) {
 
 bool isPaperTable(const std::string& table) {
   return table == "table1" || table == "table2" || table == "table3";
-}
-
-std::string fmt(double v, int precision) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
-  std::string s = buf;
-  if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s = s[0] == '-' ? s.substr(1) : s;
-  return s;
-}
-
-std::string percent(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  return (v > 0 ? "+" : "") + fmt(100.0 * v, 1) + " %";
 }
 
 int precisionOf(Metric m) {
@@ -136,26 +127,38 @@ std::string neList(const std::vector<int>& ne) {
   return s;
 }
 
-std::string seedsText(const std::vector<std::uint64_t>& seeds) {
-  if (seeds.size() > 2 && seeds.back() - seeds.front() + 1 == seeds.size())
-    return std::to_string(seeds.front()) + "-" + std::to_string(seeds.back());
-  std::string s;
-  for (auto v : seeds) s += (s.empty() ? "" : ",") + std::to_string(v);
-  return s;
+// The paper's relative difference of one comparison from its own tables: the mean over the
+// comparison's NE of (subject − baseline) / |baseline| (the statistic behind the paper's percentages:
+// Table 2's NCE of G-MAPONet against PPO gives its −19.14 %). Empty without every number.
+std::optional<double> paperEffect(const PaperReference& paper, const Claim& claim, const ClaimComparison& c) {
+  if (claim.comparisons.size() == 1 && claim.paper_relative) return claim.paper_relative;
+  if (!isPaperTable(claim.table) || c.ne.empty()) return std::nullopt;
+  double sum = 0.0;
+  for (int ne : c.ne) {
+    const auto s = paper.value(claim.table, c.subject, c.subject == kApf ? 0 : ne, claim.metric);
+    const auto b = paper.value(claim.table, c.baseline, c.baseline == kApf ? 0 : ne, claim.metric);
+    if (!s || !b || *b == 0.0) return std::nullopt;
+    sum += (*s - *b) / std::abs(*b);
+  }
+  return sum / static_cast<double>(c.ne.size());
 }
 
-std::string tableTitle(const std::string& name) {
-  if (name == "table1") return "Table 1";
-  if (name == "table2") return "Table 2";
-  if (name == "table3") return "Table 3";
-  if (name == "fig9") return "Figure 9";
-  if (name == "fig10") return "Figure 10";
-  return name;
+// The fewest runs n in [kMinSeeds, kMaxSeeds] at which the completion rate observed so far, as k = round(rate·n)
+// of n, has an exact interval that excludes 1/2 on the side of the rate.
+std::optional<int> runsToDecideCompletion(double rate) {
+  for (int n = kMinSeeds; n <= kMaxSeeds; ++n) {
+    const Proportion p = clopperPearson(static_cast<int>(std::lround(rate * n)), n);
+    if (p.ci_low > 0.5 || p.ci_high < 0.5) return n;
+  }
+  return std::nullopt;
 }
 
 ClaimPart compare(const StudySpec& spec, const TableSpec& table, const std::vector<RunRow>& runs, const Claim& claim,
-                  const ClaimComparison& c) {
+                  const ClaimComparison& c, const PaperReference& paper) {
   ClaimPart part;
+  part.paper = paperEffect(paper, claim, c);
+  part.size_claimed = claim.comparisons.size() == 1 && claim.paper_relative.has_value();
+  part.sd = part.mde = std::nan("");
   std::vector<int> study_ne;
   for (int ne : c.ne) study_ne.push_back(studyNe(ne, spec.ne));
   part.description = c.subject + " vs " + c.baseline + ", NE " + neList(study_ne);
@@ -191,6 +194,14 @@ ClaimPart compare(const StudySpec& spec, const TableSpec& table, const std::vect
   part.ci_low = pc.ci_low;
   part.ci_high = pc.ci_high;
   part.verdict = verdictFor(pc, claim.lower_is_better);
+  part.sd = pc.sd;
+  if (!pc.defined()) return part;
+  part.equivalence = tost(pc.relative, pc.sd, pc.pairs, equivalenceMargin(claim.metric), kAlpha);
+  part.mde = minimumDetectableEffect(pc.sd, pc.pairs, kAlpha, kPower);
+  if (part.paper) part.magnitude = magnitudeVerdict(pc.ci_low, pc.ci_high, *part.paper);
+  const double target =
+      part.paper && *part.paper != 0.0 ? 0.5 * std::abs(*part.paper) : equivalenceMargin(claim.metric);
+  part.seeds_needed = pairsNeeded(pc.sd, target, kMinSeeds, kMaxSeeds, kAlpha, kPower);
   return part;
 }
 
@@ -211,10 +222,58 @@ ClaimPart completion(const StudySpec& spec, const TableSpec& table, const std::v
   part.ci_high = p.ci_high;
   part.verdict = c.completes ? verdictForPositive(p.ci_low - 0.5, p.ci_high - 0.5)
                              : verdictForPositive(0.5 - p.ci_high, 0.5 - p.ci_low);
+  part.seeds_needed = runsToDecideCompletion(p.rate);
   return part;
 }
 
 }  // namespace
+
+bool ClaimPart::equivalenceRefutes() const {
+  if (!equivalence || !equivalence->equivalent) return false;
+  return !paper || std::abs(*paper) > equivalence->margin;
+}
+
+bool ClaimPart::settled() const {
+  if (verdict != Verdict::Inconclusive) return true;
+  if (size_claimed && (magnitude == Magnitude::Smaller || magnitude == Magnitude::Larger)) return true;
+  return equivalenceRefutes();
+}
+
+double equivalenceMargin(Metric m) {
+  switch (m) {
+    case Metric::Nce:
+    case Metric::Ar:
+    case Metric::Frv:
+    case Metric::Success:
+      return 0.10;
+    case Metric::Oasr:
+    case Metric::Spl:
+      return 0.05;
+    case Metric::Pptc:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+bool ClaimResult::open() const {
+  if (verdict != Verdict::Inconclusive) return false;
+  // A claim needs every part: one part whose size or equivalence refutes it closes it.
+  const bool refuted = std::any_of(parts.begin(), parts.end(), [](const ClaimPart& p) {
+    return (p.size_claimed && p.magnitude == Magnitude::Smaller) || p.equivalenceRefutes();
+  });
+  return !refuted;
+}
+
+std::optional<int> ClaimResult::seedsToClose() const {
+  if (!open()) return std::nullopt;
+  int most = 0;
+  for (const ClaimPart& p : parts) {
+    if (p.settled()) continue;
+    if (!p.seeds_needed) return std::nullopt;
+    most = std::max(most, *p.seeds_needed);
+  }
+  return most;
+}
 
 std::string toString(IntervalKind k) {
   switch (k) {
@@ -306,7 +365,7 @@ std::vector<ClaimResult> evaluateClaims(const StudySpec& spec, const std::vector
       if (claim.table != table.name) continue;
       ClaimResult result;
       result.claim = claim;
-      for (const ClaimComparison& c : claim.comparisons) result.parts.push_back(compare(spec, table, runs, claim, c));
+      for (const ClaimComparison& c : claim.comparisons) result.parts.push_back(compare(spec, table, runs, claim, c, paper));
       for (const ClaimCompletion& c : claim.completion) result.parts.push_back(completion(spec, table, runs, c));
       std::vector<Verdict> verdicts;
       for (const ClaimPart& p : result.parts) verdicts.push_back(p.verdict);
@@ -391,75 +450,6 @@ std::string resultsMarkdown(const StudySpec& spec, const std::vector<ResultRow>&
         if (any) o << line.str() << '\n';
       }
     }
-  }
-  return o.str();
-}
-
-namespace {
-
-// A claim's measured effect in one cell: the relative difference and its interval for a single
-// comparison, else how its parts came out.
-std::string claimEffect(const ClaimResult& c) {
-  if (c.parts.size() == 1 && c.parts[0].relative) {
-    const ClaimPart& p = c.parts[0];
-    if (p.pairs == 0) return "no runs";
-    std::string text = percent(p.estimate) + " [" + percent(p.ci_low) + ", " + percent(p.ci_high) + "], " +
-                       std::to_string(p.pairs) + " seeds";
-    if (p.censored > 0) text += ", " + std::to_string(p.censored) + " censored";
-    return text;
-  }
-  std::map<Verdict, int> n;
-  for (const ClaimPart& p : c.parts) ++n[p.verdict];
-  return std::to_string(c.parts.size()) +
-         (c.parts.empty() || c.parts[0].relative ? " comparisons: " : " statements: ") +
-         std::to_string(n[Verdict::Reproduced]) + " hold, " + std::to_string(n[Verdict::Contradicted]) +
-         " contradicted, " + std::to_string(n[Verdict::Inconclusive]) + " inconclusive";
-}
-
-}  // namespace
-
-std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>& claims, const PaperReference& paper) {
-  std::ostringstream o;
-  o << "# The paper's claims: observation `" << rl::toString(spec.observation) << "`, seeds " << seedsText(spec.seeds)
-    << "\n\n"
-    << "Each claim of " << paper.citation
-    << " is judged by paired comparisons over seeds (the same seed on both sides): the relative difference "
-       "(subject − baseline) / |mean baseline| per seed, averaged over the claim's NE, with its 95 % Student-t "
-       "interval over seeds. **reproduced**: every comparison's interval lies on the claimed side of zero; "
-       "**contradicted**: some interval lies wholly on the other side; **inconclusive**: otherwise. A completion "
-       "statement (PPTC) holds when the exact binomial 95 % interval of the completion rate lies above 1/2 "
-       "(completes) or below it (fails).\n";
-  std::map<Verdict, int> count;
-  for (const ClaimResult& c : claims) ++count[c.verdict];
-  o << "\nSummary: " << count[Verdict::Reproduced] << " reproduced, " << count[Verdict::Contradicted]
-    << " contradicted, " << count[Verdict::Inconclusive] << " inconclusive, of " << claims.size() << " claims.\n";
-  o << "\n| claim | verdict | ours: effect [95 % CI] | the paper |\n|---|---|---|---|\n";
-  for (const ClaimResult& c : claims)
-    o << "| " << c.claim.id << " | " << toString(c.verdict) << " | " << claimEffect(c) << " | "
-      << (c.claim.paper_relative ? percent(*c.claim.paper_relative) : "—") << " |\n";
-  for (const ClaimResult& c : claims) {
-    o << "\n## " << c.claim.id << ": " << toString(c.verdict) << "\n\n"
-      << "> " << c.claim.text << " (" << tableTitle(c.claim.table) << "; " << c.claim.where << ")\n\n";
-    for (const ClaimPart& p : c.parts) {
-      o << "- " << p.description << ": ";
-      if (p.pairs == 0) {
-        o << "no runs to compare";
-      } else if (p.relative) {
-        o << percent(p.estimate) << " [" << percent(p.ci_low) << ", " << percent(p.ci_high) << "] over " << p.pairs
-          << " seeds";
-        if (p.censored > 0) o << " (" << p.censored << " censored NCE values)";
-      } else {
-        o << static_cast<int>(std::lround(p.estimate * p.pairs)) << "/" << p.pairs << " runs completed ["
-          << fmt(p.ci_low, 2) << ", " << fmt(p.ci_high, 2) << "]";
-      }
-      o << " → " << toString(p.verdict) << '\n';
-    }
-    if (c.claim.paper_relative) {
-      o << "- the paper: " << percent(*c.claim.paper_relative);
-      if (c.paper_value_inside) o << (*c.paper_value_inside ? " (inside our interval)" : " (outside our interval)");
-      o << '\n';
-    }
-    if (!c.note.empty()) o << "- note: " << c.note << '\n';
   }
   return o.str();
 }

@@ -59,7 +59,42 @@ struct ClaimPart {
   double ci_high = 0.0;
   int censored = 0;      ///< NCE: runs of either side censored at NE
   bool relative = true;  ///< estimate is a relative difference (else a completion rate)
+  double sd = 0.0;       ///< relative parts: standard deviation of the per-seed relative differences
+  /// The paper's relative difference for this comparison: the claim's own number for a claim of one
+  /// comparison, else the same statistic computed from the paper's table (mean over the claim's NE of
+  /// (subject − baseline) / |baseline|); empty where the paper prints no numbers (Figures 9–10).
+  std::optional<double> paper;
+  Magnitude magnitude = Magnitude::Undefined;  ///< the paper's effect against our interval
+  /// The claim states this size itself (a claim of one comparison with a percentage), so a
+  /// magnitude of smaller or larger settles it; a size read from the paper's tables only informs.
+  bool size_claimed = false;
+  /// Relative parts: two one-sided tests at the metric's margin (equivalenceMargin).
+  std::optional<Equivalence> equivalence;
+  double mde = 0.0;  ///< relative parts: minimum detectable |effect| at 80 % power with `pairs` seeds (NaN: undefined)
+  /// Seeds (within kMinSeeds..kMaxSeeds) at which this part is expected to be resolved: for a
+  /// comparison the fewest whose minimum detectable effect is at most half the paper's |effect| (the
+  /// equivalence margin where the paper gives none); for a completion statement the fewest at which
+  /// the observed rate's exact interval would exclude 1/2. Empty: not within kMaxSeeds.
+  std::optional<int> seeds_needed;
+  /// Equivalence within the margin is shown and the paper's |effect| (if any) exceeds the margin, so
+  /// "no effect larger than the margin" refutes the claimed difference.
+  bool equivalenceRefutes() const;
+  /// Settled: the direction is resolved, the claimed size is excluded (magnitude smaller / larger
+  /// with size_claimed), or equivalenceRefutes(). Otherwise the part is open.
+  bool settled() const;
 };
+
+/// The seed range the power analysis plans within.
+inline constexpr int kMinSeeds = 20;
+inline constexpr int kMaxSeeds = 30;
+/// The test level of every interval and verdict (two-sided), and the power of the planning.
+inline constexpr double kAlpha = 0.05;
+inline constexpr double kPower = 0.8;
+
+/// The equivalence margin of a metric, as a relative difference: ±10 % for NCE, AR, FRV and success,
+/// ±5 % for OASR and SPL (rates close to 1, where 5 % is already a large change); 0 for PPTC (no
+/// relative comparison).
+double equivalenceMargin(Metric m);
 
 /// A claim's verdict from paired comparisons over seeds.
 struct ClaimResult {
@@ -68,6 +103,12 @@ struct ClaimResult {
   std::vector<ClaimPart> parts;
   std::optional<bool> paper_value_inside;  ///< the paper's relative value lies in our interval (single comparisons)
   std::string note;
+  /// Open: the verdict is inconclusive and no part refutes the claim, by a claimed size our interval
+  /// excludes from above (smaller) or by equivalence within the margin.
+  bool open() const;
+  /// For an open claim, the seeds at which every open part is expected to be resolved (the largest
+  /// seeds_needed over them); empty when some part needs more than kMaxSeeds.
+  std::optional<int> seedsToClose() const;
 };
 
 /// Verdicts of the paper's claims whose table the study ran. A comparison pairs seeds that both

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <boost/math/distributions/beta.hpp>
+#include <boost/math/distributions/non_central_t.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
@@ -216,11 +217,12 @@ PairedComparison comparePaired(const std::vector<std::vector<double>>& subject,
     for (std::size_t s = 0; s < seeds; ++s) per_seed[s] += (subject[k][s] - baseline[k][s]) / std::abs(bmean) / nes;
   }
   if (!normalisable) {
-    c.relative = c.ci_low = c.ci_high = kNaN;
+    c.relative = c.ci_low = c.ci_high = c.sd = kNaN;
     return c;
   }
   const MeanInterval m = meanInterval(per_seed, level);
   c.relative = m.mean;
+  c.sd = m.sd;
   c.ci_low = m.ci_low;
   c.ci_high = m.ci_high;
   return c;
@@ -238,6 +240,95 @@ Verdict combineVerdicts(const std::vector<Verdict>& parts) {
   if (std::all_of(parts.begin(), parts.end(), [](Verdict v) { return v == Verdict::Reproduced; }))
     return Verdict::Reproduced;
   return Verdict::Inconclusive;
+}
+
+std::string toString(Magnitude m) {
+  switch (m) {
+    case Magnitude::Consistent:
+      return "consistent";
+    case Magnitude::Smaller:
+      return "smaller";
+    case Magnitude::Larger:
+      return "larger";
+    case Magnitude::Undefined:
+      return "n/a";
+  }
+  return "?";
+}
+
+Magnitude magnitudeVerdict(double low, double high, double claimed) {
+  if (!std::isfinite(low) || !std::isfinite(high) || !std::isfinite(claimed) || claimed == 0.0)
+    return Magnitude::Undefined;
+  // Along the claimed direction: the interval [low, high] becomes [lo, hi] and the claim |claimed|.
+  const double sign = claimed > 0.0 ? 1.0 : -1.0;
+  const double lo = sign > 0.0 ? low : -high;
+  const double hi = sign > 0.0 ? high : -low;
+  const double size = std::abs(claimed);
+  if (hi < size) return Magnitude::Smaller;
+  if (lo > size) return Magnitude::Larger;
+  return Magnitude::Consistent;
+}
+
+Equivalence tost(double mean, double sd, int n, double margin, double alpha) {
+  if (!(margin > 0.0)) throw std::invalid_argument("an equivalence margin must be positive");
+  if (!(alpha > 0.0 && alpha < 0.5)) throw std::invalid_argument("a TOST level must lie in (0, 0.5)");
+  Equivalence e;
+  e.margin = margin;
+  if (n < 2 || !std::isfinite(sd) || !std::isfinite(mean)) {
+    e.p_value = e.ci_low = e.ci_high = kNaN;
+    return e;
+  }
+  const double dof = n - 1.0;
+  const double se = sd / std::sqrt(static_cast<double>(n));
+  const boost::math::students_t t(dof);
+  const double half = boost::math::quantile(t, 1.0 - alpha) * se;
+  e.ci_low = mean - half;
+  e.ci_high = mean + half;
+  if (se == 0.0) {
+    e.p_value = std::abs(mean) < margin ? 0.0 : 1.0;
+  } else {
+    const double p_lower = boost::math::cdf(boost::math::complement(t, (mean + margin) / se));  // H0: mean <= -margin
+    const double p_upper = boost::math::cdf(t, (mean - margin) / se);                            // H0: mean >= +margin
+    e.p_value = std::max(p_lower, p_upper);
+  }
+  e.equivalent = e.p_value < alpha;
+  return e;
+}
+
+double pairedTPower(double effect, double sd, int n, double alpha) {
+  if (n < 2 || !(sd > 0.0) || !std::isfinite(sd)) throw std::invalid_argument("power needs n >= 2 and sd > 0");
+  if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("a test level must lie in (0, 1)");
+  const double dof = n - 1.0;
+  const double crit = boost::math::quantile(boost::math::students_t(dof), 1.0 - alpha / 2.0);
+  const double lambda = effect * std::sqrt(static_cast<double>(n)) / sd;
+  const boost::math::non_central_t nct(dof, lambda);
+  return boost::math::cdf(boost::math::complement(nct, crit)) + boost::math::cdf(nct, -crit);
+}
+
+double minimumDetectableEffect(double sd, int n, double alpha, double power) {
+  if (!(alpha > 0.0 && alpha < 1.0)) throw std::invalid_argument("a test level must lie in (0, 1)");
+  if (!(power > 0.0 && power < 1.0)) throw std::invalid_argument("a power must lie in (0, 1)");
+  if (n < 2 || !(sd >= 0.0) || !std::isfinite(sd)) return kNaN;
+  if (sd == 0.0) return 0.0;  // identical differences: any non-zero effect is detected
+  // Power rises monotonically with the effect; bisect on the noncentrality λ = effect·√n / sd.
+  const double root_n = std::sqrt(static_cast<double>(n));
+  double lo = 0.0;
+  double hi = 1.0;
+  while (pairedTPower(hi * sd / root_n, sd, n, alpha) < power) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (pairedTPower(mid * sd / root_n, sd, n, alpha) < power ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi) * sd / root_n;
+}
+
+std::optional<int> pairsNeeded(double sd, double target, int min_n, int max_n, double alpha, double power) {
+  if (!(target > 0.0)) throw std::invalid_argument("a target effect must be positive");
+  if (min_n < 2 || max_n < min_n) throw std::invalid_argument("pairs needed: 2 <= min_n <= max_n");
+  if (!(sd >= 0.0) || !std::isfinite(sd)) return std::nullopt;
+  for (int n = min_n; n <= max_n; ++n)
+    if (minimumDetectableEffect(sd, n, alpha, power) <= target) return n;
+  return std::nullopt;
 }
 
 }  // namespace gmaponet::study

@@ -107,6 +107,7 @@ struct PairedComparison {
   double relative = 0.0;  ///< mean relative difference (subject − baseline) / |mean baseline|
   double ci_low = 0.0;    ///< its Student-t interval over seeds
   double ci_high = 0.0;
+  double sd = 0.0;        ///< sample standard deviation of the per-seed relative differences (NaN below 2 pairs)
   double subject_mean = 0.0;   ///< averaged over the NE of the comparison
   double baseline_mean = 0.0;  ///< likewise
   bool defined() const;        ///< ≥ 2 pairs and a non-zero baseline mean at every NE
@@ -124,5 +125,52 @@ Verdict verdictFor(const PairedComparison& c, bool lower_is_better);
 /// Verdict of a claim made of several comparisons that must all hold: reproduced when every one is,
 /// contradicted when any one is, inconclusive otherwise.
 Verdict combineVerdicts(const std::vector<Verdict>& parts);
+
+/// Whether a claimed effect size survives our interval of that effect.
+enum class Magnitude {
+  Consistent,  ///< the claimed effect lies inside our interval
+  Smaller,     ///< our interval lies wholly below the claimed effect, measured along the claimed direction
+  Larger,      ///< our interval lies wholly beyond the claimed effect, along the claimed direction
+  Undefined,   ///< no interval, or a claimed effect of zero (no direction to measure along)
+};
+std::string toString(Magnitude m);
+
+/// Magnitude verdict of a claimed effect `claimed` (signed, e.g. −0.80 for "80 % lower") against our
+/// interval [low, high] of the same effect. Along the claimed direction (the sign of `claimed`) our
+/// interval is smaller when every value in it is less than |claimed| in that direction (this
+/// includes intervals on the other side of zero), larger when every value exceeds it.
+Magnitude magnitudeVerdict(double low, double high, double claimed);
+
+/// Two one-sided tests (TOST; Schuirmann 1987, J. Pharmacokinet. Biopharm. 15(6)) of a mean
+/// difference against the equivalence margin ±`margin`: H0 mean ≤ −margin and H0 mean ≥ +margin,
+/// each a one-sided Student-t test on n − 1 degrees of freedom at level α. Equivalence is shown when
+/// both are rejected, i.e. when the (1 − 2α) interval lies inside (−margin, +margin).
+struct Equivalence {
+  double margin = 0.0;   ///< the equivalence margin (same units as the difference)
+  double p_value = 1.0;  ///< the larger of the two one-sided p-values (NaN when undefined)
+  double ci_low = 0.0;   ///< the (1 − 2α) interval of the mean difference
+  double ci_high = 0.0;
+  bool equivalent = false;  ///< p_value < α
+};
+/// `mean`, `sd` (sample standard deviation) of `n` paired differences. Throws std::invalid_argument
+/// unless margin > 0 and α in (0, 0.5); fewer than two pairs or an undefined sd give p = NaN, not
+/// equivalent.
+Equivalence tost(double mean, double sd, int n, double margin, double alpha = 0.05);
+
+/// Power of the two-sided paired (one-sample) Student-t test at level α with `n` pairs to detect a
+/// true mean difference `effect` when the differences have standard deviation `sd`: exact, from the
+/// noncentral t distribution with n − 1 degrees of freedom and noncentrality effect·√n / sd,
+/// P(|T'| > t(1 − α/2, n − 1)). Throws std::invalid_argument unless n ≥ 2, sd > 0, α in (0, 1).
+double pairedTPower(double effect, double sd, int n, double alpha = 0.05);
+
+/// Minimum detectable effect of that test: the |effect| at which its power is `power`, solved on the
+/// exact noncentral t power (not the normal approximation). 0 when sd = 0; NaN when sd is not a
+/// finite non-negative number or n < 2. Throws std::invalid_argument unless α and power lie in (0, 1).
+double minimumDetectableEffect(double sd, int n, double alpha = 0.05, double power = 0.8);
+
+/// The fewest pairs n in [min_n, max_n] whose minimum detectable effect (at the same sd, α and power)
+/// is at most `target` (> 0); empty when even max_n pairs do not reach it or sd is undefined.
+std::optional<int> pairsNeeded(double sd, double target, int min_n, int max_n, double alpha = 0.05,
+                               double power = 0.8);
 
 }  // namespace gmaponet::study

@@ -9,7 +9,8 @@
 #
 # SEEDS (default 10) is the number of seeds. Finished units in OUT_DIR/raw/<mode>/ are reused, so an
 # interrupted run resumes. Writes OUT_DIR/study-tables.md and OUT_DIR/study.csv (both modes'
-# results.csv); see scripts/measure/lib.sh for GMAPONET and RUNNER.
+# results.csv), and with more than one seed OUT_DIR/study-power.md (scripts/study_power.py); see
+# scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -34,3 +35,10 @@ for mode in paper full; do
   fi
 done
 table study "$raw/paper" "$raw/full"
+# Size, equivalence and power of the single-comparison claims from both claims summaries (a quick run
+# has one seed: no interval, nothing to size).
+if ((seeds > 1)); then
+  /usr/bin/python3 "$measure_root/scripts/study_power.py" "$raw/paper/claims.md" "$raw/full/claims.md" \
+    >"$out/study-power.md"
+  echo "study: table study-power written to $out" >&2
+fi

@@ -166,5 +166,87 @@ TEST(StudyStats, ClaimsOfSeveralComparisonsNeedEveryOne) {
   EXPECT_EQ(toString(V::Inconclusive), "inconclusive");
 }
 
+// Magnitude verdicts on constructed intervals: the claimed effect inside, beyond the interval
+// (larger), short of it (smaller), in both claimed directions.
+TEST(StudyStats, MagnitudeVerdicts) {
+  // A claimed 20 % reduction inside our [-30 %, -10 %].
+  EXPECT_EQ(magnitudeVerdict(-0.30, -0.10, -0.20), Magnitude::Consistent);
+  // A claimed 80 % reduction against our [-3.9 %, +8.5 %]: our effect is far smaller in size.
+  EXPECT_EQ(magnitudeVerdict(-0.039, 0.085, -0.80), Magnitude::Smaller);
+  // A claimed +1 % against our [+10.6 %, +41.8 %]: ours is larger (outside above).
+  EXPECT_EQ(magnitudeVerdict(0.106, 0.418, 0.01), Magnitude::Larger);
+  // A claimed 10 % reduction against our [-50 %, -20 %]: larger along the claimed (downward) direction.
+  EXPECT_EQ(magnitudeVerdict(-0.50, -0.20, -0.10), Magnitude::Larger);
+  // A claimed +50 % against our [-30 %, -10 %] (the other side of zero): smaller.
+  EXPECT_EQ(magnitudeVerdict(-0.30, -0.10, 0.50), Magnitude::Smaller);
+  // A claimed +16 % against our [+20 %, +30 %]: outside above, larger; against [+5 %, +15 %]: smaller.
+  EXPECT_EQ(magnitudeVerdict(0.20, 0.30, 0.16), Magnitude::Larger);
+  EXPECT_EQ(magnitudeVerdict(0.05, 0.15, 0.16), Magnitude::Smaller);
+  // The bounds belong to the interval.
+  EXPECT_EQ(magnitudeVerdict(0.16, 0.30, 0.16), Magnitude::Consistent);
+  EXPECT_EQ(magnitudeVerdict(std::nan(""), 0.3, 0.16), Magnitude::Undefined);
+  EXPECT_EQ(magnitudeVerdict(-0.1, 0.3, 0.0), Magnitude::Undefined);
+  EXPECT_EQ(toString(Magnitude::Smaller), "smaller");
+}
+
+// The paired differences d = {0.15, -0.05, 0.35, -0.25, 0.25, -0.15, 0.05, 0.45, -0.35, 0.05}, by hand:
+// n = 10, mean 0.5 / 10 = 0.05, deviations ±0.1, ±0.3, ±0.2, ±0.4, 0, 0, so Σ(d − mean)² = 0.6,
+// s² = 0.6 / 9 = 1/15, s = 0.258199, standard error s / √10 = 0.0816497.
+const std::vector<double> kDifferences = {0.15, -0.05, 0.35, -0.25, 0.25, -0.15, 0.05, 0.45, -0.35, 0.05};
+
+TEST(StudyStats, EquivalenceByTwoOneSidedTests) {
+  const MeanInterval m = meanInterval(kDifferences);
+  ASSERT_NEAR(m.mean, 0.05, 1e-12);
+  ASSERT_NEAR(m.sd, std::sqrt(1.0 / 15.0), 1e-12);
+  // Margin 0.3: t = (0.05 + 0.3) / 0.0816497 = 4.287 and (0.05 − 0.3) / 0.0816497 = −3.062 on 9
+  // degrees of freedom; the larger one-sided p-value is P(T9 < −3.062) = 0.00677. The 90 % interval
+  // 0.05 ± t(0.95, 9) · 0.0816497 = 0.05 ± 1.8331 · 0.0816497 = [−0.0997, 0.1997] lies inside ±0.3.
+  const Equivalence wide = tost(m.mean, m.sd, m.n, 0.3);
+  EXPECT_TRUE(wide.equivalent);
+  EXPECT_NEAR(wide.p_value, 0.00677, 5e-5);
+  EXPECT_NEAR(wide.ci_low, 0.05 - 1.833113 * 0.0816497, 1e-5);
+  EXPECT_NEAR(wide.ci_high, 0.05 + 1.833113 * 0.0816497, 1e-5);
+  // Margin 0.1: (0.05 − 0.1) / 0.0816497 = −0.612, P(T9 < −0.612) = 0.278: not equivalent.
+  const Equivalence narrow = tost(m.mean, m.sd, m.n, 0.1);
+  EXPECT_FALSE(narrow.equivalent);
+  EXPECT_NEAR(narrow.p_value, 0.2777, 5e-4);
+  // A mean of 0.5 with the same spread is not equivalent within ±0.3 (its 90 % interval [0.35, 0.65]
+  // lies outside).
+  EXPECT_FALSE(tost(0.5, m.sd, m.n, 0.3).equivalent);
+  EXPECT_TRUE(std::isnan(tost(0.0, std::nan(""), 1, 0.1).p_value));
+  EXPECT_THROW(tost(0.0, 1.0, 5, 0.0), std::invalid_argument);
+}
+
+TEST(StudyStats, PowerOfThePairedTestAgainstAHandComputation) {
+  // The same differences: s = 0.258199, n = 10. The two-sided 5 % test rejects when
+  // |mean| / (s / √10) > t(0.975, 9) = 2.262157. Its power at a true effect δ is
+  // P(|T'| > 2.262157), T' noncentral t with 9 degrees of freedom and noncentrality δ√10 / s.
+  // Reference point: at δ = s (Cohen's d = 1) the power is 0.8031 (the standard tables; R's
+  // power.t.test(n = 10, delta = 1, type = "one.sample") gives 0.8030969).
+  // The 80 % point by hand, normal approximation with the t correction:
+  //   MDE ≈ (t(0.975, 9) + t(0.80, 9)) · s / √10 = (2.262157 + 0.883404) · 0.0816497 = 0.256836.
+  // The exact noncentral-t solution is noncentrality 3.14963, MDE = 3.14963 · 0.0816497 = 0.257166
+  // (d = 0.99600), 0.1 % above the approximation.
+  const MeanInterval m = meanInterval(kDifferences);
+  EXPECT_NEAR(pairedTPower(m.sd, m.sd, m.n), 0.80310, 5e-5);
+  const double mde = minimumDetectableEffect(m.sd, m.n);
+  EXPECT_NEAR(mde, 0.257166, 2e-5);
+  EXPECT_NEAR(mde, 0.256836, 1e-3);  // the hand approximation
+  EXPECT_NEAR(pairedTPower(mde, m.sd, m.n), 0.8, 1e-9);
+  EXPECT_NEAR(pairedTPower(-mde, m.sd, m.n), 0.8, 1e-9);  // two-sided: symmetric
+  EXPECT_NEAR(pairedTPower(0.0, m.sd, m.n), 0.05, 1e-9);  // the test's level at no effect
+  EXPECT_DOUBLE_EQ(minimumDetectableEffect(0.0, 10), 0.0);
+  EXPECT_TRUE(std::isnan(minimumDetectableEffect(0.3, 1)));
+  // Seeds needed, d_n = MDE / s at n pairs: d_15 = 0.77802, d_16 = 0.74947, d_24 = 0.59718,
+  // d_25 = 0.58403, d_30 = 0.52924. A target of 0.2 (half a claimed 40 %) needs d ≤ 0.7746: 16
+  // pairs, raised to the minimum of 20; a target of 0.152 needs d ≤ 0.58869: 25; 0.13 (d ≤ 0.50349)
+  // is beyond 30.
+  EXPECT_EQ(pairsNeeded(m.sd, 0.2, 2, 30), std::optional<int>(16));
+  EXPECT_EQ(pairsNeeded(m.sd, 0.2, 20, 30), std::optional<int>(20));
+  EXPECT_EQ(pairsNeeded(m.sd, 0.152, 20, 30), std::optional<int>(25));
+  EXPECT_EQ(pairsNeeded(m.sd, 0.13, 20, 30), std::nullopt);
+  EXPECT_NEAR(minimumDetectableEffect(1.0, 25), 0.58403, 1e-4);
+}
+
 }  // namespace
 }  // namespace gmaponet::study

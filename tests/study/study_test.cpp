@@ -219,13 +219,102 @@ TEST(StudyReport, AggregatesCensoredNceAsABoundAndJudgesTheClaims) {
   EXPECT_NE(claims.find("## nce-vs-ppo: reproduced"), std::string::npos);
   EXPECT_NE(claims.find("the paper: -19.1 %"), std::string::npos) << claims;
   // The summary table: one row per claim, a single comparison's interval, a multi-part claim's tally.
-  EXPECT_NE(claims.find("| claim | verdict | ours: effect [95 % CI] | the paper |"), std::string::npos);
+  EXPECT_NE(claims.find("| claim | verdict | ours: effect [95 % CI] | the paper | size | equivalence | MDE (80 %) | seeds |"),
+            std::string::npos);
   EXPECT_NE(claims.find("| nce-vs-ppo | reproduced | -"), std::string::npos) << claims;
-  EXPECT_NE(claims.find("seeds, 1 censored | -19.1 % |"), std::string::npos) << claims;
+  EXPECT_NE(claims.find("seeds, 1 censored | -19.1 % | larger |"), std::string::npos) << claims;
   EXPECT_NE(claims.find("| nce-vs-all-rl | reproduced | 5 comparisons: 5 hold, 0 contradicted, 0 inconclusive | —"),
             std::string::npos)
       << claims;
   EXPECT_NE(claims.find("| pptc-baselines | contradicted | 12 statements: "), std::string::npos) << claims;
+}
+
+// Table 3 over seeds 1-10 where G-MAPONet's FRV is APF's (0.5 on every seed) times 1 + effect ± noise,
+// the noise alternating in sign over the seeds (mean exactly `effect`, sd noise·√(10/9)).
+std::vector<RunRow> syntheticFrv(double effect, double noise) {
+  std::vector<RunRow> rows;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    for (const std::string algo : {"gmaponet", kApf}) {
+      RunRow r;
+      r.env = "paper-flight-coarse";
+      r.observation = "paper";
+      r.algorithm = algo;
+      r.trained = algo != kApf;
+      r.seed = seed;
+      r.ne = r.trained ? 500 : 0;
+      r.eval_episodes = 20;
+      r.oasr = 1.0;
+      const double sign = seed % 2 == 0 ? 1.0 : -1.0;
+      r.frv = algo == kApf ? 0.5 : 0.5 * (1.0 + effect + sign * noise);
+      rows.push_back(r);
+    }
+  }
+  return rows;
+}
+
+// Magnitude, equivalence and power in the claims: frv-vs-apf claims +8.66 %.
+TEST(StudyReport, ClaimsGetMagnitudeEquivalenceAndPower) {
+  StudySpec spec;
+  spec.presets = {Preset::Table3};
+  spec.seeds = parseSeedList("1-10");
+  const auto frvClaim = [&](double effect, double noise) {
+    for (const ClaimResult& c : evaluateClaims(spec, syntheticFrv(effect, noise)))
+      if (c.claim.id == "frv-vs-apf") return c;
+    ADD_FAILURE() << "no frv-vs-apf claim";
+    return ClaimResult{};
+  };
+  // Inside: +8 % ± 15 %, interval 0.08 ± 2.262 · 0.158 / √10 = [−3.3 %, +19.3 %] holds +8.66 % and 0.
+  const ClaimResult inside = frvClaim(0.08, 0.15);
+  ASSERT_EQ(inside.parts.size(), 1u);
+  const ClaimPart& in = inside.parts[0];
+  EXPECT_EQ(inside.verdict, Verdict::Inconclusive);
+  EXPECT_EQ(in.magnitude, Magnitude::Consistent);
+  ASSERT_TRUE(in.paper.has_value());
+  EXPECT_NEAR(*in.paper, 0.0866, 1e-12);
+  EXPECT_FALSE(in.equivalence->equivalent);
+  EXPECT_NEAR(in.sd, 0.15 * std::sqrt(10.0 / 9.0), 1e-9);
+  EXPECT_NEAR(in.mde, minimumDetectableEffect(in.sd, 10), 1e-12);
+  EXPECT_TRUE(inside.open());
+  // Half of 8.66 % at sd 0.158 needs far more than 30 seeds.
+  EXPECT_FALSE(in.seeds_needed.has_value());
+  EXPECT_FALSE(inside.seedsToClose().has_value());
+  // Outside above: +50 % ± 5 % is reproduced in direction and larger than claimed.
+  const ClaimResult above = frvClaim(0.5, 0.05);
+  EXPECT_EQ(above.verdict, Verdict::Reproduced);
+  EXPECT_EQ(above.parts[0].magnitude, Magnitude::Larger);
+  EXPECT_FALSE(above.open());
+  // Outside below: +2 % ± 1 % is reproduced in direction ([+1.2 %, +2.8 %] above zero) but smaller.
+  const ClaimResult below = frvClaim(0.02, 0.01);
+  EXPECT_EQ(below.verdict, Verdict::Reproduced);
+  EXPECT_EQ(below.parts[0].magnitude, Magnitude::Smaller);
+  // Equivalent within the margin: 0 ± 2 % has its 90 % interval inside ±10 %; the direction is
+  // inconclusive, the claimed size excluded (smaller), so the claim is settled, not open.
+  const ClaimResult none = frvClaim(0.0, 0.02);
+  EXPECT_EQ(none.verdict, Verdict::Inconclusive);
+  EXPECT_EQ(none.parts[0].magnitude, Magnitude::Smaller);
+  ASSERT_TRUE(none.parts[0].equivalence.has_value());
+  EXPECT_TRUE(none.parts[0].equivalence->equivalent);
+  EXPECT_DOUBLE_EQ(none.parts[0].equivalence->margin, 0.10);
+  // Equivalence within ±10 % cannot refute a claimed +8.66 % (inside the margin): the size settles it.
+  EXPECT_FALSE(none.parts[0].equivalenceRefutes());
+  EXPECT_TRUE(none.parts[0].settled());
+  EXPECT_FALSE(none.open());
+  // An open claim that 20-30 seeds can close: +4.33 % ± 6.64 %, sd 0.0664 · √(10/9) = 0.069992, interval
+  // [−0.7 %, +9.3 %] (holds 0 and +8.66 %). Its 90 % interval [+0.3 %, +8.4 %] lies inside ±10 %, but
+  // a claimed +8.66 % is itself within the margin, so that equivalence refutes nothing. Half the claim, 0.0433, is d = 0.0433 / 0.069992 = 0.6186
+  // standard deviations; the exact 80 % points are d = 0.6264 at 22 pairs and 0.6113 at 23: 23 seeds.
+  const ClaimResult closable = frvClaim(0.0433, 0.0664);
+  EXPECT_EQ(closable.verdict, Verdict::Inconclusive);
+  EXPECT_EQ(closable.parts[0].magnitude, Magnitude::Consistent);
+  EXPECT_TRUE(closable.parts[0].equivalence->equivalent);
+  EXPECT_FALSE(closable.parts[0].equivalenceRefutes());
+  EXPECT_TRUE(closable.open());
+  EXPECT_EQ(closable.seedsToClose(), std::optional<int>(23));
+
+  const std::string md = claimsMarkdown(spec, evaluateClaims(spec, syntheticFrv(0.0, 0.02)));
+  EXPECT_NE(md.find("| frv-vs-apf | inconclusive | "), std::string::npos) << md;
+  EXPECT_NE(md.find("| +8.7 % | smaller | equivalent (±10 %, p = "), std::string::npos) << md;
+  EXPECT_NE(md.find("| settled |"), std::string::npos) << md;
 }
 
 TEST(StudyReport, ProportionsOverEpisodesGetWilsonIntervalsInsideTheUnitInterval) {
