@@ -21,7 +21,8 @@
       (success rate, policy loss, average reward: mean over seeds with 95 % Student-t bands; reward
       violins); Tables 1/2 also write fig-bars.png (Figures 13-14: grouped NCE and AR bars by NE with
       their intervals, hatched where NCE is a censored lower bound); Table 3 draws Figure 16 (FRV and
-      OASR bars). The paper's numbers are black marks.
+      OASR bars). The paper's numbers are black marks: on our axis for NCE and OASR (same units), on
+      an axis of their own (right) for AR and FRV, whose reward scale is the paper's, not ours.
   scripts/plot.py delivery OUT_DIR --out delivery.png
       `gmaponet solve --out OUT_DIR`: the map from above (map_top.csv, shaded by obstacle height),
       the depot and the customers (stops.csv), every sortie's flight coloured by UAV (fleet.csv),
@@ -254,6 +255,71 @@ def study_cell(path, row, column):
         raise InputError(f"{path}: column '{column}' has a non-number '{text}'")
 
 
+# The paper's numbers beside ours: NCE and OASR share our units and our axis; AR and FRV are returns
+# on the paper's own reward scale (its FRV is ~100, ours at most 1), so they get an axis of their own
+# (right, black), or ours would be invisible beside them.
+PAPER_OWN_AXIS = ("ar", "frv")
+
+
+def study_bars(ax, results_path, rows, algorithms, ne_values, metric, title):
+    """Grouped bars of one metric by NE with their 95 % intervals (hatched: a censored lower bound)
+    and the paper's value of each cell as a black mark, on its own axis for PAPER_OWN_AXIS."""
+    mine = [r for r in rows if r["metric"] == metric]
+    groups = ne_values if metric not in ("frv", "oasr") else [max(ne_values) if ne_values else 0]
+    width = 0.8 / max(1, len(groups))
+    paper_xs, paper_ys = [], []
+    for k, ne in enumerate(groups):
+        xs, heights, lows, highs, hatch = [], [], [], [], []
+        for i, a in enumerate(algorithms):
+            cell = [r for r in mine if r["algorithm"] == a and (r["ne"] == str(ne) or r["ne"] == "0")]
+            if not cell:
+                continue
+            c = cell[0]
+            m = study_cell(results_path, c, "mean")
+            lo, hi = study_cell(results_path, c, "ci_low"), study_cell(results_path, c, "ci_high")
+            xs.append(i + (k - (len(groups) - 1) / 2) * width)
+            heights.append(m)
+            lows.append(m - lo if lo == lo else 0.0)
+            highs.append(hi - m if hi == hi else 0.0)
+            hatch.append(int(c["not_converged"] or 0) > 0)
+            if c["paper"]:
+                paper_xs.append(xs[-1])
+                paper_ys.append(study_cell(results_path, c, "paper"))
+        drawn = ax.bar(xs, heights, width, yerr=[lows, highs], capsize=2, label=f"NE {ne}" if ne else None)
+        for patch, h in zip(drawn, hatch):
+            if h:
+                patch.set_hatch("//")  # censored runs: the bar is a lower bound
+    if paper_xs:
+        paper_ax = ax.twinx() if metric in PAPER_OWN_AXIS else ax
+        paper_ax.plot(paper_xs, paper_ys, "k_", ms=12, mew=2, label="the paper")
+        if paper_ax is not ax:
+            paper_ax.set_ylabel("the paper (its reward scale)")
+            paper_ax.tick_params(axis="y", colors="black")
+    ax.set_xticks(range(len(algorithms)))
+    ax.set_xticklabels(algorithms, rotation=30)
+    ax.set(title=title)
+    ax.grid(alpha=0.3, axis="y")
+    if len(groups) > 1:
+        ax.legend(fontsize="small")
+
+
+def study_table_figure(results_path, rows, table):
+    """The bar figure of a table (Figures 13-14: NCE and AR; Figure 16: FRV and OASR)."""
+    env = rows[0]["env"]
+    algorithms = list(dict.fromkeys(r["algorithm"] for r in rows))
+    ne_values = sorted({int(r["ne"]) for r in rows if r["ne"] != "0"})
+    panels = (("frv", "FRV (task return, greedy); black: the paper, right axis"), ("oasr", "OASR; black: the paper")) \
+        if table == "table3" else \
+        (("nce", "NCE by NE (hatched: lower bound, runs censored); black: the paper"),
+         ("ar", "AR by NE; black: the paper, right axis"))
+    fig, axes = plt.subplots(1, 2, figsize=(11.5, 4.2))
+    for ax, (metric, title) in zip(axes, panels):
+        study_bars(ax, results_path, rows, algorithms, ne_values, metric, title)
+    fig.suptitle(f"{table}: {env} (ours: 95 % intervals over seeds)")
+    fig.tight_layout()
+    return fig
+
+
 def plot_study(args):
     results_path = os.path.join(args.study, "results.csv")
     runs_path = os.path.join(args.study, "runs.csv")
@@ -265,8 +331,6 @@ def plot_study(args):
     runs = read_csv(runs_path, ["run_id", "env", "algorithm", "seed", "ne"])
     env = rows[0]["env"]
     algorithms = list(dict.fromkeys(r["algorithm"] for r in rows))
-    metrics = list(dict.fromkeys(r["metric"] for r in rows))
-    ne_values = sorted({int(r["ne"]) for r in rows if r["ne"] != "0"})
     trained = [a for a in algorithms if a != "apf"]
 
     def episodes(algorithm):
@@ -281,43 +345,8 @@ def plot_study(args):
                         [number(path, d, "policy_loss") for d in data], column))
         return out
 
-    def bars(ax, metric, title):
-        mine = [r for r in rows if r["metric"] == metric]
-        groups = ne_values if metric not in ("frv", "oasr") else [max(ne_values) if ne_values else 0]
-        width = 0.8 / max(1, len(groups))
-        for k, ne in enumerate(groups):
-            xs, heights, lows, highs, hatch = [], [], [], [], []
-            for i, a in enumerate(algorithms):
-                cell = [r for r in mine if r["algorithm"] == a and (r["ne"] == str(ne) or r["ne"] == "0")]
-                if not cell:
-                    continue
-                c = cell[0]
-                m = study_cell(results_path, c, "mean")
-                lo, hi = study_cell(results_path, c, "ci_low"), study_cell(results_path, c, "ci_high")
-                xs.append(i + (k - (len(groups) - 1) / 2) * width)
-                heights.append(m)
-                lows.append(m - lo if lo == lo else 0.0)
-                highs.append(hi - m if hi == hi else 0.0)
-                hatch.append(int(c["not_converged"] or 0) > 0)
-                if c["paper"]:
-                    ax.plot(xs[-1], float(c["paper"]), "k_", ms=12, mew=2)
-            drawn = ax.bar(xs, heights, width, yerr=[lows, highs], capsize=2, label=f"NE {ne}" if ne else None)
-            for patch, h in zip(drawn, hatch):
-                if h:
-                    patch.set_hatch("//")  # censored runs: the bar is a lower bound
-        ax.set_xticks(range(len(algorithms)))
-        ax.set_xticklabels(algorithms, rotation=30)
-        ax.set(title=title)
-        ax.grid(alpha=0.3, axis="y")
-        if len(groups) > 1:
-            ax.legend(fontsize="small")
-
     if args.table == "table3":
-        fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
-        bars(axes[0], "frv", "FRV (task return, greedy); black: the paper")
-        bars(axes[1], "oasr", "OASR; black: the paper")
-        fig.suptitle(f"{args.table}: {env} (95 % intervals over seeds)")
-        return fig
+        return study_table_figure(results_path, rows, args.table)
     fig, axes = plt.subplots(1, 4, figsize=(20, 4.4))
     curves = {a: episodes(a) for a in trained}
     label = "task return" if any(c and c[0][3] == "task_return" for c in curves.values()) else "shaped return"
@@ -347,11 +376,7 @@ def plot_study(args):
     axes[0].legend(fontsize="small")
     fig.suptitle(f"{args.table}: {env}, mean over seeds with 95 % Student-t bands")
     if args.table in ("table1", "table2"):
-        fig2, extra = plt.subplots(1, 2, figsize=(11, 4.2))
-        bars(extra[0], "nce", "NCE by NE (hatched: lower bound, runs censored); black: the paper")
-        bars(extra[1], "ar", "AR by NE; black: the paper")
-        fig2.suptitle(f"{args.table}: {env} (95 % intervals over seeds)")
-        fig2.tight_layout()
+        fig2 = study_table_figure(results_path, rows, args.table)
         bars_path = os.path.splitext(args.out)[0] + "-bars.png"
         fig2.savefig(bars_path + ".tmp.png", dpi=110)
         os.replace(bars_path + ".tmp.png", bars_path)

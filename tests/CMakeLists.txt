@@ -113,7 +113,7 @@ gmaponet_test_suite(logistics_tests
 
 gmaponet_test_suite(sweep_tests SOURCES sweep/sweep_test.cpp LIBS gmaponet::sweep gmaponet::pipeline gmaponet::study)
 gmaponet_test_suite(pipeline_tests SOURCES pipeline/leg_test.cpp pipeline/planner_registry_test.cpp LIBS gmaponet::pipeline)
-gmaponet_test_suite(study_tests SOURCES study/study_stats_test.cpp study/study_test.cpp
+gmaponet_test_suite(study_tests SOURCES study/study_stats_test.cpp study/study_test.cpp study/episode_diagnostic_test.cpp
                     LIBS gmaponet::study)
 gmaponet_test_suite(delivery_tests SOURCES delivery/fleet_test.cpp LIBS gmaponet::delivery)
 
@@ -209,6 +209,13 @@ endif()
 add_test(NAME PlotScript.DrawsEveryFigureAndRejectsBadInput
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(PlotScript.DrawsEveryFigureAndRejectsBadInput PROPERTIES TIMEOUT 120)
+# The table figures from a tiny study run by the program (Tables 1-3, 2 seeds, NE 4, 8 and 12; about 15 CPU seconds).
+if(TARGET gmaponet)
+  add_test(NAME PlotScript.TableFiguresOfATinyStudy
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_study_test.sh $<TARGET_FILE:gmaponet>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PlotScript.TableFiguresOfATinyStudy PROPERTIES TIMEOUT 300)
+endif()
 
 # Folders are layers: every #include of the tree against docs/layers.txt (no library needed).
 gmaponet_test_suite(architecture_tests
