@@ -11,6 +11,7 @@ add_library(gmaponet_study
   ${CMAKE_CURRENT_BINARY_DIR}/paper_reference_data.cpp
   study.cpp
   claims_report.cpp
+  episode_diagnostic.cpp
   study_report.cpp
   study_runner.cpp
   study_stats.cpp
