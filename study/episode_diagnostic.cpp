@@ -132,6 +132,8 @@ EpisodeDiagnostic diagnoseEpisode(const rl::EpisodeSource& source, const rl::Env
   EpisodeDiagnostic out;
   out.source = source.describe();
   out.observation = rl::toString(env.observation.mode);
+  out.window_xy = env.observation.radius_xy;
+  out.window_z = grid.is2D() ? 0 : env.observation.radius_z;
   out.start = map->start;
   out.goal = goal;
   out.max_steps = env.maxStepsFor(grid);
@@ -331,7 +333,11 @@ std::string diagnosticMarkdown(const std::vector<EpisodeDiagnostic>& d) {
     o << '\n';
   };
   o << "| quantity |";
-  for (const EpisodeDiagnostic& e : d) o << ' ' << e.source << ", `" << e.observation << "` observation |";
+  for (const EpisodeDiagnostic& e : d) {
+    const int xy = 2 * e.window_xy + 1;
+    o << ' ' << e.source << ", `" << e.observation << "`, window " << xy << "×" << xy << "×" << 2 * e.window_z + 1
+      << " |";
+  }
   o << "\n|---|";
   for (std::size_t k = 0; k < d.size(); ++k) o << "---|";
   o << '\n';

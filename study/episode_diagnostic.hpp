@@ -62,6 +62,8 @@ struct RandomRollouts {
 struct EpisodeDiagnostic {
   std::string source;       ///< rl::EpisodeSource::describe()
   std::string observation;  ///< full | paper
+  int window_xy = 0;        ///< observation window radius along x and y, cells
+  int window_z = 0;         ///< and along z
   core::Cell start;
   core::Cell goal;
   int max_steps = 0;      ///< the step limit
