@@ -65,8 +65,8 @@ std::string claimSize(const ClaimResult& c) {
 }
 
 std::string equivalenceText(const Equivalence& e) {
-  return std::string(e.equivalent ? "equivalent" : "not shown") + " (±" + fmt(100.0 * e.margin, 0) + " %, p = " +
-         fmt(e.p_value, 3) + ")";
+  return std::string(e.equivalent ? "equivalent" : "not shown") + " (±" + fmt(100.0 * e.margin, 0) +
+         " %, p = " + fmt(e.p_value, 3) + ")";
 }
 
 std::string claimEquivalence(const ClaimResult& c) {
@@ -135,8 +135,8 @@ std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>
   int open = 0;
   for (const ClaimResult& c : claims) open += c.open() ? 1 : 0;
   o << "\nSummary: " << count[Verdict::Reproduced] << " reproduced, " << count[Verdict::Contradicted]
-    << " contradicted, " << count[Verdict::Inconclusive] << " inconclusive, of " << claims.size() << " claims; "
-    << open << " open.\n";
+    << " contradicted, " << count[Verdict::Inconclusive] << " inconclusive, of " << claims.size() << " claims; " << open
+    << " open.\n";
   o << "\n| claim | verdict | ours: effect [95 % CI] | the paper | size | equivalence | MDE (80 %) | seeds |\n"
        "|---|---|---|---|---|---|---|---|\n";
   for (const ClaimResult& c : claims)
@@ -156,8 +156,8 @@ std::string claimsMarkdown(const StudySpec& spec, const std::vector<ClaimResult>
   o << "\nOpen claims: " << (listed.empty() ? "none" : listed) << ".";
   if (!listed.empty() && *all > 0) {
     o << " Those that " << kMaxSeeds << " seeds can close need " << *all << " seeds, "
-      << std::max<int>(0, *all - static_cast<int>(spec.seeds.size())) << " more than these "
-      << spec.seeds.size() << ".";
+      << std::max<int>(0, *all - static_cast<int>(spec.seeds.size())) << " more than these " << spec.seeds.size()
+      << ".";
   }
   o << '\n';
   for (const ClaimResult& c : claims) {

@@ -105,7 +105,9 @@ ShapingDescent descend(const rl::EnvSettings& env, const rl::WindowSpec& window,
       rl::buildPaperObservation(window, *map->world, obs_movers, e.agent(), map->goal, e.steps(), map->start_time_s,
                                 env.observation.sensor_range_cells, env.mask_static,
                                 {nodes.data(), valid.data(), global.data(), mask.data()});
-      const auto flag = [&](int node) { return nodes[static_cast<std::size_t>(node) * rl::kNodeFeatures + rl::kPaperMoverNow] > 0.5f; };
+      const auto flag = [&](int node) {
+        return nodes[static_cast<std::size_t>(node) * rl::kNodeFeatures + rl::kPaperMoverNow] > 0.5f;
+      };
       for (int i = 0; i < n; ++i) out.mover_in_window = out.mover_in_window || flag(i);
       out.mover_on_target = flag(window.actionNodes()[static_cast<std::size_t>(action)]);
     }
@@ -318,8 +320,8 @@ std::string diagnosticMarkdown(const std::vector<EpisodeDiagnostic>& d) {
     return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ", " + std::to_string(c.z) + ")";
   };
   const auto descent = [&](const ShapingDescent& s) {
-    std::string text = rl::toString(s.end) + " after " + std::to_string(s.steps) + " steps at " +
-                       cell(s.final_cell) + ", " + fmt(s.final_distance, 2) + " cells from the goal";
+    std::string text = rl::toString(s.end) + " after " + std::to_string(s.steps) + " steps at " + cell(s.final_cell) +
+                       ", " + fmt(s.final_distance, 2) + " cells from the goal";
     if (s.end == rl::StepEvent::MoverCollision)
       text += std::string("; the paper observation before it: a mover ") +
               (s.mover_in_window ? "in the window" : "not in the window") +
@@ -353,12 +355,11 @@ std::string diagnosticMarkdown(const std::vector<EpisodeDiagnostic>& d) {
            std::to_string(e.optimal_hovers) + ", " + fmt(e.optimal_task_return, 4);
   });
   row("exact A*: training episode; evaluation episodes solved", [&](const EpisodeDiagnostic& e) {
-    return (e.astar_training_solved ? fmt(e.astar_training_length_cells, 2) + " cells" : std::string("failed")) +
-           "; " + std::to_string(e.astar_eval_solved) + "/" + std::to_string(e.eval_episodes);
+    return (e.astar_training_solved ? fmt(e.astar_training_length_cells, 2) + " cells" : std::string("failed")) + "; " +
+           std::to_string(e.astar_eval_solved) + "/" + std::to_string(e.eval_episodes);
   });
-  row("optimal steps that move away from the goal in straight line", [&](const EpisodeDiagnostic& e) {
-    return std::to_string(e.optimal_steps_against_straight_line);
-  });
+  row("optimal steps that move away from the goal in straight line",
+      [&](const EpisodeDiagnostic& e) { return std::to_string(e.optimal_steps_against_straight_line); });
   row("straight-line shaping: strict / non-strict local minima, of cells", [&](const EpisodeDiagnostic& e) {
     std::string cells;
     for (const core::Cell& c : e.straight_line.strict_cells) cells += (cells.empty() ? " " : ", ") + cell(c);
@@ -368,25 +369,22 @@ std::string diagnosticMarkdown(const std::vector<EpisodeDiagnostic>& d) {
   row("geodesic shaping: strict / non-strict local minima", [&](const EpisodeDiagnostic& e) {
     return std::to_string(e.geodesic.strict) + " / " + std::to_string(e.geodesic.non_strict);
   });
-  row("descent of the straight-line distance (mover oracle)", [&](const EpisodeDiagnostic& e) {
-    return descent(e.straight_descent);
-  });
-  row("descent of the geodesic distance (mover oracle)", [&](const EpisodeDiagnostic& e) {
-    return descent(e.geodesic_descent);
-  });
-  row("descent of the straight-line distance, blind to the movers", [&](const EpisodeDiagnostic& e) {
-    return descent(e.straight_descent_blind);
-  });
-  row("descent of the geodesic distance, blind to the movers", [&](const EpisodeDiagnostic& e) {
-    return descent(e.geodesic_descent_blind);
-  });
+  row("descent of the straight-line distance (mover oracle)",
+      [&](const EpisodeDiagnostic& e) { return descent(e.straight_descent); });
+  row("descent of the geodesic distance (mover oracle)",
+      [&](const EpisodeDiagnostic& e) { return descent(e.geodesic_descent); });
+  row("descent of the straight-line distance, blind to the movers",
+      [&](const EpisodeDiagnostic& e) { return descent(e.straight_descent_blind); });
+  row("descent of the geodesic distance, blind to the movers",
+      [&](const EpisodeDiagnostic& e) { return descent(e.geodesic_descent_blind); });
   row("random legal actions: goal / mover collision / step limit, of episodes", [&](const EpisodeDiagnostic& e) {
     return std::to_string(e.random.goal) + " / " + std::to_string(e.random.collisions) + " / " +
            std::to_string(e.random.step_limit) + " of " + std::to_string(e.random.episodes);
   });
-  row("reachable states (cell, step) that can still reach the goal; distinct observations", [&](const EpisodeDiagnostic& e) {
-    return std::to_string(e.aliasing.states) + "; " + std::to_string(e.aliasing.observations);
-  });
+  row("reachable states (cell, step) that can still reach the goal; distinct observations",
+      [&](const EpisodeDiagnostic& e) {
+        return std::to_string(e.aliasing.states) + "; " + std::to_string(e.aliasing.observations);
+      });
   row("aliased observations (states needing disjoint optimal actions); their states", [&](const EpisodeDiagnostic& e) {
     return std::to_string(e.aliasing.aliased_groups) + "; " + std::to_string(e.aliasing.aliased_states);
   });

@@ -15,9 +15,9 @@ namespace gmaponet::study {
 /// The shaping's local minima: free cells (other than the goal) from which no statically legal move
 /// lowers the shaping distance d (Φ = −k·d, so every move lowers Φ or keeps it).
 struct ShapingMinima {
-  int cells = 0;         ///< free cells with a finite geodesic distance to the goal
-  int strict = 0;        ///< every legal move increases d: a strict local minimum (a trap for descent)
-  int non_strict = 0;    ///< no legal move decreases d (strict ones included)
+  int cells = 0;                         ///< free cells with a finite geodesic distance to the goal
+  int strict = 0;                        ///< every legal move increases d: a strict local minimum (a trap for descent)
+  int non_strict = 0;                    ///< no legal move decreases d (strict ones included)
   std::vector<core::Cell> strict_cells;  ///< the strict minima
 };
 
@@ -66,9 +66,9 @@ struct EpisodeDiagnostic {
   int window_z = 0;         ///< and along z
   core::Cell start;
   core::Cell goal;
-  int max_steps = 0;      ///< the step limit
-  int movers = 0;         ///< moving obstacles of the map
-  int free_cells = 0;     ///< statically free cells
+  int max_steps = 0;            ///< the step limit
+  int movers = 0;               ///< moving obstacles of the map
+  int free_cells = 0;           ///< statically free cells
   double geodesic_cells = 0.0;  ///< static shortest path from the start, cells (movers ignored)
   /// The optimum over space and time (exact dynamic programming over (cell, step), the environment's
   /// moves, hovering, step costs and collision rule): its number of steps, flown length in cells,
@@ -84,8 +84,8 @@ struct EpisodeDiagnostic {
   double astar_training_length_cells = 0.0;
   int astar_eval_solved = 0;
   int eval_episodes = 0;
-  ShapingMinima straight_line;  ///< minima of the straight-line distance (the paper mode's shaping)
-  ShapingMinima geodesic;       ///< minima of the geodesic distance (the full mode's shaping)
+  ShapingMinima straight_line;            ///< minima of the straight-line distance (the paper mode's shaping)
+  ShapingMinima geodesic;                 ///< minima of the geodesic distance (the full mode's shaping)
   ShapingDescent straight_descent;        ///< with the mover oracle
   ShapingDescent geodesic_descent;        ///< with the mover oracle
   ShapingDescent straight_descent_blind;  ///< ignoring the movers
