@@ -365,7 +365,8 @@ std::vector<ClaimResult> evaluateClaims(const StudySpec& spec, const std::vector
       if (claim.table != table.name) continue;
       ClaimResult result;
       result.claim = claim;
-      for (const ClaimComparison& c : claim.comparisons) result.parts.push_back(compare(spec, table, runs, claim, c, paper));
+      for (const ClaimComparison& c : claim.comparisons)
+        result.parts.push_back(compare(spec, table, runs, claim, c, paper));
       for (const ClaimCompletion& c : claim.completion) result.parts.push_back(completion(spec, table, runs, c));
       std::vector<Verdict> verdicts;
       for (const ClaimPart& p : result.parts) verdicts.push_back(p.verdict);

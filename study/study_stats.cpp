@@ -288,7 +288,7 @@ Equivalence tost(double mean, double sd, int n, double margin, double alpha) {
     e.p_value = std::abs(mean) < margin ? 0.0 : 1.0;
   } else {
     const double p_lower = boost::math::cdf(boost::math::complement(t, (mean + margin) / se));  // H0: mean <= -margin
-    const double p_upper = boost::math::cdf(t, (mean - margin) / se);                            // H0: mean >= +margin
+    const double p_upper = boost::math::cdf(t, (mean - margin) / se);                           // H0: mean >= +margin
     e.p_value = std::max(p_lower, p_upper);
   }
   e.equivalent = e.p_value < alpha;

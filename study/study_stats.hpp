@@ -107,7 +107,7 @@ struct PairedComparison {
   double relative = 0.0;  ///< mean relative difference (subject − baseline) / |mean baseline|
   double ci_low = 0.0;    ///< its Student-t interval over seeds
   double ci_high = 0.0;
-  double sd = 0.0;        ///< sample standard deviation of the per-seed relative differences (NaN below 2 pairs)
+  double sd = 0.0;             ///< sample standard deviation of the per-seed relative differences (NaN below 2 pairs)
   double subject_mean = 0.0;   ///< averaged over the NE of the comparison
   double baseline_mean = 0.0;  ///< likewise
   bool defined() const;        ///< ≥ 2 pairs and a non-zero baseline mean at every NE
@@ -170,7 +170,6 @@ double minimumDetectableEffect(double sd, int n, double alpha = 0.05, double pow
 
 /// The fewest pairs n in [min_n, max_n] whose minimum detectable effect (at the same sd, α and power)
 /// is at most `target` (> 0); empty when even max_n pairs do not reach it or sd is undefined.
-std::optional<int> pairsNeeded(double sd, double target, int min_n, int max_n, double alpha = 0.05,
-                               double power = 0.8);
+std::optional<int> pairsNeeded(double sd, double target, int min_n, int max_n, double alpha = 0.05, double power = 0.8);
 
 }  // namespace gmaponet::study

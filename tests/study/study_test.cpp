@@ -219,8 +219,9 @@ TEST(StudyReport, AggregatesCensoredNceAsABoundAndJudgesTheClaims) {
   EXPECT_NE(claims.find("## nce-vs-ppo: reproduced"), std::string::npos);
   EXPECT_NE(claims.find("the paper: -19.1 %"), std::string::npos) << claims;
   // The summary table: one row per claim, a single comparison's interval, a multi-part claim's tally.
-  EXPECT_NE(claims.find("| claim | verdict | ours: effect [95 % CI] | the paper | size | equivalence | MDE (80 %) | seeds |"),
-            std::string::npos);
+  EXPECT_NE(
+      claims.find("| claim | verdict | ours: effect [95 % CI] | the paper | size | equivalence | MDE (80 %) | seeds |"),
+      std::string::npos);
   EXPECT_NE(claims.find("| nce-vs-ppo | reproduced | -"), std::string::npos) << claims;
   EXPECT_NE(claims.find("seeds, 1 censored | -19.1 % | larger |"), std::string::npos) << claims;
   EXPECT_NE(claims.find("| nce-vs-all-rl | reproduced | 5 comparisons: 5 hold, 0 contradicted, 0 inconclusive | —"),
@@ -299,10 +300,11 @@ TEST(StudyReport, ClaimsGetMagnitudeEquivalenceAndPower) {
   EXPECT_FALSE(none.parts[0].equivalenceRefutes());
   EXPECT_TRUE(none.parts[0].settled());
   EXPECT_FALSE(none.open());
-  // An open claim that 20-30 seeds can close: +4.33 % ± 6.64 %, sd 0.0664 · √(10/9) = 0.069992, interval
-  // [−0.7 %, +9.3 %] (holds 0 and +8.66 %). Its 90 % interval [+0.3 %, +8.4 %] lies inside ±10 %, but
-  // a claimed +8.66 % is itself within the margin, so that equivalence refutes nothing. Half the claim, 0.0433, is d = 0.0433 / 0.069992 = 0.6186
-  // standard deviations; the exact 80 % points are d = 0.6264 at 22 pairs and 0.6113 at 23: 23 seeds.
+  // An open claim that 20-30 seeds can close: +4.33 % ± 6.64 %, sd 0.0664 · √(10/9) = 0.069992,
+  // interval [−0.7 %, +9.3 %] (holds 0 and +8.66 %). Its 90 % interval [+0.3 %, +8.4 %] lies inside
+  // ±10 %, but a claimed +8.66 % is itself within the margin, so that equivalence refutes nothing.
+  // Half the claim, 0.0433, is d = 0.0433 / 0.069992 = 0.6186 standard deviations; the exact 80 %
+  // points are d = 0.6264 at 22 pairs and 0.6113 at 23: 23 seeds.
   const ClaimResult closable = frvClaim(0.0433, 0.0664);
   EXPECT_EQ(closable.verdict, Verdict::Inconclusive);
   EXPECT_EQ(closable.parts[0].magnitude, Magnitude::Consistent);
