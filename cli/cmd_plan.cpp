@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/flight_output.hpp"
+#include "cli/plan_run.hpp"
 #include "cli/planner_options.hpp"
 #include "cli/scenario_source.hpp"
 #include "core/error.hpp"
@@ -32,73 +33,21 @@ struct PlanOptions {
   std::string exports;          ///< flight formats, e.g. "csv,json,qgc,plan,geojson"
 };
 
-nlohmann::json cellJson(const core::Cell& c) {
-  return {c.x, c.y, c.z};
-}
-
 int runPlan(const PlanOptions& o) {
-  const std::string smooth = parseSmoother(o.smooth);
+  parseSmoother(o.smooth);  // the options are judged before any file is read
   const std::vector<core::io::FlightFormat> formats =
       o.exports.empty() ? std::vector<core::io::FlightFormat>{} : core::io::parseFlightFormats(o.exports, "--export");
   const core::Scenario scenario = o.source.resolve();
-  const pipeline::PlannerOptions popts = o.planner_options.resolve();
-  o.planner_options.checkFits(scenario.world.grid(), scenario.name);
-  const auto planner = pipeline::makePlanner(o.planner, popts);
-  const std::unique_ptr<opt::Smoother> smoother = smooth == "none" ? nullptr : opt::makeSmoother(smooth);
-  pipeline::LegStages stages;
-  stages.fly = smooth != "none" || !formats.empty();
-  stages.smoother = smoother.get();
-  stages.exports = formats;
-  stages.name = scenario.name;
-  const pipeline::LegResult leg = pipeline::flyLeg(scenario.world, scenario.uav, *planner,
-                                                   {scenario.start, scenario.goal, 0.0, scenario.load_kg}, stages);
+  PlanRun run = runPlanQuery(scenario, o.planner, o.planner_options, o.smooth, formats);
+  const pipeline::LegResult& leg = run.leg;
   const core::PlanResult& result = leg.plan;
-
-  nlohmann::json summary = {{"status", core::toString(result.status)},
-                            {"message", result.message},
-                            {"planner", planner->name()},
-                            {"scenario", scenario.name},
-                            {"start", cellJson(scenario.start)},
-                            {"goal", cellJson(scenario.goal)},
-                            {"length_m", result.length_m},
-                            {"planning_ms", result.planning_ms},
-                            {"waypoints", result.waypoints_m.size()},
-                            {"counters", result.counters}};
+  nlohmann::json& summary = run.summary;
   core::OutputSet out(o.out_dir);
   if (result) {
-    const core::ValidationReport& report = leg.path_validation;
-    nlohmann::json violations = nlohmann::json::array();
-    for (const auto& v : report.violations) {
-      violations.push_back({{"kind", core::toString(v.kind)}, {"segment", v.segment}, {"what", v.what}});
-    }
-    summary["validation"] = {{"ok", report.ok()},
-                             {"violations", violations},
-                             {"min_static_clearance_m", report.min_static_clearance_m},
-                             {"timed", !leg.path_times_s.empty()}};
     out.add("path.csv", core::io::pathCsv(result));
     out.add("path.json", core::io::pathJson(result).dump(1) + "\n");
   }
-  // The trajectory stage: the smoothed flight, the coarse path flown as planned (--smooth none), or
-  // that path as the fallback of a failed smoothing (reported, never exported: pipeline/leg.hpp).
-  std::string flight_line;
-  if (leg.smooth) {
-    const opt::SmoothResult& sr = *leg.smooth;
-    summary["smoother"] = smootherJson(smooth, sr);
-    std::ostringstream os;
-    os.precision(4);
-    os << "\n  " << sr.brief();
-    if (!sr.usable() && !sr.message.empty()) os << "\n  " << sr.message;
-    flight_line = os.str();
-  }
   if (leg.hasFlight()) {
-    const core::Trajectory& flight = leg.flight;
-    const std::string source = leg.source == pipeline::FlightSource::Smoothed ? smooth : toString(leg.source);
-    summary["trajectory"] = {{"source", source},
-                             {"flight_time_s", flight.duration()},
-                             {"length_m", flight.length()},
-                             {"waypoints", flight.positions_m.size()},
-                             {"objective", objectiveJson(leg.terms)},
-                             {"validation", validationJson(leg.flight_validation)}};
     for (const auto& [name, content] : leg.files) out.add(name, content);
   }
   std::vector<std::string> files = out.names();
@@ -107,7 +56,7 @@ int runPlan(const PlanOptions& o) {
   out.add("summary.json", summary.dump(1) + "\n");
   out.commit();
 
-  std::cout << scenario.name << ": " << planner->name() << " " << core::toString(result.status);
+  std::cout << scenario.name << ": " << run.planner << " " << core::toString(result.status);
   if (result) {
     std::ostringstream ms;
     ms << std::fixed << std::setprecision(1) << result.planning_ms;
@@ -116,7 +65,7 @@ int runPlan(const PlanOptions& o) {
   } else if (!result.message.empty()) {
     std::cout << " (" << result.message << ")";
   }
-  std::cout << flight_line << "\n  wrote " << o.out_dir << "/{";
+  std::cout << run.flight_line << "\n  wrote " << o.out_dir << "/{";
   for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? "," : "") << files[i];
   std::cout << "}\n";
   return leg.flown() ? 0 : 1;

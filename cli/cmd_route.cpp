@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/route_options.hpp"
 #include "cli/seed_options.hpp"
 #include "core/error.hpp"
 #include "core/output_files.hpp"
@@ -18,68 +19,6 @@
 namespace gmaponet::cli {
 
 namespace {
-
-struct RouteOptions {
-  std::string cvrp_file;
-  std::string vrptw_file;
-  std::string cvrp_dir;
-  std::string vrptw_dir;
-  std::string sol_file;
-  std::string method = "hgs";
-  double time_limit_s = 0.0;
-  std::int64_t iterations = 0;
-  std::int64_t no_improvement = 20000;
-  bool wall_clock = false;
-  std::string seeds = "1";  ///< --seeds / --seed (cli/seed_options.hpp)
-  std::string solomon_distance = "truncated";
-  std::string out_dir;
-};
-
-std::vector<delivery::RoutingInstance> instances(const RouteOptions& o) {
-  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty();
-  if (given != 1)
-    throw core::InputError("command line", "--cvrp", "give exactly one of --cvrp, --vrptw, --cvrp-dir, --vrptw-dir");
-  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty())) {
-    throw core::InputError("command line", "--sol",
-                           "with a folder, each instance's .sol is the file of the same name beside it");
-  }
-  if (o.solomon_distance != "truncated" && o.solomon_distance != "exact") {
-    throw core::InputError("command line", "--solomon-distance", "must be truncated or exact");
-  }
-  const auto distances = o.solomon_distance == "truncated" ? logistics::SolomonDistance::TruncatedOneDecimal
-                                                           : logistics::SolomonDistance::Exact;
-  using delivery::InstanceFormat;
-  if (!o.cvrp_file.empty()) return {delivery::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
-  if (!o.vrptw_file.empty()) {
-    return {delivery::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
-  }
-  if (!o.cvrp_dir.empty()) return delivery::loadRoutingFolder(o.cvrp_dir, InstanceFormat::Cvrplib);
-  return delivery::loadRoutingFolder(o.vrptw_dir, InstanceFormat::Solomon, distances);
-}
-
-logistics::RouterSettings routerSettings(const RouteOptions& o) {
-  logistics::RouterSettings s;
-  try {
-    s.method = logistics::routerMethodFromString(o.method);
-  } catch (const std::invalid_argument& e) {
-    throw core::InputError("command line", "--method", e.what());
-  }
-  s.hgs.time_limit_s = o.time_limit_s;
-  s.hgs.max_iterations = o.iterations;
-  s.hgs.max_iterations_without_improvement = o.no_improvement;
-  s.hgs.cpu_clock = !o.wall_clock;
-  try {
-    s.validate();
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    const char* flag = what.find("time_limit") != std::string::npos   ? "--time-limit-s"
-                       : what.find("without") != std::string::npos    ? "--no-improvement"
-                       : what.find("iterations") != std::string::npos ? "--iterations"
-                                                                      : "--method";
-    throw core::InputError("command line", flag, what);
-  }
-  return s;
-}
 
 std::string describe(const delivery::RoutingRun& r) {
   std::ostringstream s;
@@ -107,7 +46,7 @@ int runRoute(const RouteOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw core::InputError("command line", "--seeds", e.what());
   }
-  const std::vector<delivery::RoutingInstance> list = instances(o);
+  const std::vector<delivery::RoutingInstance> list = routeInstances(o);
   std::vector<delivery::RoutingRun> runs;
   core::OutputSet out(o.out_dir);
   const bool single = list.size() == 1 && seeds.size() == 1;

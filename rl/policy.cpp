@@ -86,6 +86,30 @@ const PolicyConfig& Policy::config() const {
   return model_->config;
 }
 
+const WindowSpec& Policy::window() const {
+  return *model_->window;
+}
+
+std::vector<float> Policy::logits(const ObservationView& observation) const {
+  torch::NoGradGuard no_grad;
+  const WindowSpec& w = *model_->window;
+  const std::int64_t n = w.nodeCount();
+  // Views of the caller's arrays (read only: the network does not write its inputs).
+  const torch::Tensor nodes = torch::from_blob(observation.nodes, {1, n, kNodeFeatures}, torch::kFloat32);
+  const torch::Tensor valid = torch::from_blob(observation.node_valid, {1, n}, torch::kFloat32);
+  const torch::Tensor global = torch::from_blob(observation.global, {1, kGlobalFeatures}, torch::kFloat32);
+  const torch::Tensor mask =
+      torch::from_blob(observation.action_mask, {1, w.actionCount()}, torch::kUInt8).to(torch::kBool);
+  const torch::Tensor out = model_->net->forward(nodes, valid, global, mask).contiguous();
+  const float* row = out.data_ptr<float>();
+  return std::vector<float>(row, row + w.actionCount());
+}
+
+int Policy::act(const ObservationView& observation) const {
+  const std::vector<float> l = logits(observation);
+  return greedyChoice(l.data(), static_cast<int>(l.size()));
+}
+
 std::int64_t Policy::parameterCount() const {
   std::int64_t n = 0;
   for (const auto& p : model_->net->parameters()) n += p.numel();

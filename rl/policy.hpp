@@ -7,6 +7,7 @@
 
 #include "core/geometry.hpp"
 #include "rl/environment.hpp"
+#include "rl/observation.hpp"
 #include "rl/policy_config.hpp"
 
 namespace gmaponet::rl {
@@ -71,6 +72,14 @@ class Policy {
   /// a timeline of state.world. Throws std::invalid_argument when the world does not fit the policy.
   PolicyDecision decide(const DecisionState& state, core::MoverTimeline& movers,
                         const RolloutOptions& options = {}) const;
+  /// The network's outputs on one observation, as GridEnv::observe writes it for the policy's window
+  /// (window()): one logit per action, masked actions at −1e9. Reads the arrays in place.
+  std::vector<float> logits(const ObservationView& observation) const;
+  /// The greedy action on one observation: the most probable unmasked action (the first on ties),
+  /// the choice a rollout without the shield makes in that state.
+  int act(const ObservationView& observation) const;
+  /// The window the policy observes: the node and action counts of its observations.
+  const WindowSpec& window() const;
   /// Number of trainable parameters of the policy network.
   std::int64_t parameterCount() const;
 

@@ -401,6 +401,20 @@ const TrainerSettings& Trainer::settings() const {
 const EpisodeSource& Trainer::source() const {
   return impl_->source;
 }
+ReplayedEpisode Trainer::replay(std::uint64_t map_index, const std::vector<std::int64_t>& actions) const {
+  const Impl& m = *impl_;
+  EpisodeData d = m.collector->reenact(m.maps->map(m.settings.seed, MapStream::Training, map_index), actions);
+  ReplayedEpisode r;
+  r.nodes = std::move(d.nodes);
+  r.valid = std::move(d.valid);
+  r.global = std::move(d.global);
+  r.mask = std::move(d.mask);
+  r.rewards = std::move(d.rewards);
+  r.steps = d.steps;
+  r.end = d.end;
+  return r;
+}
+
 const EpisodeMaps& Trainer::maps() const {
   return *impl_->maps;
 }

@@ -63,6 +63,18 @@ struct TensorBytes {
   std::string bytes;  ///< numel · 4 bytes, native byte order
 };
 
+/// One training episode as the trainer's collector records it (observations and rewards), for
+/// checks that another front end of the environment (the Python module) runs the same episodes.
+struct ReplayedEpisode {
+  std::vector<float> nodes;        ///< [steps + 1, N, kNodeFeatures]: the observation before each step, then the last
+  std::vector<float> valid;        ///< [steps + 1, N]
+  std::vector<float> global;       ///< [steps + 1, kGlobalFeatures]
+  std::vector<std::uint8_t> mask;  ///< [steps + 1, A]
+  std::vector<float> rewards;      ///< one per step, as the updates read them
+  int steps = 0;                   ///< steps taken (the length of `actions`)
+  StepEvent end = StepEvent::None;  ///< what ended the episode
+};
+
 /// Trains a policy. Deterministic: the same settings and seed give the same records and weights,
 /// and a run resumed from a checkpoint continues exactly as the uninterrupted run would have.
 class Trainer {
@@ -131,6 +143,11 @@ class Trainer {
   double updateSeconds() const;
   const TrainerSettings& settings() const;
   const EpisodeSource& source() const;
+  /// Training episode `map_index` (the map of its training stream the trainer draws for it) flown with
+  /// the given actions instead of the policy's, by the trainer's own collector and environment
+  /// settings. Throws std::invalid_argument when the actions do not fit the episode (an action after
+  /// its end, an action out of range, or too few to end it).
+  ReplayedEpisode replay(std::uint64_t map_index, const std::vector<std::int64_t>& actions) const;
   /// The maps the trainer draws from (for greedy evaluation on the same source).
   const EpisodeMaps& maps() const;
 
