@@ -24,6 +24,9 @@ packages=(
   # products ~15x slower than OpenBLAS. The OpenMP build honours torch::set_num_threads.
   libopenblas0-openmp
   python3 python3-matplotlib
+  # The Python module (python/, docs/python.md): pybind11 and the headers it builds against, NumPy
+  # for its arrays, pytest for tests/python/.
+  python3-dev python3-pybind11 python3-numpy python3-pytest
   # The libFuzzer targets of fuzz/ (fuzz/run.sh, scripts/sanitize.sh): clang with its runtime.
   clang-14 libclang-rt-14-dev
   # Sharded sweeps (scripts/slurm/, scripts/parallel/): a single-node Slurm on localhost for the

@@ -186,7 +186,7 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery study closed-loop training scale-out robustness)
+  foreach(area planners trajectory routing delivery study closed-loop training scale-out robustness python)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
@@ -242,4 +242,42 @@ if(TARGET gmaponet)
   add_test(NAME CliDocs.PageMatchesTheProgramsHelp
            COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/gen_cli_docs.sh --check $<TARGET_FILE:gmaponet>)
   set_tests_properties(CliDocs.PageMatchesTheProgramsHelp PROPERTIES TIMEOUT 30 LABELS docs)
+endif()
+
+# The Python module (tests/python/, run with Debian's python3-pytest) and the examples of
+# examples/python/ as smoke tests. Without pybind11 the module is not built and the tests report
+# themselves skipped.
+if(GMAPONET_BUILD_PYTHON)
+  set(python_test_env
+      "PYTHONPATH=${GMAPONET_PYTHON_BUILD_DIR}" "GMAPONET_EXE=$<TARGET_FILE:gmaponet>"
+      "GMAPONET_TEST_DATA=${GMAPONET_DATA_DIR}" "CMAKE_COMMAND=${CMAKE_COMMAND}"
+      "GMAPONET_BUILD_DIR=${PROJECT_BINARY_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  foreach(part scenarios plan route env spaces install)
+    add_test(NAME Python.${part}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
+    set_tests_properties(Python.${part} PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 900 LABELS python)
+  endforeach()
+  # The examples, short: each must run to its end (exit 0) and print what it computes.
+  set(examples ${PROJECT_SOURCE_DIR}/examples/python)
+  add_test(NAME PythonExample.PlanAndPlot
+           COMMAND ${Python3_EXECUTABLE} ${examples}/plan_and_plot.py --builtin paper-3d --smooth none
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/python-example-trajectory.png)
+  set_tests_properties(PythonExample.PlanAndPlot PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*trajectory points")
+  add_test(NAME PythonExample.RouteCvrplib
+           COMMAND ${Python3_EXECUTABLE} ${examples}/route_cvrplib.py ${GMAPONET_DATA_DIR}/vrp/cvrp/E-n13-k4.vrp
+                   --time-limit-s 0 --iterations 200)
+  set_tests_properties(PythonExample.RouteCvrplib PROPERTIES PASS_REGULAR_EXPRESSION "gap [0-9.]+ %")
+  add_test(NAME PythonExample.EnvRollouts COMMAND ${Python3_EXECUTABLE} ${examples}/env_rollouts.py --episodes 3)
+  set_tests_properties(PythonExample.EnvRollouts PROPERTIES PASS_REGULAR_EXPRESSION "policy: success")
+  add_test(NAME PythonExample.Reinforce
+           COMMAND ${Python3_EXECUTABLE} ${examples}/reinforce.py --episodes 40 --report-every 20)
+  set_tests_properties(PythonExample.Reinforce PROPERTIES PASS_REGULAR_EXPRESSION "episodes +21- +40: success")
+  set_tests_properties(PythonExample.PlanAndPlot PythonExample.RouteCvrplib PythonExample.EnvRollouts
+                       PythonExample.Reinforce
+                       PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 300 LABELS python)
+else()
+  add_test(NAME Python.ModuleNotBuilt
+           COMMAND ${CMAKE_COMMAND} -E echo "pybind11 or the Python headers not found: the Python module is not built")
+  set_tests_properties(Python.ModuleNotBuilt PROPERTIES SKIP_REGULAR_EXPRESSION "not built" LABELS python)
 endif()

@@ -53,6 +53,9 @@ case $area in
       "closed-loop-training.md|| planner (") ;;
   scale-out)
     tables=("scale-out.md|| the same sweep | wall, s (rounds) | CPU, s (user + sys) | reports |") ;;
+  python)
+    tables=("env-step.md|| environment | steps (× rounds) | C++ step, median µs | Python step, median µs |"
+      "plan-time.md|| planner (paper-flight) | runs | CLI planning_ms, median | Python planning_ms, median |") ;;
   robustness)
     tables=("fuzz-campaign.md|| target | executions | wall s | exec/s | corpus files |") ;;
   *)
