@@ -16,9 +16,6 @@ pybind11_add_module(_gmaponet MODULE
 )
 target_include_directories(_gmaponet PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(_gmaponet PRIVATE gmaponet::cli_options)
-# The static libraries below are built position-independent as executables (the compiler's
-# default PIE); their symbols bind inside the module.
-target_link_options(_gmaponet PRIVATE -Wl,-Bsymbolic)
 gmaponet_warnings(_gmaponet)
 
 set(GMAPONET_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the built module")
