@@ -50,10 +50,8 @@ endif()
 if(GMAPONET_BUILD_PYTHON)
   # The module is a shared object linking the static libraries: they must be position-independent
   # (code built as executables are, the compiler's default PIE, refers to the C and C++ libraries'
-  # data and to thread-local storage in ways a shared object cannot). No semantic interposition:
-  # calls inside a library bind as in an executable, so the code differs only in its addressing.
+  # data and to thread-local storage in ways a shared object cannot).
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  add_compile_options(-fno-semantic-interposition)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
