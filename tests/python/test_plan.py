@@ -11,7 +11,7 @@ import gmaponet
 from conftest import without
 
 # Wall-clock fields: they differ between any two runs.
-TIMING = ("planning_ms", "solve_ms", "setup_ms", "files")
+TIMING = ("planning_ms", "decision_ms", "solve_ms", "setup_ms", "files")
 
 
 @pytest.mark.parametrize("builtin, planner", [
