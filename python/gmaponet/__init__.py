@@ -17,13 +17,11 @@ import os as _os
 
 # An installed package (cmake --install) finds the shipped data under <prefix>/share/gmaponet,
 # as the installed program does (core/data_root.hpp); the variable, when set, wins.
-_here = _os.path.dirname(_os.path.abspath(__file__))
-for _up in (3, 4):  # <prefix>/lib/pythonX.Y/<site>/gmaponet, or <prefix>/lib/python3/dist-packages/gmaponet
-    _share = _os.path.join(_here, *([_os.pardir] * _up), "share", "gmaponet")
-    if not _os.environ.get("GMAPONET_DATA_DIR") and _os.path.isfile(
-            _os.path.join(_share, "models", "gmaponet-3d", "policy.pt")):
-        _os.environ["GMAPONET_DATA_DIR"] = _os.path.normpath(_share)
-        break
+# The package lies in <prefix>/lib/pythonX.Y/<dist- or site-packages>/gmaponet.
+_share = _os.path.join(_os.path.dirname(_os.path.abspath(__file__)), *([_os.pardir] * 4), "share", "gmaponet")
+if not _os.environ.get("GMAPONET_DATA_DIR") and _os.path.isfile(
+        _os.path.join(_share, "models", "gmaponet-3d", "policy.pt")):
+    _os.environ["GMAPONET_DATA_DIR"] = _os.path.normpath(_share)
 
 from . import _gmaponet  # noqa: E402
 from ._gmaponet import (  # noqa: E402,F401
