@@ -261,7 +261,7 @@ if(GMAPONET_BUILD_PYTHON)
   # The examples, short: each must run to its end (exit 0) and print what it computes.
   set(examples ${PROJECT_SOURCE_DIR}/examples/python)
   add_test(NAME PythonExample.PlanAndPlot
-           COMMAND ${Python3_EXECUTABLE} ${examples}/plan_and_plot.py --builtin paper-3d --smooth none
+           COMMAND ${Python3_EXECUTABLE} ${examples}/plan_and_plot.py --builtin paper-3d --smooth ipopt
                    --out ${CMAKE_CURRENT_BINARY_DIR}/python-example-trajectory.png)
   set_tests_properties(PythonExample.PlanAndPlot PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*trajectory points")
   add_test(NAME PythonExample.RouteCvrplib

@@ -23,7 +23,8 @@ def features(obs):
 
 def policy_probs(theta, x, mask):
     logits = theta @ x
-    logits = np.where(mask > 0, logits, -np.inf)
+    if mask.any():  # only the statically legal moves (all of them when none is)
+        logits = np.where(mask > 0, logits, -np.inf)
     logits -= logits.max()
     p = np.exp(logits)
     return p / p.sum()
