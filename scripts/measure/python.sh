@@ -35,7 +35,8 @@ provenance="$raw/provenance.md"
   echo "> Load average at the start: $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min); one measuring process${RUNNER:+ under \`$RUNNER\`}."
 } >"$provenance"
 
-PYTHONPATH="$module_dir" cpu_run "$raw/python_measure.txt" /usr/bin/python3 scripts/measure/python_measure.py \
+export PYTHONPATH="$module_dir"
+cpu_run "$raw/python_measure.txt" /usr/bin/python3 scripts/measure/python_measure.py \
   --out "$out" --gmaponet "$gmaponet" --steps "$steps" --rounds "$rounds" --plan-runs "$runs" \
   --planners "$planners" --page "$page" --provenance "$provenance"
 echo "python: tables env-step and plan-time written to $out (CPU ${cpu_s} s)" >&2
