@@ -11,9 +11,10 @@ option(GMAPONET_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 # Hostile-input builds (fuzz/README.md): only the parsers' libraries (core, logistics), their tests and
 # the fuzz replays, so that no planner, solver or LibTorch dependency is needed.
 option(GMAPONET_PARSERS_ONLY "Build only core, logistics, their tests and the fuzz replays" OFF)
-# The Python module (python/, docs/python.md): on by default when pybind11 and a Python with its
-# development headers are found. Debian's interpreter is preferred, the one python3-pybind11,
-# python3-numpy and python3-pytest are installed for (scripts/setup.sh).
+# The Python module (python/, docs/python.md): needs pybind11 and a Python with its development
+# headers. Debian's interpreter is preferred, the one python3-pybind11, python3-numpy and
+# python3-pytest are installed for (scripts/setup.sh). Off unless asked for: it makes every library
+# position-independent (below), a full rebuild of a tree built without it.
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module and the Python tests")
 endif()
@@ -21,11 +22,7 @@ find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-set(gmaponet_python_default OFF)
-if(pybind11_FOUND)
-  set(gmaponet_python_default ON)
-endif()
-option(GMAPONET_BUILD_PYTHON "Build the Python module gmaponet (pybind11)" ${gmaponet_python_default})
+option(GMAPONET_BUILD_PYTHON "Build the Python module gmaponet (pybind11)" OFF)
 option(GMAPONET_SANITIZE "Instrument our targets with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GMAPONET_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; implies the two above)" OFF)
 if(GMAPONET_BUILD_FUZZERS)

@@ -186,7 +186,7 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery study closed-loop training scale-out robustness python)
+  foreach(area planners trajectory routing delivery study closed-loop training scale-out robustness)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
@@ -245,8 +245,8 @@ if(TARGET gmaponet)
 endif()
 
 # The Python module (tests/python/, run with Debian's python3-pytest) and the examples of
-# examples/python/ as smoke tests. Without pybind11 the module is not built and the tests report
-# themselves skipped.
+# examples/python/ as smoke tests. Without the module (GMAPONET_BUILD_PYTHON off) one test reports
+# them skipped.
 if(GMAPONET_BUILD_PYTHON)
   set(python_test_env
       "PYTHONPATH=${GMAPONET_PYTHON_BUILD_DIR}" "GMAPONET_EXE=$<TARGET_FILE:gmaponet>"
@@ -278,6 +278,6 @@ if(GMAPONET_BUILD_PYTHON)
                        PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 300 LABELS python)
 else()
   add_test(NAME Python.ModuleNotBuilt
-           COMMAND ${CMAKE_COMMAND} -E echo "pybind11 or the Python headers not found: the Python module is not built")
+           COMMAND ${CMAKE_COMMAND} -E echo "the Python module is not built (configure with -DGMAPONET_BUILD_PYTHON=ON)")
   set_tests_properties(Python.ModuleNotBuilt PROPERTIES SKIP_REGULAR_EXPRESSION "not built" LABELS python)
 endif()
