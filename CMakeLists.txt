@@ -11,6 +11,18 @@ option(GMAPONET_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 # Hostile-input builds (fuzz/README.md): only the parsers' libraries (core, logistics), their tests and
 # the fuzz replays, so that no planner, solver or LibTorch dependency is needed.
 option(GMAPONET_PARSERS_ONLY "Build only core, logistics, their tests and the fuzz replays" OFF)
+# The Python module (python/, docs/python.md): needs pybind11 and a Python with its development
+# headers. Debian's interpreter is preferred, the one python3-pybind11, python3-numpy and
+# python3-pytest are installed for (scripts/setup.sh). Off unless asked for: it makes every library
+# position-independent (below), a full rebuild of a tree built without it.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module and the Python tests")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(GMAPONET_BUILD_PYTHON "Build the Python module gmaponet (pybind11)" OFF)
 option(GMAPONET_SANITIZE "Instrument our targets with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GMAPONET_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; implies the two above)" OFF)
 if(GMAPONET_BUILD_FUZZERS)
@@ -27,6 +39,16 @@ if(GMAPONET_SANITIZE)
 endif()
 if(GMAPONET_PARSERS_ONLY)
   set(GMAPONET_BUILD_BENCHMARKS OFF)
+  set(GMAPONET_BUILD_PYTHON OFF)
+endif()
+if(GMAPONET_BUILD_PYTHON AND NOT pybind11_FOUND)
+  message(FATAL_ERROR "GMAPONET_BUILD_PYTHON needs pybind11 and Python 3 headers (Debian: python3-pybind11, python3-dev)")
+endif()
+if(GMAPONET_BUILD_PYTHON)
+  # The module is a shared object linking the static libraries: they must be position-independent
+  # (code built as executables are, the compiler's default PIE, refers to the C and C++ libraries'
+  # data and to thread-local storage in ways a shared object cannot).
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
@@ -56,6 +78,9 @@ if(NOT GMAPONET_PARSERS_ONLY)
   add_subdirectory(study)
   add_subdirectory(delivery)
   add_subdirectory(cli)
+  if(GMAPONET_BUILD_PYTHON)
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(NOT GMAPONET_PARSERS_ONLY)
