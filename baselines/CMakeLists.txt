@@ -1,6 +1,7 @@
 add_library(gmaponet_baselines
   apf.cpp
   astar.cpp
+  jps.cpp
   sipp.cpp
   ompl_benchmark_log.cpp
   ompl_attempt.cpp

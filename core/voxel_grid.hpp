@@ -39,6 +39,9 @@ class VoxelGrid {
   /// True when the cell is blocked or outside the grid.
   bool occupied(const Cell& c) const { return !inBounds(c) || occupancy_[index(c)] != 0; }
   bool occupiedIndex(std::size_t i) const { return occupancy_[i] != 0; }
+  /// The occupancy bytes in index() order (non-zero: blocked), cellCount() of them: for planners
+  /// that keep a derived copy of the grid and must tell whether a grid is the one they hold.
+  const std::uint8_t* occupancyData() const { return occupancy_.data(); }
   void setOccupied(const Cell& c, bool occupied = true);
   std::size_t occupiedCount() const;
 

@@ -1,10 +1,12 @@
 #include "pipeline/planner_factory.hpp"
 
 #include <functional>
+#include <stdexcept>
 #include <utility>
 
 #include "baselines/apf.hpp"
 #include "baselines/astar.hpp"
+#include "baselines/jps.hpp"
 #include "baselines/ompl_planner.hpp"
 #include "core/data_root.hpp"
 #include "core/error.hpp"
@@ -70,6 +72,20 @@ const std::vector<PlannerEntry>& plannerRegistry() {
          s.connectivity = o.connectivity;
          s.time_aware = o.time_aware;
          return std::make_unique<baselines::AStar>(s);
+       },
+       {}},
+      {"jps",
+       "jump point search (static, 2D 8-connected): A*'s lengths, fewer nodes",
+       [](const PlannerOptions& o) {
+         baselines::JpsSettings s;
+         s.connectivity = o.connectivity;
+         s.ignore_movers = !o.time_aware;
+         try {
+           s.validate();
+         } catch (const std::invalid_argument& e) {
+           throw core::InputError("command line", "--connectivity", e.what());
+         }
+         return std::make_unique<baselines::Jps>(s);
        },
        {}},
       {"astar_replan",

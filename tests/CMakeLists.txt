@@ -54,6 +54,7 @@ gmaponet_test_suite(baselines_tests
     baselines/apf_test.cpp
     baselines/astar_movingai_test.cpp
     baselines/astar_test.cpp
+    baselines/jps_test.cpp
     baselines/ompl_benchmark_log_test.cpp
     baselines/ompl_planner_test.cpp
     baselines/timed_path_test.cpp

@@ -33,8 +33,8 @@ TEST(PlannerRegistry, EveryNameIsUniqueAndRunsInAtLeastOneLoop) {
 }
 
 TEST(PlannerRegistry, TheOpenAndClosedLoopListsComeFromTheOneTable) {
-  const std::vector<std::string> open{"astar", "rrtstar",  "informed_rrtstar", "bitstar",
-                                      "apf",   "gmaponet", "gmaponet_shield"};
+  const std::vector<std::string> open{"astar", "jps",      "rrtstar",        "informed_rrtstar",
+                                      "bitstar", "apf",    "gmaponet",       "gmaponet_shield"};
   const std::vector<std::string> closed{"astar_replan", "astar_static", "sipp",           "rrtstar",
                                         "apf",          "gmaponet",     "gmaponet_shield"};
   EXPECT_EQ(plannerNames(), open);
@@ -60,6 +60,19 @@ TEST(PlannerRegistry, APlannerAskedForInTheOtherLoopIsRefusedNamingItsLoop) {
   EXPECT_NE(plan_only.find("only in the open loop"), std::string::npos) << plan_only;
   const std::string unknown = messageOf([] { makePlanner("teleport", {}); });
   EXPECT_NE(unknown.find("unknown planner 'teleport' (choose from astar, "), std::string::npos) << unknown;
+}
+
+// Jump point search plans only: fly refuses it, and a connectivity it does not prune is refused by name.
+TEST(PlannerRegistry, JumpPointSearchIsOpenLoopAndEightConnected) {
+  const std::string fly = messageOf([] { makePilot("jps", {}); });
+  EXPECT_NE(fly.find("only in the open loop"), std::string::npos) << fly;
+  PlannerOptions four;
+  four.connectivity = core::Connectivity::Four;
+  const std::string conn = messageOf([&] { makePlanner("jps", four); });
+  EXPECT_NE(conn.find("--connectivity"), std::string::npos) << conn;
+  PlannerOptions eight;
+  eight.connectivity = core::Connectivity::Eight;
+  EXPECT_EQ(makePlanner("jps", eight)->name(), "jps");
 }
 
 // Without a policy folder both loops load the shipped one (core/data_root.hpp); where the data folder

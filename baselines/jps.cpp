@@ -1,0 +1,368 @@
+#include "baselines/jps.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <stdexcept>
+#include <vector>
+
+namespace gmaponet::baselines {
+
+using core::Cell;
+using core::PlanResult;
+using core::PlanStatus;
+
+void JpsSettings::validate() const {
+  if (connectivity && *connectivity != core::Connectivity::Eight) {
+    throw std::invalid_argument("jps.connectivity must be 8 (jump point search here prunes 2D 8-connected grids), got " +
+                                core::toString(*connectivity));
+  }
+  if (!(time_budget_ms >= 0.0)) throw std::invalid_argument("jps.time_budget_ms must be >= 0");
+}
+
+namespace {
+
+constexpr double kSqrt2 = 1.4142135623730951;
+constexpr int kNoJump = std::numeric_limits<int>::min();
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Lines of a grid as bits, one per cell (1: free): the rows, or the columns of the transposed grid.
+// Each line is padded with kPad blocked cells at both ends, and there is one blocked line before the
+// first and after the last, so that every read a jump makes near the border sees "blocked".
+class BitLines {
+ public:
+  void reset(int lines, int length) {
+    words_ = static_cast<std::size_t>(length + 2 * kPad) / 64 + 2;
+    bits_.assign(words_ * static_cast<std::size_t>(lines + 2), 0);
+  }
+  void setFree(int line, int at) {
+    const std::size_t p = static_cast<std::size_t>(at + kPad);
+    bits_[static_cast<std::size_t>(line + 1) * words_ + (p >> 6)] |= std::uint64_t{1} << (p & 63);
+  }
+  // Cell `at` of `line` (line in [−1, lines], at in [−kPad, length + kPad)).
+  bool free(int line, int at) const {
+    const std::size_t p = static_cast<std::size_t>(at + kPad);
+    return (bits_[static_cast<std::size_t>(line + 1) * words_ + (p >> 6)] >> (p & 63)) & 1u;
+  }
+  // Cells at … at + 63 of `line`, bit i for cell at + i (at ≥ −kPad, at ≤ length + kPad − 64).
+  std::uint64_t window(int line, int at) const {
+    const std::uint64_t* w = bits_.data() + static_cast<std::size_t>(line + 1) * words_;
+    const std::size_t p = static_cast<std::size_t>(at + kPad);
+    const std::size_t i = p >> 6;
+    const unsigned s = static_cast<unsigned>(p & 63);
+    return s == 0 ? w[i] : (w[i] >> s) | (w[i + 1] << (64 - s));
+  }
+
+ private:
+  static constexpr int kPad = 64;
+  std::size_t words_ = 0;
+  std::vector<std::uint64_t> bits_;
+};
+
+// The straight jump along `line` from position `at` (exclusive) in direction dir (+1 or −1): the first
+// position that is a jump point, or kNoJump when a blocked cell comes first. A jump point is the goal
+// (`goal_at` when the goal lies on this line, else kNoJump) or a free cell with a forced neighbour: a
+// side cell that is free while the side cell one step back is blocked (no corner cutting: the parent
+// cannot reach that side cell diagonally). 64 cells per step.
+int scan(const BitLines& g, int line, int at, int dir, int goal_at) {
+  const bool has_goal = goal_at != kNoJump;
+  if (dir > 0) {
+    for (int x0 = at + 1;; x0 += 64) {
+      const std::uint64_t blocked = ~g.window(line, x0);
+      const std::uint64_t a = g.window(line - 1, x0) & ~g.window(line - 1, x0 - 1);
+      const std::uint64_t b = g.window(line + 1, x0) & ~g.window(line + 1, x0 - 1);
+      std::uint64_t stop = a | b;
+      if (has_goal && goal_at >= x0 && goal_at - x0 < 64) stop |= std::uint64_t{1} << (goal_at - x0);
+      if (blocked | stop) {
+        const int kb = blocked ? __builtin_ctzll(blocked) : 64;
+        const int ks = stop ? __builtin_ctzll(stop) : 64;
+        return ks < kb ? x0 + ks : kNoJump;
+      }
+    }
+  }
+  for (int x0 = at - 1;; x0 -= 64) {
+    const int base = x0 - 63;  // bit 63 is x0, bit 63 − k is x0 − k
+    const std::uint64_t blocked = ~g.window(line, base);
+    const std::uint64_t a = g.window(line - 1, base) & ~g.window(line - 1, base + 1);
+    const std::uint64_t b = g.window(line + 1, base) & ~g.window(line + 1, base + 1);
+    std::uint64_t stop = a | b;
+    if (has_goal && goal_at <= x0 && x0 - goal_at < 64) stop |= std::uint64_t{1} << (goal_at - base);
+    if (blocked | stop) {
+      const int kb = blocked ? __builtin_clzll(blocked) : 64;
+      const int ks = stop ? __builtin_clzll(stop) : 64;
+      return ks < kb ? x0 - ks : kNoJump;
+    }
+  }
+}
+
+struct OpenEntry {
+  double f;
+  double g;
+  std::uint32_t cell;
+};
+
+// Min-heap on f, ties broken towards larger g.
+struct OpenLess {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const { return a.f > b.f || (a.f == b.f && a.g < b.g); }
+};
+
+inline double octile(int ax, int ay, int bx, int by) {
+  const int dx = std::abs(ax - bx);
+  const int dy = std::abs(ay - by);
+  return dx < dy ? kSqrt2 * dx + (dy - dx) : kSqrt2 * dy + (dx - dy);
+}
+
+inline int sign(int v) { return (v > 0) - (v < 0); }
+
+struct Free {
+  void operator()(void* p) const { std::free(p); }
+};
+
+}  // namespace
+
+struct Jps::Memory {
+  // The packed grid and the occupancy it was built from (to recognise the same grid next time).
+  BitLines rows;
+  BitLines cols;
+  std::vector<std::uint8_t> source;
+  int nx = -1;
+  int ny = -1;
+  // Node memory over every cell, reused between queries: g, the parent jump point and a stamp (the
+  // generation: open; generation + 1: closed; below: not seen by this query).
+  std::unique_ptr<double[], Free> g;
+  std::unique_ptr<std::uint32_t[], Free> parent;
+  std::unique_ptr<std::uint32_t[], Free> stamp;
+  std::size_t size = 0;
+  std::uint32_t generation = 0;
+  std::vector<OpenEntry> open;
+
+  void assignGrid(const core::VoxelGrid& grid) {
+    const std::size_t n = grid.cellCount();
+    const std::uint8_t* occ = grid.occupancyData();
+    if (grid.nx() == nx && grid.ny() == ny && source.size() == n && std::memcmp(source.data(), occ, n) == 0) return;
+    nx = grid.nx();
+    ny = grid.ny();
+    source.assign(occ, occ + n);
+    rows.reset(ny, nx);
+    cols.reset(nx, ny);
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        if (!occ[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)]) {
+          rows.setFree(y, x);
+          cols.setFree(x, y);
+        }
+  }
+
+  void resetNodes(std::size_t n) {
+    if (n != size) {
+      g.reset(static_cast<double*>(std::malloc(n * sizeof(double))));
+      parent.reset(static_cast<std::uint32_t*>(std::malloc(n * sizeof(std::uint32_t))));
+      stamp.reset(static_cast<std::uint32_t*>(std::calloc(n, sizeof(std::uint32_t))));
+      if (!g || !parent || !stamp) throw std::bad_alloc();
+      size = n;
+      generation = 0;
+    }
+    generation += 2;
+    if (generation == 0 || generation == 1) {  // wrapped after 2^31 queries
+      std::memset(stamp.get(), 0, n * sizeof(std::uint32_t));
+      generation = 2;
+    }
+    open.clear();
+  }
+  double gOf(std::uint32_t c) const { return stamp[c] >= generation ? g[c] : kInf; }
+  bool closed(std::uint32_t c) const { return stamp[c] == generation + 1; }
+
+  // A* over jump points (Harabor & Grastien 2011, Algorithm 1) on the packed grid.
+  PlanResult search(const core::VoxelGrid& grid, const core::PlanQuery& query, const JpsSettings& settings);
+};
+
+Jps::Jps(JpsSettings settings) : settings_(settings), memory_(std::make_unique<Memory>()) { settings_.validate(); }
+Jps::~Jps() = default;
+Jps::Jps(Jps&&) noexcept = default;
+Jps& Jps::operator=(Jps&&) noexcept = default;
+
+PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuery& query,
+                               const JpsSettings& settings) {
+  Memory& m = *this;
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  const int nx = grid.nx();
+  const int gx = query.goal.x;
+  const int gy = query.goal.y;
+  const BitLines& rows = m.rows;
+  const BitLines& cols = m.cols;
+  auto free = [&](int x, int y) { return rows.free(y, x); };
+  auto index = [nx](int x, int y) { return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(nx) + static_cast<std::uint32_t>(x); };
+
+  // Diagonal jump from (x, y): steps while the diagonal move is legal (both cells beside it and the
+  // target free) and stops at the goal or at a cell from which a straight jump along either component
+  // finds a jump point. A diagonal step has no forced neighbour under the no-corner-cutting rule.
+  auto jumpDiagonal = [&](int& x, int& y, int dx, int dy) {
+    for (;;) {
+      if (!free(x + dx, y) || !free(x, y + dy) || !free(x + dx, y + dy)) return false;
+      x += dx;
+      y += dy;
+      if (x == gx && y == gy) return true;
+      if (scan(rows, y, x, dx, y == gy ? gx : kNoJump) != kNoJump) return true;
+      if (scan(cols, x, y, dy, x == gx ? gy : kNoJump) != kNoJump) return true;
+    }
+  };
+
+  PlanResult result;
+  m.resetNodes(grid.cellCount());
+  const std::uint32_t start = index(query.start.x, query.start.y);
+  const std::uint32_t goal = index(gx, gy);
+  m.stamp[start] = m.generation;
+  m.g[start] = 0.0;
+  m.parent[start] = kNone;
+  m.open.push_back({octile(query.start.x, query.start.y, gx, gy), 0.0, start});
+  std::uint64_t expansions = 0;
+  std::uint64_t generated = 1;
+  bool found = false;
+
+  while (!m.open.empty()) {
+    std::pop_heap(m.open.begin(), m.open.end(), OpenLess{});
+    const OpenEntry top = m.open.back();
+    m.open.pop_back();
+    if (m.closed(top.cell) || top.g > m.g[top.cell]) continue;  // stale entry
+    m.stamp[top.cell] = m.generation + 1;
+    if (top.cell == goal) {
+      found = true;
+      break;
+    }
+    ++expansions;
+    if ((expansions & 1023u) == 0) {
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t_start).count();
+      if ((settings.max_expansions && expansions >= settings.max_expansions) ||
+          (settings.time_budget_ms > 0.0 && ms > settings.time_budget_ms)) {
+        result.status = PlanStatus::Timeout;
+        result.message = "search budget exhausted after " + std::to_string(expansions) + " expansions";
+        break;
+      }
+    }
+    const int x = static_cast<int>(top.cell % static_cast<std::uint32_t>(nx));
+    const int y = static_cast<int>(top.cell / static_cast<std::uint32_t>(nx));
+    auto push = [&](int jx, int jy) {
+      const std::uint32_t j = index(jx, jy);
+      const int ax = std::abs(jx - x);
+      const int ay = std::abs(jy - y);
+      const double g = top.g + (ax == ay ? kSqrt2 * ax : static_cast<double>(ax + ay));  // one straight or diagonal run
+      if (m.closed(j) || g >= m.gOf(j)) return;
+      m.stamp[j] = m.generation;
+      m.g[j] = g;
+      m.parent[j] = top.cell;
+      m.open.push_back({g + octile(jx, jy, gx, gy), g, j});
+      std::push_heap(m.open.begin(), m.open.end(), OpenLess{});
+      ++generated;
+    };
+    auto jump = [&](int dx, int dy) {
+      if (dx != 0 && dy != 0) {
+        int jx = x;
+        int jy = y;
+        if (jumpDiagonal(jx, jy, dx, dy)) push(jx, jy);
+      } else if (dx != 0) {
+        const int jx = scan(rows, y, x, dx, y == gy ? gx : kNoJump);
+        if (jx != kNoJump) push(jx, y);
+      } else {
+        const int jy = scan(cols, x, y, dy, x == gx ? gy : kNoJump);
+        if (jy != kNoJump) push(x, jy);
+      }
+    };
+    const std::uint32_t p = m.parent[top.cell];
+    if (p == kNone) {  // the start: every direction
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx != 0 || dy != 0) jump(dx, dy);
+      continue;
+    }
+    const int dx = sign(x - static_cast<int>(p % static_cast<std::uint32_t>(nx)));
+    const int dy = sign(y - static_cast<int>(p / static_cast<std::uint32_t>(nx)));
+    if (dx != 0 && dy != 0) {  // diagonal: the two components and the diagonal itself
+      jump(dx, 0);
+      jump(0, dy);
+      jump(dx, dy);
+    } else if (dx != 0) {  // horizontal: straight on, and each forced side with its diagonal
+      jump(dx, 0);
+      for (int s = -1; s <= 1; s += 2)
+        if (free(x, y + s) && !free(x - dx, y + s)) {
+          jump(0, s);
+          jump(dx, s);
+        }
+    } else {  // vertical
+      jump(0, dy);
+      for (int s = -1; s <= 1; s += 2)
+        if (free(x + s, y) && !free(x + s, y - dy)) {
+          jump(s, 0);
+          jump(s, dy);
+        }
+    }
+  }
+
+  result.counters["expansions"] = static_cast<double>(expansions);
+  result.counters["generated"] = static_cast<double>(generated);
+  if (!found) {
+    if (result.status != PlanStatus::Timeout) {
+      result.status = PlanStatus::NoPath;
+      result.message = "goal not reachable from start";
+    }
+    return result;
+  }
+  // The jump points back to the start, then every cell between them (one per move).
+  std::vector<std::uint32_t> jumps;
+  for (std::uint32_t k = goal; k != kNone; k = m.parent[k]) jumps.push_back(k);
+  std::vector<Cell> cells;
+  const int z = query.start.z;
+  cells.push_back({query.start.x, query.start.y, z});
+  for (auto it = jumps.rbegin() + 1; it != jumps.rend(); ++it) {
+    const int tx = static_cast<int>(*it % static_cast<std::uint32_t>(nx));
+    const int ty = static_cast<int>(*it / static_cast<std::uint32_t>(nx));
+    Cell c = cells.back();
+    const int sx = sign(tx - c.x);
+    const int sy = sign(ty - c.y);
+    while (c.x != tx || c.y != ty) {
+      c.x += sx;
+      c.y += sy;
+      cells.push_back(c);
+    }
+  }
+  result.status = PlanStatus::Success;
+  result.length_m = m.g[goal] * grid.cellSize();
+  for (std::size_t i : core::turnIndices(cells)) result.waypoints_m.push_back(grid.center(cells[i]));
+  result.cells = std::move(cells);
+  return result;
+}
+
+PlanResult Jps::plan(const core::World& world, const core::PlanQuery& query) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult result;
+  std::string why;
+  const core::VoxelGrid& grid = world.grid();
+  const PlanStatus ends = core::checkQueryEnds(world, query, &why);
+  if (ends != PlanStatus::Success) {
+    result.status = ends;
+    result.message = why;
+  } else if (!grid.is2D()) {
+    result.status = PlanStatus::Failed;
+    result.message =
+        "jps searches 2D 8-connected grids; this world is 3D (26-connected jump point search is not implemented: "
+        "use astar)";
+  } else if (world.hasMovers() && !settings_.ignore_movers) {
+    result.status = PlanStatus::Failed;
+    result.message = "jps is a static planner and this world has moving obstacles (use astar, or ignore the movers)";
+  } else if (grid.cellCount() >= kNone) {
+    result.status = PlanStatus::Failed;
+    result.message = "jps indexes cells with 32 bits; this grid has " + std::to_string(grid.cellCount()) + " cells";
+  } else {
+    memory_->assignGrid(grid);
+    result = memory_->search(grid, query, settings_);
+  }
+  result.planning_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace gmaponet::baselines
