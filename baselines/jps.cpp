@@ -49,6 +49,24 @@ class BitLines {
     const std::size_t p = static_cast<std::size_t>(at + kPad);
     return (bits_[static_cast<std::size_t>(line + 1) * words_ + (p >> 6)] >> (p & 63)) & 1u;
   }
+  // The forced-neighbour lines of `free` for a straight step in direction dir (+1 or −1): bit p of
+  // line l is set when a side line (l − 1 or l + 1) is free at p and blocked at p − dir.
+  void forcedFrom(const BitLines& free, int dir) {
+    words_ = free.words_;
+    const std::size_t lines = free.bits_.size() / words_;
+    bits_.assign(free.bits_.size(), 0);
+    for (std::size_t l = 1; l + 1 < lines; ++l)
+      for (int side : {-1, 1}) {
+        const std::uint64_t* w = free.bits_.data() + (l + static_cast<std::size_t>(side)) * words_;
+        std::uint64_t* out = bits_.data() + l * words_;
+        for (std::size_t i = 0; i < words_; ++i) {
+          const std::uint64_t before = i > 0 ? w[i - 1] : 0;
+          const std::uint64_t after = i + 1 < words_ ? w[i + 1] : 0;
+          const std::uint64_t back = dir > 0 ? (w[i] << 1) | (before >> 63) : (w[i] >> 1) | (after << 63);
+          out[i] |= w[i] & ~back;
+        }
+      }
+  }
   // Cells at … at + 63 of `line`, bit i for cell at + i (at ≥ −kPad, at ≤ length + kPad − 64).
   std::uint64_t window(int line, int at) const {
     const std::uint64_t* w = bits_.data() + static_cast<std::size_t>(line + 1) * words_;
@@ -64,19 +82,25 @@ class BitLines {
   std::vector<std::uint64_t> bits_;
 };
 
+// One direction of the packed grid (its rows, or its columns): the free cells and, per direction of
+// travel, the cells with a forced neighbour.
+struct PackedLines {
+  BitLines free;
+  BitLines ahead;   ///< forced when travelling towards higher positions
+  BitLines behind;  ///< forced when travelling towards lower positions
+};
+
 // The straight jump along `line` from position `at` (exclusive) in direction dir (+1 or −1): the first
 // position that is a jump point, or kNoJump when a blocked cell comes first. A jump point is the goal
 // (`goal_at` when the goal lies on this line, else kNoJump) or a free cell with a forced neighbour: a
 // side cell that is free while the side cell one step back is blocked (no corner cutting: the parent
 // cannot reach that side cell diagonally). 64 cells per step.
-int scan(const BitLines& g, int line, int at, int dir, int goal_at) {
+int scan(const PackedLines& g, int line, int at, int dir, int goal_at) {
   const bool has_goal = goal_at != kNoJump;
   if (dir > 0) {
     for (int x0 = at + 1;; x0 += 64) {
-      const std::uint64_t blocked = ~g.window(line, x0);
-      const std::uint64_t a = g.window(line - 1, x0) & ~g.window(line - 1, x0 - 1);
-      const std::uint64_t b = g.window(line + 1, x0) & ~g.window(line + 1, x0 - 1);
-      std::uint64_t stop = a | b;
+      const std::uint64_t blocked = ~g.free.window(line, x0);
+      std::uint64_t stop = g.ahead.window(line, x0);
       if (has_goal && goal_at >= x0 && goal_at - x0 < 64) stop |= std::uint64_t{1} << (goal_at - x0);
       if (blocked | stop) {
         const int kb = blocked ? __builtin_ctzll(blocked) : 64;
@@ -87,10 +111,8 @@ int scan(const BitLines& g, int line, int at, int dir, int goal_at) {
   }
   for (int x0 = at - 1;; x0 -= 64) {
     const int base = x0 - 63;  // bit 63 is x0, bit 63 − k is x0 − k
-    const std::uint64_t blocked = ~g.window(line, base);
-    const std::uint64_t a = g.window(line - 1, base) & ~g.window(line - 1, base + 1);
-    const std::uint64_t b = g.window(line + 1, base) & ~g.window(line + 1, base + 1);
-    std::uint64_t stop = a | b;
+    const std::uint64_t blocked = ~g.free.window(line, base);
+    std::uint64_t stop = g.behind.window(line, base);
     if (has_goal && goal_at <= x0 && x0 - goal_at < 64) stop |= std::uint64_t{1} << (goal_at - base);
     if (blocked | stop) {
       const int kb = blocked ? __builtin_clzll(blocked) : 64;
@@ -127,8 +149,8 @@ struct Free {
 
 struct Jps::Memory {
   // The packed grid and the occupancy it was built from (to recognise the same grid next time).
-  BitLines rows;
-  BitLines cols;
+  PackedLines rows;
+  PackedLines cols;
   std::vector<std::uint8_t> source;
   int nx = -1;
   int ny = -1;
@@ -140,6 +162,7 @@ struct Jps::Memory {
   std::size_t size = 0;
   std::uint32_t generation = 0;
   std::vector<OpenEntry> open;
+  std::vector<std::uint32_t> jumps;  // the last path's jump points, start first
 
   void assignGrid(const core::VoxelGrid& grid) {
     const std::size_t n = grid.cellCount();
@@ -148,14 +171,18 @@ struct Jps::Memory {
     nx = grid.nx();
     ny = grid.ny();
     source.assign(occ, occ + n);
-    rows.reset(ny, nx);
-    cols.reset(nx, ny);
+    rows.free.reset(ny, nx);
+    cols.free.reset(nx, ny);
     for (int y = 0; y < ny; ++y)
       for (int x = 0; x < nx; ++x)
         if (!occ[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x)]) {
-          rows.setFree(y, x);
-          cols.setFree(x, y);
+          rows.free.setFree(y, x);
+          cols.free.setFree(x, y);
         }
+    for (PackedLines* lines : {&rows, &cols}) {
+      lines->ahead.forcedFrom(lines->free, 1);
+      lines->behind.forcedFrom(lines->free, -1);
+    }
   }
 
   void resetNodes(std::size_t n) {
@@ -194,9 +221,9 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
   const int nx = grid.nx();
   const int gx = query.goal.x;
   const int gy = query.goal.y;
-  const BitLines& rows = m.rows;
-  const BitLines& cols = m.cols;
-  auto free = [&](int x, int y) { return rows.free(y, x); };
+  const PackedLines& rows = m.rows;
+  const PackedLines& cols = m.cols;
+  auto free = [&](int x, int y) { return rows.free.free(y, x); };
   auto index = [nx](int x, int y) { return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(nx) + static_cast<std::uint32_t>(x); };
 
   // Diagonal jump from (x, y): steps while the diagonal move is legal (both cells beside it and the
@@ -312,27 +339,46 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
     }
     return result;
   }
-  // The jump points back to the start, then every cell between them (one per move).
-  std::vector<std::uint32_t> jumps;
+  // The jump points back to the start, then every cell between them (one per move). Runs between
+  // jump points are straight or diagonal, so the path turns only at jump points: the waypoints (start,
+  // turns, goal, as core::turnIndices gives them) come from the jump points directly.
+  std::vector<std::uint32_t>& jumps = m.jumps;
+  jumps.clear();
   for (std::uint32_t k = goal; k != kNone; k = m.parent[k]) jumps.push_back(k);
+  std::reverse(jumps.begin(), jumps.end());
+  auto cellAt = [nx, z = query.start.z](std::uint32_t k) {
+    return Cell{static_cast<int>(k % static_cast<std::uint32_t>(nx)), static_cast<int>(k / static_cast<std::uint32_t>(nx)), z};
+  };
+  std::size_t moves = 0;
+  for (std::size_t i = 1; i < jumps.size(); ++i) {
+    const Cell a = cellAt(jumps[i - 1]);
+    const Cell b = cellAt(jumps[i]);
+    moves += static_cast<std::size_t>(std::max(std::abs(b.x - a.x), std::abs(b.y - a.y)));
+  }
   std::vector<Cell> cells;
-  const int z = query.start.z;
-  cells.push_back({query.start.x, query.start.y, z});
-  for (auto it = jumps.rbegin() + 1; it != jumps.rend(); ++it) {
-    const int tx = static_cast<int>(*it % static_cast<std::uint32_t>(nx));
-    const int ty = static_cast<int>(*it / static_cast<std::uint32_t>(nx));
+  cells.reserve(moves + 1);
+  cells.push_back(cellAt(jumps.front()));
+  result.waypoints_m.reserve(jumps.size());
+  result.waypoints_m.push_back(grid.center(cells.front()));
+  int last_sx = 0;
+  int last_sy = 0;
+  for (std::size_t i = 1; i < jumps.size(); ++i) {
+    const Cell t = cellAt(jumps[i]);
     Cell c = cells.back();
-    const int sx = sign(tx - c.x);
-    const int sy = sign(ty - c.y);
-    while (c.x != tx || c.y != ty) {
+    const int sx = sign(t.x - c.x);
+    const int sy = sign(t.y - c.y);
+    if (i > 1 && (sx != last_sx || sy != last_sy)) result.waypoints_m.push_back(grid.center(c));  // a turn
+    last_sx = sx;
+    last_sy = sy;
+    while (c.x != t.x || c.y != t.y) {
       c.x += sx;
       c.y += sy;
       cells.push_back(c);
     }
   }
+  if (cells.size() > 1) result.waypoints_m.push_back(grid.center(cells.back()));
   result.status = PlanStatus::Success;
   result.length_m = m.g[goal] * grid.cellSize();
-  for (std::size_t i : core::turnIndices(cells)) result.waypoints_m.push_back(grid.center(cells[i]));
   result.cells = std::move(cells);
   return result;
 }

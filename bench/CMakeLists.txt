@@ -19,3 +19,9 @@ gmaponet_warnings(bench_rl)
 add_executable(bench_ompl ompl_bench.cpp)
 target_link_libraries(bench_ompl PRIVATE gmaponet::pipeline CLI11::CLI11)
 gmaponet_warnings(bench_ompl)
+
+# `cmake --build build --target bench_jps && build/bench/bench_jps --scen data/movingai/2d/den312d.map.scen`:
+# jump point search against A* (CPU time per query, equal lengths) on Moving AI problems.
+add_executable(bench_jps jps_bench.cpp)
+target_link_libraries(bench_jps PRIVATE gmaponet::baselines CLI11::CLI11)
+gmaponet_warnings(bench_jps)

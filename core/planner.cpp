@@ -19,9 +19,11 @@ std::string toString(PlanStatus status) {
 namespace {
 
 std::string describeEnd(const World& world, const Cell& c, double t) {
+  const bool outside = !world.grid().inBounds(c);
+  if (!outside && world.staticFree(c) && !world.movingOccupied(c, t)) return {};  // no text for a good end
   std::ostringstream os;
   os << "cell " << c;
-  if (!world.grid().inBounds(c)) {
+  if (outside) {
     os << " is outside the " << world.grid().nx() << "x" << world.grid().ny() << "x" << world.grid().nz() << " map";
   } else if (!world.staticFree(c)) {
     os << " is inside an obstacle";

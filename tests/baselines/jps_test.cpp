@@ -49,6 +49,13 @@ void expectLegalPath(const core::World& world, const core::PlanQuery& q, const c
     length += move->length_cells;
   }
   EXPECT_NEAR(length * world.cellSize(), r.length_m, 1e-9 * (1.0 + r.length_m)) << where;
+  // The waypoints are the path's start, turns and goal, as for every grid planner.
+  EXPECT_EQ(r.waypoints_m, core::cellCenters(world.grid(), [&] {
+              std::vector<Cell> turns;
+              for (std::size_t i : core::turnIndices(r.cells)) turns.push_back(r.cells[i]);
+              return turns;
+            }()))
+      << where;
 }
 
 // JPS and A* agree on status and length (relative 1e-12); returns the number of solved problems.
