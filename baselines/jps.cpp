@@ -355,25 +355,27 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
     const Cell b = cellAt(jumps[i]);
     moves += static_cast<std::size_t>(std::max(std::abs(b.x - a.x), std::abs(b.y - a.y)));
   }
-  std::vector<Cell> cells;
-  cells.reserve(moves + 1);
-  cells.push_back(cellAt(jumps.front()));
+  std::vector<Cell> cells(moves + 1);
+  cells[0] = cellAt(jumps.front());
   result.waypoints_m.reserve(jumps.size());
-  result.waypoints_m.push_back(grid.center(cells.front()));
+  result.waypoints_m.push_back(grid.center(cells[0]));
+  std::size_t n = 0;  // index of the last cell written
   int last_sx = 0;
   int last_sy = 0;
   for (std::size_t i = 1; i < jumps.size(); ++i) {
     const Cell t = cellAt(jumps[i]);
-    Cell c = cells.back();
-    const int sx = sign(t.x - c.x);
-    const int sy = sign(t.y - c.y);
-    if (i > 1 && (sx != last_sx || sy != last_sy)) result.waypoints_m.push_back(grid.center(c));  // a turn
+    const Cell from = cells[n];
+    const int sx = sign(t.x - from.x);
+    const int sy = sign(t.y - from.y);
+    if (i > 1 && (sx != last_sx || sy != last_sy)) result.waypoints_m.push_back(grid.center(from));  // a turn
     last_sx = sx;
     last_sy = sy;
-    while (c.x != t.x || c.y != t.y) {
-      c.x += sx;
-      c.y += sy;
-      cells.push_back(c);
+    const int run = std::max(std::abs(t.x - from.x), std::abs(t.y - from.y));
+    for (int k = 1; k <= run; ++k) {
+      Cell& c = cells[++n];
+      c.x = from.x + k * sx;
+      c.y = from.y + k * sy;
+      c.z = from.z;
     }
   }
   if (cells.size() > 1) result.waypoints_m.push_back(grid.center(cells.back()));
