@@ -24,6 +24,8 @@ packages=(
   # products ~15x slower than OpenBLAS. The OpenMP build honours torch::set_num_threads.
   libopenblas0-openmp
   python3 python3-matplotlib
+  # bench/peers/peers.sh: networkx's A*, one of the peers of the planner comparison.
+  python3-networkx
   # The libFuzzer targets of fuzz/ (fuzz/run.sh, scripts/sanitize.sh): clang with its runtime.
   clang-14 libclang-rt-14-dev
   # Sharded sweeps (scripts/slurm/, scripts/parallel/): a single-node Slurm on localhost for the

@@ -196,6 +196,14 @@ if(TARGET gmaponet)
   endforeach()
 endif()
 
+# The peers' length check (bench/peers/compare.py) with planted mismatches, and the peer script
+# skipping cleanly where no peer is installed (no network, no peer needed).
+if(TARGET bench_jps)
+  add_test(NAME PeersScript.LengthCheckFailsOnAPlantedMismatch
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/peers_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bench_jps>)
+  set_tests_properties(PeersScript.LengthCheckFailsOnAPlantedMismatch PROPERTIES TIMEOUT 60)
+endif()
+
 # The .deb of this build tree (scripts/package.sh: cpack -G DEB into a folder of the build tree, then
 # its control fields and files checked; about 10 s on a built tree).
 if(TARGET gmaponet)

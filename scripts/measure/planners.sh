@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# The tables of docs/results/planners.md: A* speed (bench_astar), the benchmark planners on the
-# built-in scenarios and A1.3dmap, the RRT* family before / after its levers (bench_ompl), the
-# shipped policy on unseen maps (eval), against the benchmark planners (bench), the safety shield,
-# and decision times (bench_rl). Hours in full; QUICK=1 runs a seeded miniature of each table.
+# The tables of docs/results/planners.md: A* speed (bench_astar), JPS against A* (bench_jps), the
+# benchmark planners on the built-in scenarios and A1.3dmap, the RRT* family before / after its levers
+# (bench_ompl), the shipped policy on unseen maps (eval), against the benchmark planners (bench), the
+# safety shield, and decision times (bench_rl). Hours in full; QUICK=1 runs a seeded miniature of each
+# table.
 #
 #   scripts/measure/planners.sh [--quick] OUT_DIR
 #
-# Writes OUT_DIR/{astar-speed,planners-builtin,ompl-levers,policy-eval,policy-vs-planners,shield,
-# decision-speed}.{csv,md}; see scripts/measure/lib.sh for GMAPONET, BENCH_DIR, RUNNER.
+# Writes OUT_DIR/{astar-speed,jps-speed,peers,planners-builtin,ompl-levers,policy-eval,
+# policy-vs-planners,shield,decision-speed}.{csv,md} (peers only where a peer is installed); see scripts/measure/lib.sh for GMAPONET, BENCH_DIR, RUNNER.
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -23,6 +24,33 @@ filter=.
 ((quick)) && filter=den312d
 cpu_run "$raw/astar.json" "$astar_bench" --benchmark_filter="$filter" --benchmark_format=json
 table astar-speed "$raw/astar.json"
+
+# Jump point search against A*: every problem of the 2D Moving AI maps data/ holds among den312d,
+# lak303d, brc202d and arena; thread CPU time, alternating rounds, every length checked equal.
+jps_bench=$(bench_exe bench_jps)
+rounds=10
+((quick)) && rounds=1
+scens=()
+for m in den312d lak303d brc202d arena; do
+  if [[ -f data/movingai/2d/$m.map.scen ]]; then scens+=(--scen "data/movingai/2d/$m.map.scen"); fi
+done
+cpu_run "$raw/jps.txt" "$jps_bench" "${scens[@]}" --rounds "$rounds" --out "$raw/jps.csv" \
+  --problems-out "$raw/jps-problems.csv"
+table jps-speed "$raw/jps.csv"
+
+# The peers on the same problems (bench/peers/peers.sh: PathFinding.js from npm, networkx from
+# Debian; each left out with a message where absent, and no table without any): OUT/peers.md. Quick
+# mode: one round on arena, and no npm install (PathFinding.js only where it is installed already).
+peer_rounds=5 install=1
+((quick)) && peer_rounds=1 install=0 scens=(--scen data/movingai/2d/arena.map.scen)
+peer_scens=()
+for ((i = 1; i < ${#scens[@]}; i += 2)); do peer_scens+=("${scens[i]}"); done
+cpu_run "$raw/peers.txt" env BENCH_JPS="$jps_bench" PEERS_DIR="$(dirname "$bench_dir")/peers" PEERS_INSTALL=$install \
+  bash bench/peers/peers.sh --rounds "$peer_rounds" "$raw/peers" "${peer_scens[@]}"
+if [[ -f $raw/peers/peers.md ]]; then
+  cp "$raw/peers/peers.md" "$raw/peers/peers.csv" "$out/"
+  echo "$measure_name: table peers written to $out" >&2
+fi
 
 # Benchmark planners on the built-ins and A1 (10 seeded runs each; 20 A1 problems).
 problems=20 repeats=10 budget=()

@@ -22,7 +22,7 @@ import tables_planners as planners  # noqa: E402
 import tables_trajectory as trajectory  # noqa: E402
 
 TABLES = {
-    "astar-speed": planners.astar_speed, "planners-builtin": planners.planners_builtin,
+    "astar-speed": planners.astar_speed, "jps-speed": planners.jps_speed, "planners-builtin": planners.planners_builtin,
     "ompl-levers": planners.ompl_levers, "policy-vs-planners": planners.policy_vs_planners,
     "policy-eval": planners.policy_eval, "shield": planners.shield, "decision-speed": planners.decision_speed,
     "smoother-sizes": trajectory.smoother_sizes, "nlopt-scaling": trajectory.nlopt_scaling,

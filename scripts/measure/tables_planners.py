@@ -28,6 +28,28 @@ def astar_speed(out, bench_json):
            "mean_cpu_ms_per_query"], extra)
 
 
+def jps_speed(out, bench_csv):
+    """bench_jps --out CSV: one row per map (medians over problems of per-problem CPU-time minima)."""
+    import csv
+    try:
+        with open(bench_csv, newline="") as f:
+            lines = list(csv.DictReader(f))
+    except OSError as e:
+        raise InputError(f"{bench_csv}: {e.strerror}")
+    if not lines:
+        raise InputError(f"{bench_csv}: no map line")
+    rows, extra = [], []
+    for r in lines:
+        a, j = float(r["astar_median_us"]), float(r["jps_median_us"])
+        ratio = float(r["ratio_jps_over_astar"])
+        rows.append([r["map"].removesuffix(".map"), r["problems"], f"{sig(a)} µs", f"{sig(j)} µs", sig(ratio),
+                     f"{sig(1.0 / ratio) if ratio > 0 else '—'}×", r["mismatches"]])
+        extra.append([r["rounds"], r["inner"], a, j, ratio])
+    write(out, "jps-speed", ["map", "problems", "A* median query", "JPS median query", "JPS / A*", "speed-up",
+                             "length mismatches"], rows,
+          ["rounds", "inner", "astar_median_us", "jps_median_us", "ratio_jps_over_astar"], extra)
+
+
 PLANNER_NAMES = {"astar": "A* (exact)", "rrtstar": "RRT*", "informed_rrtstar": "Informed RRT*", "bitstar": "BIT*",
                  "apf": "APF", "gmaponet": "G-MAPONet (shipped policy)",
                  "gmaponet_shield": "G-MAPONet + safety shield (`gmaponet_shield`)"}

@@ -18,6 +18,7 @@ case $area in
   planners)
     need_bench=1
     tables=("astar-speed.md|| map | problems | median query | mean query | expanded nodes / s |"
+      "jps-speed.md|| map | problems | A* median query | JPS median query | JPS / A* | speed-up | length mismatches |"
       "planners-builtin.md|| planner | paper-3d: success, ratio, time | paper-flight | A1.3dmap ("
       "ompl-levers.md|| map | planner | success before → after | first md / mean ms, before → after |"
       "policy-eval.md|| evaluation maps (density 0.2) | success | collisions | SPL | mean steps |"
