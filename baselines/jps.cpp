@@ -163,6 +163,11 @@ struct Jps::Memory {
   std::uint32_t generation = 0;
   std::vector<OpenEntry> open;
   std::vector<std::uint32_t> jumps;  // the last path's jump points, start first
+  // Per cell and straight direction (+x, −x, +y, −y), the result of the straight jump from it without
+  // a goal: d > 0, a jump point d cells on; d < 0, the first blocked cell −d cells on and no jump
+  // point before it. Built with the packed grid when both sides are below 32767 cells (else empty,
+  // and the jumps scan the bit lines).
+  std::vector<std::int16_t> run[4];
 
   void assignGrid(const core::VoxelGrid& grid) {
     const std::size_t n = grid.cellCount();
@@ -182,6 +187,46 @@ struct Jps::Memory {
     for (PackedLines* lines : {&rows, &cols}) {
       lines->ahead.forcedFrom(lines->free, 1);
       lines->behind.forcedFrom(lines->free, -1);
+    }
+    buildRuns();
+  }
+
+  // The straight jumps of every cell, from the far end of each line backwards (the jump from a cell
+  // is the next cell's, one longer, unless the next cell is blocked or itself a jump point).
+  void buildRuns() {
+    constexpr int kMaxSide = 32767;
+    for (auto& r : run) r.clear();
+    if (nx >= kMaxSide || ny >= kMaxSide) return;
+    for (auto& r : run) r.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), 0);
+    auto at = [this](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x); };
+    auto step = [](bool blocked, bool forced, std::int16_t next) -> std::int16_t {
+      if (blocked) return -1;
+      if (forced) return 1;
+      return static_cast<std::int16_t>(next > 0 ? next + 1 : next - 1);
+    };
+    for (int y = 0; y < ny; ++y) {
+      for (int x = nx - 1; x >= 0; --x) {  // +x: the cell ahead is x + 1
+        const bool edge = x + 1 >= nx;
+        run[0][at(x, y)] = step(edge || !rows.free.free(y, x + 1), !edge && rows.ahead.free(y, x + 1),
+                                edge ? std::int16_t{-1} : run[0][at(x + 1, y)]);
+      }
+      for (int x = 0; x < nx; ++x) {  // −x
+        const bool edge = x == 0;
+        run[1][at(x, y)] = step(edge || !rows.free.free(y, x - 1), !edge && rows.behind.free(y, x - 1),
+                                edge ? std::int16_t{-1} : run[1][at(x - 1, y)]);
+      }
+    }
+    for (int x = 0; x < nx; ++x) {
+      for (int y = ny - 1; y >= 0; --y) {  // +y
+        const bool edge = y + 1 >= ny;
+        run[2][at(x, y)] = step(edge || !cols.free.free(x, y + 1), !edge && cols.ahead.free(x, y + 1),
+                                edge ? std::int16_t{-1} : run[2][at(x, y + 1)]);
+      }
+      for (int y = 0; y < ny; ++y) {  // −y
+        const bool edge = y == 0;
+        run[3][at(x, y)] = step(edge || !cols.free.free(x, y - 1), !edge && cols.behind.free(x, y - 1),
+                                edge ? std::int16_t{-1} : run[3][at(x, y - 1)]);
+      }
     }
   }
 
@@ -226,6 +271,25 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
   auto free = [&](int x, int y) { return rows.free.free(y, x); };
   auto index = [nx](int x, int y) { return static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(nx) + static_cast<std::uint32_t>(x); };
 
+  // Straight jumps from (x, y): the position of the jump point along the row (dx) or the column
+  // (dy), or kNoJump. From the per-cell tables when there are, else by scanning the bit lines.
+  const bool tables = !m.run[0].empty();
+  auto along = [&](int k, int at, int dir, int goal_at, std::uint32_t cell, const PackedLines& lines, int line) {
+    if (!tables) return scan(lines, line, at, dir, goal_at);
+    const int d = m.run[k][cell];
+    if (goal_at != kNoJump) {
+      const int to_goal = (goal_at - at) * dir;
+      if (to_goal > 0 && (d > 0 ? to_goal <= d : to_goal < -d)) return goal_at;
+    }
+    return d > 0 ? at + dir * d : kNoJump;
+  };
+  auto jumpX = [&](int x, int y, int dx) {
+    return along(dx > 0 ? 0 : 1, x, dx, y == gy ? gx : kNoJump, index(x, y), rows, y);
+  };
+  auto jumpY = [&](int x, int y, int dy) {
+    return along(dy > 0 ? 2 : 3, y, dy, x == gx ? gy : kNoJump, index(x, y), cols, x);
+  };
+
   // Diagonal jump from (x, y): steps while the diagonal move is legal (both cells beside it and the
   // target free) and stops at the goal or at a cell from which a straight jump along either component
   // finds a jump point. A diagonal step has no forced neighbour under the no-corner-cutting rule.
@@ -235,8 +299,7 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
       x += dx;
       y += dy;
       if (x == gx && y == gy) return true;
-      if (scan(rows, y, x, dx, y == gy ? gx : kNoJump) != kNoJump) return true;
-      if (scan(cols, x, y, dy, x == gx ? gy : kNoJump) != kNoJump) return true;
+      if (jumpX(x, y, dx) != kNoJump || jumpY(x, y, dy) != kNoJump) return true;
     }
   };
 
@@ -293,10 +356,10 @@ PlanResult Jps::Memory::search(const core::VoxelGrid& grid, const core::PlanQuer
         int jy = y;
         if (jumpDiagonal(jx, jy, dx, dy)) push(jx, jy);
       } else if (dx != 0) {
-        const int jx = scan(rows, y, x, dx, y == gy ? gx : kNoJump);
+        const int jx = jumpX(x, y, dx);
         if (jx != kNoJump) push(jx, y);
       } else {
-        const int jy = scan(cols, x, y, dy, x == gx ? gy : kNoJump);
+        const int jy = jumpY(x, y, dy);
         if (jy != kNoJump) push(x, jy);
       }
     };

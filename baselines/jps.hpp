@@ -36,8 +36,11 @@ struct JpsSettings {
 /// behind it (s − d) is blocked, and from there also tries s and the diagonal d + s. A* runs on the
 /// jump points with the octile heuristic, so lengths are exactly A*'s (tests/baselines/jps_test.cpp
 /// checks them against baselines::AStar on every Moving AI problem of the repository and on random
-/// grids). Jumps scan 64 cells per step on a bit-packed copy of the grid (rows and, transposed,
-/// columns), kept between queries and rebuilt only when the grid differs.
+/// grids). The object keeps a bit-packed copy of the grid (rows and, transposed, columns, with the
+/// cells that have a forced neighbour per direction) and, per cell and straight direction, where the
+/// straight jump from it ends; both are rebuilt only when a query's grid differs from the last one.
+/// A straight jump is then one table look-up (and a goal check), a diagonal step two. Grids with a
+/// side of 32767 cells or more have no table and scan the bit lines, 64 cells per step.
 ///
 /// 2D 8-connected grids only. A 3D grid, another connectivity or a world with moving obstacles
 /// (unless ignore_movers) is refused with PlanStatus::Failed and a message: the 26-connected

@@ -150,6 +150,32 @@ TEST(Jps, SeededRandomGridsMatchAStarAtEveryDensity) {
   EXPECT_GT(no_path, 50);
 }
 
+// Past 32766 cells a side the per-cell jump tables are not built and jumps scan the bit lines: the
+// same lengths as A* there too.
+TEST(Jps, GridsTooLongForTheJumpTablesScanTheBitLines) {
+  std::mt19937 rng(7);
+  const int nx = 32800;
+  core::VoxelGrid g(nx, 5, 1, 1.0);
+  std::bernoulli_distribution blocked(0.12);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < nx; ++x)
+      if (blocked(rng) && x % 7 != 0) g.setOccupied({x, y, 0});
+  for (int y = 0; y < 5; ++y) g.setOccupied({nx / 2, y, 0});  // the halves are apart
+  const core::World world(g);
+  baselines::Jps jps;
+  auto astar = staticAStar();
+  std::uniform_int_distribution<int> px(0, 300);
+  std::uniform_int_distribution<int> py(0, 4);
+  int solved = 0;
+  for (int q = 0; q < 40; ++q) {
+    const Cell s{q % 2 ? px(rng) : nx - 1 - px(rng), py(rng), 0};
+    const Cell t{q % 4 < 2 ? px(rng) : nx - 1 - px(rng), py(rng), 0};
+    if (g.occupied(s) || g.occupied(t)) continue;
+    solved += compare(world, {s, t}, jps, astar, "long grid query " + std::to_string(q));
+  }
+  EXPECT_GT(solved, 5);
+}
+
 // A grid whose free cells touch only at corners: under no corner cutting nothing connects, although
 // every pair of free cells is diagonally adjacent to another.
 TEST(Jps, CornerCuttingIsForbidden) {
