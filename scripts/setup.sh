@@ -27,6 +27,8 @@ packages=(
   # The Python module (python/, docs/python.md): pybind11 and the headers it builds against, NumPy
   # for its arrays, pytest for tests/python/.
   python3-dev python3-pybind11 python3-numpy python3-pytest
+  # bench/peers/peers.sh: networkx's A*, one of the peers of the planner comparison.
+  python3-networkx
   # The libFuzzer targets of fuzz/ (fuzz/run.sh, scripts/sanitize.sh): clang with its runtime.
   clang-14 libclang-rt-14-dev
   # Sharded sweeps (scripts/slurm/, scripts/parallel/): a single-node Slurm on localhost for the

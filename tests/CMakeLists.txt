@@ -54,6 +54,7 @@ gmaponet_test_suite(baselines_tests
     baselines/apf_test.cpp
     baselines/astar_movingai_test.cpp
     baselines/astar_test.cpp
+    baselines/jps_test.cpp
     baselines/ompl_benchmark_log_test.cpp
     baselines/ompl_planner_test.cpp
     baselines/timed_path_test.cpp
@@ -194,6 +195,14 @@ if(TARGET gmaponet)
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
     set_tests_properties(MeasureScript.${area} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS measure)
   endforeach()
+endif()
+
+# The peers' length check (bench/peers/compare.py) with planted mismatches, and the peer script
+# skipping cleanly where no peer is installed (no network, no peer needed).
+if(TARGET bench_jps)
+  add_test(NAME PeersScript.LengthCheckFailsOnAPlantedMismatch
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/peers_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:bench_jps>)
+  set_tests_properties(PeersScript.LengthCheckFailsOnAPlantedMismatch PROPERTIES TIMEOUT 60)
 endif()
 
 # The .deb of this build tree (scripts/package.sh: cpack -G DEB into a folder of the build tree, then
