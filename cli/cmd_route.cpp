@@ -14,6 +14,7 @@
 #include "delivery/routing.hpp"
 #include "study/study.hpp"
 #include "logistics/cvrplib.hpp"
+#include "logistics/mtvrptwr.hpp"
 
 namespace gmaponet::cli {
 
@@ -24,6 +25,8 @@ struct RouteOptions {
   std::string vrptw_file;
   std::string cvrp_dir;
   std::string vrptw_dir;
+  std::string vrplib_file;
+  std::string vrplib_dir;
   std::string sol_file;
   std::string method = "hgs";
   double time_limit_s = 0.0;
@@ -36,10 +39,13 @@ struct RouteOptions {
 };
 
 std::vector<delivery::RoutingInstance> instances(const RouteOptions& o) {
-  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty();
-  if (given != 1)
-    throw core::InputError("command line", "--cvrp", "give exactly one of --cvrp, --vrptw, --cvrp-dir, --vrptw-dir");
-  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty())) {
+  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty() +
+                    !o.vrplib_file.empty() + !o.vrplib_dir.empty();
+  if (given != 1) {
+    throw core::InputError("command line", "--cvrp",
+                           "give exactly one of --cvrp, --vrptw, --vrplib, --cvrp-dir, --vrptw-dir, --vrplib-dir");
+  }
+  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty() || !o.vrplib_dir.empty())) {
     throw core::InputError("command line", "--sol",
                            "with a folder, each instance's .sol is the file of the same name beside it");
   }
@@ -50,6 +56,10 @@ std::vector<delivery::RoutingInstance> instances(const RouteOptions& o) {
                                                            : logistics::SolomonDistance::Exact;
   using delivery::InstanceFormat;
   if (!o.cvrp_file.empty()) return {delivery::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
+  if (!o.vrplib_file.empty()) {
+    return {delivery::loadRoutingInstance(o.vrplib_file, InstanceFormat::Mtvrptwr, o.sol_file)};
+  }
+  if (!o.vrplib_dir.empty()) return delivery::loadRoutingFolder(o.vrplib_dir, InstanceFormat::Mtvrptwr);
   if (!o.vrptw_file.empty()) {
     return {delivery::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
   }
@@ -91,8 +101,17 @@ std::string describe(const delivery::RoutingRun& r) {
     s << ", best known " << logistics::formatCost(*r.best_known) << ", gap " << r.gap_pct << " %";
   }
   s.precision(1);
-  s << ", " << r.solution.routes.size() << " routes";
-  if (r.vehicles_allowed > 0) s << " (file's fleet: " << r.vehicles_allowed << ")";
+  if (!r.solution.vehicles.empty()) {
+    s << ", " << r.solution.routes.size() << " trips on " << r.vehicles_used << " vehicles (fleet "
+      << r.vehicles_allowed << ")";
+  } else {
+    s << ", " << r.solution.routes.size() << " routes";
+    if (r.vehicles_allowed > 0) s << " (file's fleet: " << r.vehicles_allowed << ")";
+  }
+  if (!r.solution.unserved.empty()) {
+    s << ", UNSERVED:";
+    for (int c : r.solution.unserved) s << ' ' << c;
+  }
   s << ", " << r.cpu_seconds << " s CPU";
   if (r.method == "hgs") s << " (best at " << r.best_cpu_seconds << " s), " << r.iterations << " iterations";
   if (!r.check.empty()) s << ", INFEASIBLE: " << r.check;
@@ -113,6 +132,8 @@ int runRoute(const RouteOptions& o) {
   const bool single = list.size() == 1 && seeds.size() == 1;
   bool all_feasible = true;
   for (const auto& inst : list) {
+    const bool multi_trip = inst.format == delivery::InstanceFormat::Mtvrptwr;
+    std::ptrdiff_t best = -1;  // index into runs (which grows)
     for (std::uint64_t seed : seeds) {
       logistics::RouterSettings s = base;
       s.seed = seed;
@@ -120,6 +141,16 @@ int runRoute(const RouteOptions& o) {
       const delivery::RoutingRun& r = runs.back();
       all_feasible = all_feasible && r.check.empty();
       std::cout << describe(r) << "\n" << std::flush;
+      if (multi_trip) {
+        // <name>.sol in the instances' own form; one file per seed beside it when there are several.
+        const std::string sol = logistics::formatMultiTripSolution(r.solution);
+        if (seeds.size() > 1) out.add("solutions/" + r.instance + ".seed" + std::to_string(seed) + ".sol", sol);
+        const auto at = static_cast<std::ptrdiff_t>(runs.size()) - 1;
+        if (best < 0 || (r.check.empty() && (!runs[static_cast<std::size_t>(best)].check.empty() ||
+                                             r.solution.cost < runs[static_cast<std::size_t>(best)].solution.cost)))
+          best = at;
+        continue;
+      }
       const std::string sol = logistics::formatCvrpSolution(r.solution.routes, r.solution.cost);
       if (single) {
         std::cout << sol;
@@ -127,6 +158,10 @@ int runRoute(const RouteOptions& o) {
       } else {
         out.add("solutions/" + r.instance + ".seed" + std::to_string(seed) + ".sol", sol);
       }
+    }
+    if (best >= 0) {
+      const delivery::RoutingRun& b = runs[static_cast<std::size_t>(best)];
+      out.add(b.instance + ".sol", logistics::formatMultiTripSolution(b.solution));
     }
   }
   nlohmann::json summary{{"command", "route"}, {"method", o.method}, {"runs", nlohmann::json::array()}};
@@ -144,7 +179,10 @@ int runRoute(const RouteOptions& o) {
   out.add("summary.json", summary.dump(1) + "\n");
   out.commit();
   if (!single) std::cout << table;
-  std::cout << "  wrote " << o.out_dir << "/{" << (single ? "solution.sol," : "solutions/,")
+  const bool vrplib = !o.vrplib_file.empty() || !o.vrplib_dir.empty();
+  std::cout << "  wrote " << o.out_dir << "/{"
+            << (vrplib ? "<instance>.sol," + std::string(seeds.size() > 1 ? "solutions/," : "")
+                       : single ? "solution.sol," : "solutions/,")
             << "results.csv,results.md,summary.json}\n";
   return all_feasible ? 0 : 1;
 }
@@ -154,9 +192,13 @@ int runRoute(const RouteOptions& o) {
 CommandFn addRouteCommand(CLI::App& app) {
   auto o = std::make_shared<RouteOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "route", "Route CVRPLIB / Solomon instances without a map (benchmarks: cost, gap to the best known, time)");
+      "route", "Route CVRPLIB / Solomon / MTVRPTWR instances without a map (benchmarks: cost, gap to the best known, time)");
   cmd->add_option("--cvrp", o->cvrp_file, "CVRPLIB .vrp instance");
   cmd->add_option("--vrptw", o->vrptw_file, "Solomon VRPTW .txt instance");
+  cmd->add_option("--vrplib", o->vrplib_file,
+                  "VRPLIB instance of TYPE MTVRPTWR (multi-trip, time windows, release dates, VEHICLES the fleet); "
+                  "writes <name>.sol");
+  cmd->add_option("--vrplib-dir", o->vrplib_dir, "Every MTVRPTWR .vrp of a folder (with .sol files beside them)");
   cmd->add_option("--cvrp-dir", o->cvrp_dir, "Every .vrp of a folder (with the .sol of the same name when present)");
   cmd->add_option("--vrptw-dir", o->vrptw_dir, "Every Solomon .txt of a folder (with .sol files beside them)");
   cmd->add_option("--sol", o->sol_file, "Best known solution (.sol) of the single instance, for the gap");

@@ -135,6 +135,10 @@ int runSolve(const SolveOptions& o) {
     std::cout << ", windows " << report.timeliness.with_window - report.timeliness.window_violations << "/"
               << report.timeliness.with_window << " kept";
   }
+  if (!report.unserved.empty()) {
+    std::cout << ", UNSERVED by the fleet:";
+    for (const auto& name : report.unserved) std::cout << ' ' << name;
+  }
   std::cout << ", distance " << report.distance_m << " m, makespan " << report.makespan_s << " s, validation "
             << (report.all_valid ? "ok" : "FAILED") << "\n  fleet (" << toString(s.deconfliction)
             << "): min separation " << report.separation.min_separation_m << " m, "

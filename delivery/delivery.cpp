@@ -15,6 +15,7 @@
 #include "core/export/flight_track.hpp"
 #include "core/export/geo_frame.hpp"
 #include "delivery/solve_detail.hpp"
+#include "logistics/multi_trip.hpp"
 #include "opt/smoother.hpp"
 
 namespace gmaponet::delivery {
@@ -91,6 +92,8 @@ std::string toString(DeliveryStatus status) {
       return "separation_violated";
     case DeliveryStatus::WindowViolated:
       return "window_violated";
+    case DeliveryStatus::Unserved:
+      return "unserved";
   }
   return "leg_failed";
 }
@@ -162,6 +165,12 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   vrp.cost.speed_mps = speed;
   vrp.cost.energy_coeff = uav.energy_coeff;
   logistics::addTimes(d, vrp);
+  // Multi-trip: the routes are sorties flown in sequence by at most fleet.count UAVs, each landing,
+  // reloading and taking off again between two (the turnaround), so that deadlines and windows are
+  // judged on when a UAV's later sorties really leave; the fleet is a hard limit.
+  vrp.multi_trip = true;
+  vrp.max_vehicles = d.fleet.count;
+  vrp.turnaround = std::max(settings.turnaround_s, 2.0 * settings.pad_slot_s);
   if (vrp.timed()) {
     // The router's clock: each drop holds the UAV drop_hold_s (its service time).
     vrp.service.assign(n + 1, settings.drop_hold_s);
@@ -176,19 +185,16 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   report.routing_estimate = routes.cost;
   report.routing_ms = msSince(t0);
 
-  // 3. Sorties to UAVs: longest first onto the UAV that is free earliest; with deadlines or windows,
-  // the most urgent first (earliest deadline or window end of its customers).
-  std::vector<std::size_t> order(routes.routes.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return logistics::routeDistance(vrp, routes.routes[a]) > logistics::routeDistance(vrp, routes.routes[b]);
+  // 3. Sorties to UAVs as the router scheduled them (each UAV's sorties in order), committed in the
+  // order of their planned departures; parcels the fleet cannot serve are reported, never flown.
+  const logistics::ScheduleEvaluation planned = logistics::evaluateSchedule(vrp, routes.routes, routes.vehicles);
+  std::vector<logistics::TripTiming> order = planned.trips;
+  std::stable_sort(order.begin(), order.end(), [](const logistics::TripTiming& a, const logistics::TripTiming& b) {
+    return a.depart < b.depart;
   });
-  if (vrp.timed()) {
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return logistics::routeUrgency(vrp, routes.routes[a]) < logistics::routeUrgency(vrp, routes.routes[b]);
-    });
-  }
-  std::vector<double> drop_time(n, 0.0);  // per customer, as flown
+  for (int c : routes.unserved) report.unserved.push_back(names[static_cast<std::size_t>(c)]);
+  // Per customer, as flown; +inf until a flown sortie drops its parcel (never covered: never on time).
+  std::vector<double> drop_time(n, std::numeric_limits<double>::infinity());
   std::vector<double> clock(static_cast<std::size_t>(d.fleet.count), 0.0);
   std::vector<int> sorties_of(static_cast<std::size_t>(d.fleet.count), 0);
 
@@ -203,8 +209,8 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
   const FleetContext fc{d,        settings, stops,   names,
                         *planner, stages,   depot_m, core::Vec3(depot_m.x(), depot_m.y(), world.terrainAt(depot_m)),
                         vrp};
-  for (std::size_t k : order) {
-    const logistics::Route& r = routes.routes[k];
+  for (const logistics::TripTiming& trip : order) {
+    const logistics::Route& r = routes.routes[static_cast<std::size_t>(trip.route)];
     RouteStops route;
     route.visits.assign(r.begin(), r.end());
     route.visits.push_back(0);
@@ -217,7 +223,7 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
       }
       route.on_board_kg.push_back(on_board);
     }
-    const auto u = static_cast<std::size_t>(std::min_element(clock.begin(), clock.end()) - clock.begin());
+    const auto u = static_cast<std::size_t>(trip.vehicle);
     const int uav_id = static_cast<int>(u);
     const double ready = clock[u];
     const Candidate alone = flySortie(fc, world, route, uav_id, sorties_of[u], ready, ready);
@@ -275,8 +281,11 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
       report.message = c.message;
     }
     SortieReport& sortie = c.sortie;
+    // A drop counts only when every leg up to it was flown (the parcel of a failed leg never arrives).
+    bool reached = true;
     for (std::size_t v = 0; v < sortie.drop_s.size(); ++v) {
-      drop_time[static_cast<std::size_t>(route.visits[v] - 1)] = sortie.drop_s[v];
+      reached = reached && v < c.legs.size() && c.legs[v].leg.flown();
+      if (reached) drop_time[static_cast<std::size_t>(route.visits[v] - 1)] = sortie.drop_s[v];
     }
     sortie.flyable = sortie.flyable && holdsClear(world, sortie.flight, uav.safety_radius_m);
     sortie.first_leg = report.legs.size();
@@ -337,6 +346,14 @@ DeliveryReport solveDelivery(const logistics::DeliveryInstance& d, const Deliver
 
   // 6. Timeliness of the drops as flown; a broken hard window makes the plan invalid.
   report.timeliness = logistics::measureTimeliness(d, drop_time);
+  if (!report.unserved.empty()) {
+    report.all_valid = false;
+    if (report.status == DeliveryStatus::Solved) {
+      report.status = DeliveryStatus::Unserved;
+      report.message = std::to_string(report.unserved.size()) + " parcels cannot be served by the fleet of " +
+                       std::to_string(d.fleet.count) + " within their windows";
+    }
+  }
   if (report.timeliness.window_violations > 0) {
     report.all_valid = false;
     if (report.status == DeliveryStatus::Solved) {

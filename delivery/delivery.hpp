@@ -6,6 +6,12 @@
 /// the fleet deconflicted against itself and checked pair by pair (core::checkSeparation).
 ///
 /// The fleet model (our additions; the paper plans one UAV):
+///   - *Multi-trip routing.* The router plans sorties as the trips of a multi-trip schedule
+///     (logistics/multi_trip.hpp): at most `fleet.count` UAVs (a hard limit), each flying its sorties
+///     in sequence with max(`turnaround_s`, 2 × `pad_slot_s`) between them, so that deadlines and
+///     windows are judged on when a later sortie really leaves. Each sortie is flown by the UAV the
+///     router gave it; parcels the fleet cannot serve within their windows are left out, reported
+///     (`unserved`, status unserved) and never counted on time.
 ///   - *Depot pad.* Every take-off and landing uses the one pad under the depot cell. A take-off is
 ///     a vertical climb from the pad to the depot cell's centre during the `pad_slot_s` before the
 ///     sortie departs; a landing the descent during the `pad_slot_s` after it returns. The pad is
@@ -17,8 +23,8 @@
 ///   - *Drops.* At each customer the UAV hovers `drop_hold_s` while the parcel is released; the next
 ///     leg starts after the hold. The hold is in the schedule and the separation check, not in eq 32
 ///     (the paper's F prices flight, length / speed and load × length).
-///   - *Deconfliction.* Sorties are committed one by one in the order of their earliest departure
-///     (the UAV free first takes the next sortie). A sortie is first planned as if it were alone (the
+///   - *Deconfliction.* Sorties are committed one by one in the order of their planned departure
+///     (the router's schedule). A sortie is first planned as if it were alone (the
 ///     independent plan, what `--deconflict none` flies). If it keeps `separation_m` from every
 ///     committed sortie of the other UAVs, it is committed as it is. Otherwise two remedies are priced
 ///     and the cheaper one is committed (`--deconflict auto`; `delay` and `reroute` use one only):
@@ -152,8 +158,8 @@ struct SortieReport {
   std::string folder() const;
 };
 
-enum class DeliveryStatus { Solved, LegFailed, SeparationViolated, WindowViolated };
-/// "solved", "leg_failed", "separation_violated", "window_violated".
+enum class DeliveryStatus { Solved, LegFailed, SeparationViolated, WindowViolated, Unserved };
+/// "solved", "leg_failed", "separation_violated", "window_violated", "unserved".
 std::string toString(DeliveryStatus status);
 
 /// Everything the solve produced.
@@ -161,6 +167,9 @@ struct DeliveryReport {
   DeliveryStatus status = DeliveryStatus::Solved;
   std::string message;
   std::vector<SortieReport> sorties;  ///< in the order they were committed
+  /// Customers the fleet cannot serve (fleet.count UAVs, their windows): never flown, reported, and
+  /// never on time (status Unserved when the plan is otherwise sound).
+  std::vector<std::string> unserved;
   std::vector<LegReport> legs;
   core::ObjectiveTerms total;     ///< eq 32 over all legs (the paper's F)
   double routing_estimate = 0.0;  ///< the router's eq 32 value on A* distances at grid speed

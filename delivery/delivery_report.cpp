@@ -96,6 +96,7 @@ nlohmann::json toJson(const DeliveryReport& r, const logistics::DeliveryInstance
           {"energy", r.total.energy},
           {"mtcr", r.timeliness.mtcr},
           {"timeliness", logistics::toJson(r.timeliness)},
+          {"unserved", r.unserved},
           {"routing_estimate_F", r.routing_estimate},
           {"distance_m", r.distance_m},
           {"makespan_s", r.makespan_s},

@@ -11,6 +11,8 @@
 
 #include "core/error.hpp"
 #include "logistics/cvrplib.hpp"
+#include "logistics/mtvrptwr.hpp"
+#include "logistics/multi_trip.hpp"
 
 namespace gmaponet::delivery {
 
@@ -45,7 +47,12 @@ RoutingInstance loadRoutingInstance(const std::string& path, InstanceFormat form
   RoutingInstance inst;
   inst.path = path;
   inst.format = format;
-  if (format == InstanceFormat::Cvrplib) {
+  if (format == InstanceFormat::Mtvrptwr) {
+    logistics::MultiTripInstance m = logistics::readMtvrptwr(path);
+    inst.name = m.name;
+    inst.vehicles = m.vehicles;
+    inst.problem = std::move(m.problem);
+  } else if (format == InstanceFormat::Cvrplib) {
     logistics::CvrpInstance c = logistics::readCvrplib(path);
     inst.name = c.name;
     inst.problem = std::move(c.problem);
@@ -56,7 +63,22 @@ RoutingInstance loadRoutingInstance(const std::string& path, InstanceFormat form
     inst.problem = std::move(s.problem);
   }
   if (inst.name.empty()) inst.name = std::filesystem::path(path).stem().string();
-  if (!sol_path.empty()) {
+  if (!sol_path.empty() && format == InstanceFormat::Mtvrptwr) {
+    const logistics::MultiTripSolutionFile f = logistics::readMultiTripSolution(sol_path);
+    const std::string problem = logistics::checkSchedule(inst.problem, f.solution);
+    if (!problem.empty())
+      throw core::InputError(sol_path, "", "not a feasible solution of " + inst.name + ": " + problem);
+    const double priced =
+        logistics::evaluateSchedule(inst.problem, f.solution.routes, f.solution.vehicles).cost;
+    if (std::abs(priced - f.solution.cost) > 1e-6 * std::max(1.0, std::abs(f.solution.cost))) {
+      throw core::InputError(sol_path, "Cost",
+                             "states " + logistics::formatCost(f.solution.cost) + " but its routes cost " +
+                                 logistics::formatCost(priced) + " with the distances of " + path);
+    }
+    inst.best_known = f.solution.cost;
+    inst.best_known_routes = f.solution.routes.size();
+    inst.best_known_path = sol_path;
+  } else if (!sol_path.empty()) {
     const logistics::CvrpSolutionFile sol = logistics::readCvrpSolution(sol_path);
     const std::string problem = logistics::checkSolution(inst.problem, {sol.routes, sol.cost});
     if (!problem.empty())
@@ -79,7 +101,7 @@ std::vector<RoutingInstance> loadRoutingFolder(const std::string& dir, InstanceF
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw core::InputError(dir, "", "not a folder");
-  const std::string ext = format == InstanceFormat::Cvrplib ? ".vrp" : ".txt";
+  const std::string ext = format == InstanceFormat::Solomon ? ".txt" : ".vrp";
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (e.is_regular_file() && e.path().extension() == ext) files.push_back(e.path());
@@ -115,10 +137,17 @@ RoutingRun runRouting(const RoutingInstance& inst, const logistics::RouterSettin
   } else {
     run.solution = logistics::solveVrp(inst.problem, settings);
   }
+  if (inst.problem.multi_trip) {
+    run.vehicles_used =
+        logistics::evaluateSchedule(inst.problem, run.solution.routes, run.solution.vehicles).vehicles_used;
+  }
   run.cpu_seconds = threadCpuSeconds() - t0;
   if (settings.method != logistics::RouterMethod::Hgs || !settings.hgs.cpu_clock)
     run.best_cpu_seconds = run.cpu_seconds;
   run.check = logistics::checkSolution(inst.problem, run.solution);
+  if (run.check.empty() && !run.solution.unserved.empty()) {
+    run.check = std::to_string(run.solution.unserved.size()) + " customers unserved within the fleet";
+  }
   if (inst.best_known) {
     const double diff = run.solution.cost - *inst.best_known;
     run.gap_pct = std::abs(diff) < 1e-9 * std::max(1.0, *inst.best_known) ? 0.0 : 100.0 * diff / *inst.best_known;
@@ -128,13 +157,16 @@ RoutingRun runRouting(const RoutingInstance& inst, const logistics::RouterSettin
 
 std::string routingCsv(const std::vector<RoutingRun>& runs) {
   std::ostringstream out;
-  out << "instance,n,best_known,method,seed,cost,gap_pct,routes,cpu_s,best_cpu_s,iterations,restarts,feasible\n";
+  out << "instance,n,best_known,method,seed,cost,gap_pct,routes,cpu_s,best_cpu_s,iterations,restarts,feasible,"
+         "vehicles,unserved\n";
   for (const RoutingRun& r : runs) {
     out << r.instance << ',' << r.customers << ',' << (r.best_known ? logistics::formatCost(*r.best_known) : "") << ','
         << r.method << ',' << r.seed << ',' << logistics::formatCost(r.solution.cost) << ','
         << (r.best_known ? fixed(r.gap_pct, 4) : "") << ',' << r.solution.routes.size() << ','
         << fixed(r.cpu_seconds, 3) << ',' << fixed(r.best_cpu_seconds, 3) << ',' << r.iterations << ',' << r.restarts
-        << ',' << (r.check.empty() ? "true" : "false") << '\n';
+        << ',' << (r.check.empty() ? "true" : "false") << ','
+        << (r.solution.vehicles.empty() ? std::string() : std::to_string(r.vehicles_used)) << ','
+        << r.solution.unserved.size() << '\n';
   }
   return out.str();
 }
@@ -209,6 +241,11 @@ nlohmann::json toJson(const RoutingRun& r) {
     j["gap_pct"] = r.gap_pct;
   }
   if (r.vehicles_allowed > 0) j["vehicles_allowed"] = r.vehicles_allowed;
+  if (!r.solution.vehicles.empty()) {
+    j["vehicles"] = r.solution.vehicles;
+    j["vehicles_used"] = r.vehicles_used;
+  }
+  if (!r.solution.unserved.empty()) j["unserved"] = r.solution.unserved;
   return j;
 }
 

@@ -14,7 +14,11 @@
 
 namespace gmaponet::delivery {
 
-enum class InstanceFormat { Cvrplib, Solomon };
+enum class InstanceFormat {
+  Cvrplib,
+  Solomon,
+  Mtvrptwr,  ///< VRPLIB TYPE MTVRPTWR (logistics/mtvrptwr.hpp): multi-trip, windows, release dates, a fleet
+};
 
 /// One benchmark instance and its best known solution.
 struct RoutingInstance {
@@ -22,7 +26,7 @@ struct RoutingInstance {
   std::string path;
   InstanceFormat format = InstanceFormat::Cvrplib;
   logistics::VrpProblem problem;
-  int vehicles = 0;                  ///< Solomon: the file's fleet size (0: not given)
+  int vehicles = 0;                  ///< Solomon: the file's fleet size (0: not given); MTVRPTWR: the fleet
   std::optional<double> best_known;  ///< the `.sol` file's cost, checked against our pricing of its routes
   std::size_t best_known_routes = 0;
   std::string best_known_path;
@@ -31,6 +35,8 @@ struct RoutingInstance {
 /// Reads the instance and, when `sol_path` is not empty, its solution file: the solution must be
 /// feasible and price to its stated cost (within 1e-6 relative), else core::InputError names the file —
 /// a reader or distance convention that disagrees with the file would make every gap meaningless.
+/// MTVRPTWR solutions are checked as multi-trip schedules (logistics::checkSchedule) and priced by
+/// logistics::evaluateSchedule.
 RoutingInstance loadRoutingInstance(
     const std::string& path, InstanceFormat format, const std::string& sol_path,
     logistics::SolomonDistance distances = logistics::SolomonDistance::TruncatedOneDecimal);
@@ -54,13 +60,15 @@ struct RoutingRun {
   double best_cpu_seconds = 0.0;  ///< HGS: when the returned solution was found
   std::int64_t iterations = 0;    ///< HGS iterations
   int restarts = 0;
-  int vehicles_allowed = 0;  ///< Solomon fleet size (the router does not bound it; reported)
+  int vehicles_allowed = 0;  ///< Solomon fleet size (the router does not bound it; reported); MTVRPTWR: the bound
+  int vehicles_used = 0;     ///< multi-trip: vehicles flying at least one trip
 };
 
 RoutingRun runRouting(const RoutingInstance& instance, const logistics::RouterSettings& settings);
 
 /// One row per run:
-/// instance,n,best_known,method,seed,cost,gap_pct,routes,cpu_s,best_cpu_s,iterations,restarts,feasible.
+/// instance,n,best_known,method,seed,cost,gap_pct,routes,cpu_s,best_cpu_s,iterations,restarts,feasible,
+/// vehicles (multi-trip: vehicles flying; else empty),unserved (customers the fleet cannot serve).
 std::string routingCsv(const std::vector<RoutingRun>& runs);
 /// Per instance over its seeds: mean cost, mean gap with a 95 % Student-t interval, best gap, mean
 /// CPU time; and the mean gap over all instances.

@@ -6,6 +6,8 @@ add_library(gmaponet_logistics
   local_search.cpp
   local_search_moves.cpp
   local_search_swap_star.cpp
+  mtvrptwr.cpp
+  multi_trip.cpp
   route_segment.cpp
   router.cpp
   solomon.cpp

@@ -118,6 +118,17 @@ Timeliness measureTimeliness(const DeliveryInstance& d, const std::vector<double
   Timeliness t;
   for (std::size_t i = 0; i < d.customers.size(); ++i) {
     const Customer& c = d.customers[i];
+    if (!std::isfinite(drop_s[i])) {
+      // Never dropped (its leg failed, or no sortie covered it): not on time, whatever its deadline.
+      ++t.undelivered;
+      t.missing.push_back(c.name);
+      if (c.deadline_s) {
+        ++t.with_deadline;
+        t.late.push_back(c.name);
+      }
+      if (c.window_s) ++t.with_window;
+      continue;
+    }
     if (c.deadline_s) {
       ++t.with_deadline;
       const double late = drop_s[i] - *c.deadline_s;
@@ -146,7 +157,9 @@ nlohmann::json toJson(const Timeliness& t) {
           {"max_lateness_s", t.max_lateness_s},
           {"late", t.late},
           {"customers_with_window", t.with_window},
-          {"window_violations", t.window_violations}};
+          {"window_violations", t.window_violations},
+          {"undelivered", t.undelivered},
+          {"undelivered_customers", t.missing}};
 }
 
 DeliveryInstance deliveryFromJson(const nlohmann::json& json, const std::string& source) {

@@ -57,10 +57,13 @@ struct Timeliness {
   double max_lateness_s = 0.0;
   int with_window = 0;
   int window_violations = 0;      ///< drops outside their hard window (0 for a valid plan)
-  std::vector<std::string> late;  ///< names of the late customers
+  std::vector<std::string> late;  ///< names of the late customers (the undelivered with a deadline included)
+  int undelivered = 0;               ///< parcels never dropped (a failed or uncovered leg): never on time
+  std::vector<std::string> missing;  ///< names of the undelivered customers
 };
 
-/// `drop_s[i]`: when customer i's parcel was dropped (after any wait for its window). Throws
+/// `drop_s[i]`: when customer i's parcel was dropped (after any wait for its window), +inf when it
+/// never was (counted undelivered and, with a deadline, not on time; lateness sums the dropped). Throws
 /// std::invalid_argument when the sizes differ.
 Timeliness measureTimeliness(const DeliveryInstance& instance, const std::vector<double>& drop_s);
 nlohmann::json toJson(const Timeliness& timeliness);

@@ -13,6 +13,7 @@
 
 #include "logistics/crossover.hpp"
 #include "logistics/local_search.hpp"
+#include "logistics/multi_trip.hpp"
 #include "logistics/router.hpp"
 #include "logistics/split.hpp"
 
@@ -68,7 +69,8 @@ class Stopwatch {
 struct Individual {
   std::vector<int> tour;  ///< giant tour: the routes concatenated
   std::vector<Route> routes;
-  double cost = 0.0;  ///< Σ routeCost
+  std::vector<std::vector<int>> vehicles;  ///< multi-trip: the trips of each vehicle (assignTrips)
+  double cost = 0.0;  ///< Σ routeCost (multi-trip: on the schedule's times)
   double excess_load = 0.0;
   double time_warp = 0.0;
   double excess_distance = 0.0;
@@ -233,7 +235,18 @@ class HybridGeneticSearch {
     result.seconds = clock_.seconds();
     result.best_seconds = best_seconds_;
     result.best_iteration = best_iteration_;
-    if (best_routes_.empty()) {
+    if (best_routes_.empty() && p_.multi_trip) {
+      // No feasible schedule within the fleet: the least violating one, with the customers it cannot
+      // serve left out and reported.
+      result.solution.routes = fallback_routes_;
+      result.solution.vehicles = fallback_vehicles_;
+      if (result.solution.routes.empty()) {
+        for (std::size_t c = 1; c < p_.demand.size(); ++c) result.solution.unserved.push_back(static_cast<int>(c));
+      } else {
+        dropInfeasible(p_, result.solution);
+      }
+      result.found_by_search = false;
+    } else if (best_routes_.empty()) {
       RouterSettings construction;
       construction.method = RouterMethod::Construction;
       construction.seed = s_.seed;
@@ -241,7 +254,9 @@ class HybridGeneticSearch {
       result.found_by_search = false;
     } else {
       result.solution.routes = best_routes_;
-      result.solution.cost = solutionCost(p_, best_routes_);
+      result.solution.vehicles = best_vehicles_;
+      result.solution.cost = p_.multi_trip ? evaluateSchedule(p_, best_routes_, best_vehicles_).cost
+                                           : solutionCost(p_, best_routes_);
     }
     return result;
   }
@@ -265,7 +280,16 @@ class HybridGeneticSearch {
     std::vector<Route> routes = splitGiantTour(algebra_, tour, w_, s_.max_load_factor).routes;
     ls_.run(routes, w_, rng_);
     std::unique_ptr<Individual> ind = makeIndividual(std::move(routes));
+    if (p_.multi_trip) ind = scheduleAware(std::move(ind), w_);
     recordFeasibility(*ind);
+    if (p_.multi_trip && !ind->feasible()) {
+      const double violation = ind->time_warp + ind->excess_load + ind->excess_distance;
+      if (violation < fallback_violation_) {
+        fallback_violation_ = violation;
+        fallback_routes_ = ind->routes;
+        fallback_vehicles_ = ind->vehicles;
+      }
+    }
     bool improved = false;
     if (ind->feasible()) {
       improved = consider(*ind);
@@ -279,6 +303,10 @@ class HybridGeneticSearch {
           const Penalties strong{factor * w_.load, factor * w_.time_warp, factor * w_.distance};
           ls_.run(repaired, strong, rng_);
           std::unique_ptr<Individual> fixed = makeIndividual(repaired);
+          if (p_.multi_trip) {
+            fixed = scheduleAware(std::move(fixed), strong);
+            repaired = fixed->routes;
+          }
           if (fixed->feasible()) {
             improved = consider(*fixed);
             feasible_.add(std::move(fixed), s_);
@@ -290,12 +318,45 @@ class HybridGeneticSearch {
     return improved;
   }
 
+  /// Multi-trip: while the schedule has time warp, the local search again with every trip held to its
+  /// place in its vehicle's day (TripSlot), then trips reassigned; the better individual is kept.
+  std::unique_ptr<Individual> scheduleAware(std::unique_ptr<Individual> ind, const Penalties& w) {
+    ind->reprice(w);
+    for (int pass = 0; pass < 2 && ind->time_warp > kTimeEps; ++pass) {
+      std::vector<Route> routes = ind->routes;
+      std::vector<TripSlot> slots(routes.size());
+      const ScheduleEvaluation e = evaluateSchedule(p_, routes, ind->vehicles);
+      std::vector<double> depart(routes.size(), 0.0);
+      for (const TripTiming& t : e.trips) depart[static_cast<std::size_t>(t.route)] = t.depart;
+      for (const auto& trips : ind->vehicles) {
+        for (std::size_t k = 0; k < trips.size(); ++k) {
+          TripSlot& slot = slots[static_cast<std::size_t>(trips[k])];
+          if (k > 0) {
+            const auto prev = static_cast<std::size_t>(trips[k - 1]);
+            for (const TripTiming& t : e.trips) {
+              if (t.route == static_cast<int>(prev)) slot.ready = t.back + p_.turnaround;
+            }
+          }
+          if (k + 1 < trips.size()) slot.back_by = depart[static_cast<std::size_t>(trips[k + 1])] - p_.turnaround;
+        }
+      }
+      ls_.run(routes, w, rng_, &slots);
+      std::unique_ptr<Individual> next = makeIndividual(std::move(routes));
+      next->reprice(w);
+      if (next->penalised >= ind->penalised - 1e-9) break;
+      ind = std::move(next);
+    }
+    ind->reprice(w_);
+    return ind;
+  }
+
   bool consider(const Individual& ind) {
     const bool run_best = ind.cost < run_best_ - 1e-9;
     if (run_best) run_best_ = ind.cost;
     if (ind.cost < best_cost_ - 1e-9) {
       best_cost_ = ind.cost;
       best_routes_ = ind.routes;
+      best_vehicles_ = ind.vehicles;
       best_seconds_ = clock_.seconds();
       best_iteration_ = iterations_;
       if (s_.on_improvement) s_.on_improvement({iterations_, best_seconds_, best_cost_});
@@ -326,12 +387,24 @@ class HybridGeneticSearch {
     const std::size_t n = p_.demand.size();
     ind->succ.assign(n, 0);
     ind->pred.assign(n, 0);
+    if (p_.multi_trip) {
+      routes.erase(std::remove_if(routes.begin(), routes.end(), [](const Route& r) { return r.empty(); }),
+                   routes.end());
+      ind->vehicles = assignTrips(algebra_, routes);
+      const ScheduleEvaluation e = evaluateSchedule(p_, routes, ind->vehicles);
+      ind->cost = e.cost;
+      ind->excess_load = e.excess_load;
+      ind->time_warp = e.time_warp;
+      ind->excess_distance = e.excess_distance;
+    }
     for (const Route& r : routes) {
-      const RouteEvaluation e = evaluateRoute(p_, r);
-      ind->cost += e.cost;
-      ind->excess_load += std::max(0.0, e.load - p_.capacity);
-      ind->time_warp += e.time_warp;
-      ind->excess_distance += std::max(0.0, e.distance - p_.max_route_distance);
+      if (!p_.multi_trip) {
+        const RouteEvaluation e = evaluateRoute(p_, r);
+        ind->cost += e.cost;
+        ind->excess_load += std::max(0.0, e.load - p_.capacity);
+        ind->time_warp += e.time_warp;
+        ind->excess_distance += std::max(0.0, e.distance - p_.max_route_distance);
+      }
       for (std::size_t k = 0; k < r.size(); ++k) {
         const auto c = static_cast<std::size_t>(r[k]);
         ind->succ[c] = k + 1 < r.size() ? r[k + 1] : 0;
@@ -376,7 +449,7 @@ class HybridGeneticSearch {
       if (frac > s_.target_feasible + 0.05) w = std::max(kMinPenalty, w * s_.penalty_decrease);
     };
     adapt(w_.load, load_ok_);
-    if (p_.hasTimeWindows()) adapt(w_.time_warp, time_ok_);
+    if (p_.hasTimeWindows() || p_.multi_trip) adapt(w_.time_warp, time_ok_);
     if (std::isfinite(p_.max_route_distance)) adapt(w_.distance, distance_ok_);
     for (auto& m : infeasible_.members) m->reprice(w_);
     infeasible_.resort();
@@ -398,6 +471,10 @@ class HybridGeneticSearch {
   double run_best_ = std::numeric_limits<double>::infinity();
   double best_cost_ = std::numeric_limits<double>::infinity();
   std::vector<Route> best_routes_;
+  std::vector<std::vector<int>> best_vehicles_;
+  std::vector<Route> fallback_routes_;  ///< multi-trip: the least violating schedule, when none is feasible
+  std::vector<std::vector<int>> fallback_vehicles_;
+  double fallback_violation_ = std::numeric_limits<double>::infinity();
   double best_seconds_ = 0.0;
   std::int64_t best_iteration_ = 0;
 };

@@ -15,7 +15,12 @@
 /// Where we differ: routes are priced by our cost models (distance, eq 32, eq 32 with timeliness, see
 /// vrp.hpp) through SegmentAlgebra, exactly; Split is Bellman's O(n·B) recursion (it prices any cost
 /// model) rather than the linear Split; SWAP* ranks candidates by the distance part of the cost and
-/// applies only what the exact price confirms; the fleet size is not bounded.
+/// applies only what the exact price confirms; the fleet size is not bounded, except for multi-trip
+/// problems (VrpProblem::multi_trip): there every individual's routes are trips, assigned to at most
+/// `max_vehicles` vehicles by multi_trip.hpp's list scheduling, and its cost, time warp and
+/// feasibility are those of that schedule (windows and release dates judged on the times each
+/// vehicle really flies its trips). The local search prices each trip as if its vehicle were free at
+/// its release date; the schedule's time warp, penalised like any other, steers the population.
 
 #include <cstdint>
 #include <functional>
@@ -62,9 +67,11 @@ struct HgsSettings {
 
 /// What the search returns.
 struct HgsResult {
-  VrpSolution solution;  ///< the best feasible solution, cost = Σ routeCost
+  VrpSolution solution;  ///< the best feasible solution, cost = Σ routeCost (multi-trip: with its vehicles)
   /// False when the search ended without a feasible solution (only possible with very tight windows
-  /// and an early stop): `solution` is then the savings construction (router.hpp), which is feasible.
+  /// and an early stop): `solution` is then the savings construction (router.hpp), which is feasible;
+  /// for a multi-trip problem, the least violating schedule found with the customers it cannot serve
+  /// within the fleet left out (`solution.unserved`, multi_trip.hpp's dropInfeasible).
   bool found_by_search = true;
   std::int64_t iterations = 0;
   int restarts = 0;

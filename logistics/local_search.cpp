@@ -80,12 +80,25 @@ LocalSearch::LocalSearch(const SegmentAlgebra& algebra, std::vector<std::vector<
   pos_of_.assign(p.demand.size(), -1);
 }
 
-void LocalSearch::load(const std::vector<Route>& routes) {
+LocalSearch::RouteData LocalSearch::emptyRoute(const TripSlot& slot) const {
+  const SegmentAlgebra& a = *algebra_;
+  RouteData d;
+  d.start = a.start();
+  d.end = a.node(0);
+  if (slot.ready > d.start.segment.earliest) {
+    d.start.segment.earliest = std::min(slot.ready, d.start.segment.latest);
+    d.start.clock = d.start.segment.earliest;
+  }
+  d.end.latest = std::max(d.end.earliest, std::min(d.end.latest, slot.back_by));
+  return d;
+}
+
+void LocalSearch::load(const std::vector<Route>& routes, const std::vector<TripSlot>* slots) {
   routes_.clear();
-  for (const Route& r : routes) {
-    if (r.empty()) continue;
-    routes_.emplace_back();
-    routes_.back().nodes = r;
+  for (std::size_t k = 0; k < routes.size(); ++k) {
+    if (routes[k].empty()) continue;
+    routes_.push_back(emptyRoute(slots != nullptr ? (*slots)[k] : TripSlot{}));
+    routes_.back().nodes = routes[k];
   }
   for (std::size_t r = 0; r < routes_.size(); ++r) update(static_cast<int>(r));
   ensureEmptyRoute();
@@ -105,11 +118,11 @@ void LocalSearch::update(int r) {
   const std::size_t len = R.nodes.size();
   R.prefix.resize(len + 1);
   R.suffix.resize(len + 1);
-  R.prefix[0] = a.start();
+  R.prefix[0] = R.start;
   for (std::size_t k = 0; k < len; ++k) R.prefix[k + 1] = a.push(R.prefix[k], R.nodes[k]);
-  R.suffix[len] = a.node(0);
+  R.suffix[len] = R.end;
   for (std::size_t k = len; k-- > 0;) R.suffix[k] = a.concat(a.node(R.nodes[k]), R.suffix[k + 1]);
-  R.penalised = len == 0 ? 0.0 : a.penalisedCost(a.push(R.prefix[len], 0), w_);
+  R.penalised = len == 0 ? 0.0 : a.penalisedCost(a.append(R.prefix[len], R.end), w_);
   R.cum_forward.assign(len + 2, 0.0);
   R.cum_reverse.assign(len + 2, 0.0);
   for (std::size_t e = 0; e + 1 < len + 2; ++e) {
@@ -131,7 +144,7 @@ void LocalSearch::ensureEmptyRoute() {
   for (const RouteData& r : routes_) {
     if (r.nodes.empty()) return;
   }
-  routes_.emplace_back();
+  routes_.push_back(emptyRoute({}));
   update(static_cast<int>(routes_.size()) - 1);
 }
 
@@ -147,17 +160,18 @@ double LocalSearch::close(RouteState s, const int* mid, std::size_t m, const Rou
     s = a.append(s, tail.suffix[k]);
   } else {
     for (std::size_t q = k; q < tail.nodes.size(); ++q) s = a.push(s, tail.nodes[q]);
-    s = a.push(s, 0);
+    s = a.append(s, tail.end);
   }
   return a.penalisedCost(s, w_);
 }
 
-double LocalSearch::price(const std::vector<int>& nodes) const {
+double LocalSearch::price(int r, const std::vector<int>& nodes) const {
   if (nodes.empty()) return 0.0;
   const SegmentAlgebra& a = *algebra_;
-  RouteState s = a.start();
+  const RouteData& R = routes_[static_cast<std::size_t>(r)];
+  RouteState s = R.start;
   for (int c : nodes) s = a.push(s, c);
-  return a.penalisedCost(a.push(s, 0), w_);
+  return a.penalisedCost(a.append(s, R.end), w_);
 }
 
 double LocalSearch::boundOf(double distance, double load) const {
@@ -190,9 +204,10 @@ bool LocalSearch::improves(const Piece& x, const Piece& y, double base) const {
   return close(*x.pre, x.mid, x.m, *x.tail, x.k) + close(*y.pre, y.mid, y.m, *y.tail, y.k) < base;
 }
 
-void LocalSearch::run(std::vector<Route>& routes, const Penalties& penalties, std::mt19937_64& rng) {
+void LocalSearch::run(std::vector<Route>& routes, const Penalties& penalties, std::mt19937_64& rng,
+                      const std::vector<TripSlot>* slots) {
   w_ = penalties;
-  load(routes);
+  load(routes, slots);
   const int n = static_cast<int>(algebra_->problem().customers());
   std::vector<int> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 1);
@@ -244,7 +259,7 @@ void LocalSearch::run(std::vector<Route>& routes, const Penalties& penalties, st
 
 bool LocalSearch::swapStarSweep(std::vector<Route>& routes, const Penalties& penalties) {
   w_ = penalties;
-  load(routes);
+  load(routes, nullptr);
   bool any = false;
   for (std::size_t ra = 0; ra < routes_.size(); ++ra) {
     for (std::size_t rb = ra + 1; rb < routes_.size(); ++rb) {

@@ -20,6 +20,7 @@
 /// price improves.
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -32,13 +33,24 @@ namespace gmaponet::logistics {
 /// serving u right after v), made symmetric as in HGS-CVRP. Index 0 (the depot) is empty.
 std::vector<std::vector<int>> granularNeighbours(const VrpProblem& problem, int k);
 
+/// Where a trip sits in its vehicle's day (multi-trip schedules): it may leave the depot no earlier
+/// than `ready` and should be back by `back_by` (the next trip's departure), so that the local search
+/// prices the time warp a change would cause on the vehicle's schedule, the other trips kept.
+struct TripSlot {
+  double ready = -std::numeric_limits<double>::infinity();
+  double back_by = std::numeric_limits<double>::infinity();
+};
+
 class LocalSearch {
  public:
   LocalSearch(const SegmentAlgebra& algebra, std::vector<std::vector<int>> neighbours, bool swap_star);
 
   /// Improves `routes` in place until no move improves the penalised cost under `penalties`.
   /// Empty routes are dropped; every customer stays served exactly once.
-  void run(std::vector<Route>& routes, const Penalties& penalties, std::mt19937_64& rng);
+  /// `slots`, when given, has one entry per route of `routes` (TripSlot); routes created by the search
+  /// have none.
+  void run(std::vector<Route>& routes, const Penalties& penalties, std::mt19937_64& rng,
+           const std::vector<TripSlot>* slots = nullptr);
   /// One SWAP* sweep over every pair of routes (for tests): true when a move was applied.
   bool swapStarSweep(std::vector<Route>& routes, const Penalties& penalties);
 
@@ -54,6 +66,8 @@ class LocalSearch {
   };
   struct RouteData {
     std::vector<int> nodes;
+    RouteState start;                  ///< the depot at departure (its window narrowed by a TripSlot)
+    RouteSegment end;                  ///< the depot at return (likewise)
     std::vector<RouteState> prefix;    ///< prefix[k]: depot then nodes[0 … k-1]
     std::vector<RouteSegment> suffix;  ///< suffix[k]: nodes[k …] then the depot
     std::vector<double> cum_forward;   ///< in extended indices (0: start depot, len + 1: end depot)
@@ -84,7 +98,8 @@ class LocalSearch {
     bool reversed;
   };
 
-  void load(const std::vector<Route>& routes);
+  void load(const std::vector<Route>& routes, const std::vector<TripSlot>* slots);
+  RouteData emptyRoute(const TripSlot& slot) const;
   double blocksDistance(const RouteData& route, const Block* blocks, int count) const;
   /// The route rebuilt from `blocks`: bound first, then acceptIntra.
   bool tryBlocks(int r, const Block* blocks, int count);
@@ -98,7 +113,7 @@ class LocalSearch {
   void update(int r);
   void ensureEmptyRoute();
   double close(RouteState s, const int* mid, std::size_t m, const RouteData& tail, std::size_t k) const;
-  double price(const std::vector<int>& nodes) const;
+  double price(int r, const std::vector<int>& nodes) const;
   bool tryPair(int u, int rv, int j);
   bool tryInter(int u, int rv, int j);
   bool tryIntra(int u, int j);

@@ -111,8 +111,9 @@ bool LocalSearch::tryInter(int u, int rv, int j) {
     if (candidate) {
       buffer_a_.assign(V.nodes.rbegin() + static_cast<std::ptrdiff_t>(lv - jv), V.nodes.rend());
       buffer_b_.assign(U.nodes.rbegin(), U.nodes.rbegin() + static_cast<std::ptrdiff_t>(lu - i - 1));
-      const RouteState depot = algebra_->start();
-      if (improves({&U.prefix[i + 1], buffer_a_.data(), buffer_a_.size(), &V, lv},
+      const RouteState depot = V.start;
+      // The first route ends at U's depot (its own TripSlot end), the second at V's.
+      if (improves({&U.prefix[i + 1], buffer_a_.data(), buffer_a_.size(), &U, lu},
                    {&depot, buffer_b_.data(), buffer_b_.size(), &V, jv}, base)) {
         std::vector<int> nu(U.nodes.begin(), U.nodes.begin() + static_cast<std::ptrdiff_t>(i + 1));
         nu.insert(nu.end(), buffer_a_.begin(), buffer_a_.end());
@@ -129,6 +130,8 @@ bool LocalSearch::tryInter(int u, int rv, int j) {
     nu.insert(nu.end(), V.nodes.begin() + static_cast<std::ptrdiff_t>(jv), V.nodes.end());
     std::vector<int> nv(V.nodes.begin(), V.nodes.begin() + static_cast<std::ptrdiff_t>(jv));
     nv.insert(nv.end(), U.nodes.begin() + static_cast<std::ptrdiff_t>(i + 1), U.nodes.end());
+    // Each tail keeps the return depot it was priced with (the TripSlot ends move with the tails).
+    std::swap(routes_[static_cast<std::size_t>(ru)].end, routes_[static_cast<std::size_t>(rv)].end);
     return apply(std::move(nu), std::move(nv));
   }
   return false;

@@ -159,7 +159,7 @@ bool LocalSearch::swapStar(int ra, int rb) {
   std::vector<int> na = removeInsert(A.nodes, best.a, v, best.b >= 0 ? best.after_in_a : -2);
   std::vector<int> nb = removeInsert(B.nodes, best.b, u, best.a >= 0 ? best.after_in_b : -2);
   // The ranking used the distance part only: apply what the exact price confirms.
-  if (price(na) + price(nb) >= A.penalised + B.penalised - kMoveEps) return false;
+  if (price(ra, na) + price(rb, nb) >= A.penalised + B.penalised - kMoveEps) return false;
   ++moves_;
   commit(ra, std::move(na));
   commit(rb, std::move(nb));

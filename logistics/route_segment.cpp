@@ -11,6 +11,7 @@ SegmentAlgebra::SegmentAlgebra(const VrpProblem& problem)
       linear_(1.0 / problem.cost.speed_mps + problem.cost.energy_coeff * problem.cost.return_load),
       windows_(problem.hasTimeWindows()),
       deadlines_(problem.hasDeadlines()),
+      releases_(problem.hasReleaseDates()),
       distance_only_(problem.cost.energy_coeff == 0.0 && !problem.timed()) {
   const std::size_t n = problem.demand.size();
   nodes_.resize(n);
@@ -24,6 +25,7 @@ SegmentAlgebra::SegmentAlgebra(const VrpProblem& problem)
     const TimeWindow w = problem.windowOf(static_cast<int>(i));
     s.earliest = w.earliest;
     s.latest = w.latest;
+    if (i > 0) s.release = problem.releaseOf(static_cast<int>(i));
   }
 }
 

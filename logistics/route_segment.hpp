@@ -34,6 +34,9 @@ struct RouteSegment {
   double time_warp = 0.0;
   double earliest = 0.0;  ///< start-of-service window at `first` giving the minimal duration
   double latest = std::numeric_limits<double>::infinity();
+  /// Latest release date of the sequence's customers: a route containing it leaves the depot no
+  /// earlier (vrp.hpp); applied when a whole route is priced (SegmentAlgebra::routeWarp).
+  double release = 0.0;
 };
 
 /// A sequence that starts at the depot at the depot's earliest time: the segment, plus the clock and
@@ -73,6 +76,11 @@ class SegmentAlgebra {
   /// `s` followed by a suffix segment (exact only when concatenable()).
   RouteState append(const RouteState& s, const RouteSegment& suffix) const;
 
+  /// Time warp of a complete route (depot to depot) leaving at its release date or later.
+  double routeWarp(const RouteSegment& route) const;
+  /// Departure window, duration and time warp of a complete route whose departure waits for its
+  /// release date: the summary a multi-trip schedule places on a vehicle's timeline.
+  RouteSegment released(const RouteSegment& route) const;
   /// Eq 32 (+ timeliness) of a complete route state (ending at the depot).
   double cost(const RouteState& s) const;
   /// cost() plus the weighted violations.
@@ -97,6 +105,7 @@ class SegmentAlgebra {
   double linear_;
   bool windows_;
   bool deadlines_;
+  bool releases_;
   bool distance_only_;
 };
 
@@ -108,6 +117,7 @@ inline RouteSegment SegmentAlgebra::concat(const RouteSegment& a, const RouteSeg
   r.distance = a.distance + g + b.distance;
   r.load = a.load + b.load;
   r.energy_moment = a.energy_moment + b.load * (a.distance + g) + b.energy_moment;
+  r.release = std::max(a.release, b.release);
   const double t = g * inv_speed_;
   if (windows_) {
     const double delta = a.duration - a.time_warp + t;
@@ -151,6 +161,20 @@ inline RouteState SegmentAlgebra::append(const RouteState& s, const RouteSegment
   return r;
 }
 
+inline RouteSegment SegmentAlgebra::released(const RouteSegment& route) const {
+  if (!releases_ || route.release <= nodes_[0].earliest) return route;
+  RouteSegment z = nodes_[0];  // the depot, its window opening at the release date
+  z.earliest = std::min(route.release, nodes_[0].latest);
+  z.release = 0.0;
+  RouteSegment r = concat(z, route);
+  r.distance = route.distance;  // the depot-to-depot link of z adds nothing
+  return r;
+}
+
+inline double SegmentAlgebra::routeWarp(const RouteSegment& route) const {
+  return releases_ ? released(route).time_warp : route.time_warp;
+}
+
 inline double SegmentAlgebra::cost(const RouteState& s) const {
   if (distance_only_) return s.segment.distance * inv_speed_;
   const VrpProblem& p = *problem_;
@@ -160,7 +184,7 @@ inline double SegmentAlgebra::cost(const RouteState& s) const {
 }
 
 inline double SegmentAlgebra::penalisedCost(const RouteState& s, const Penalties& w) const {
-  return cost(s) + w.load * excessLoad(s.segment.load) + w.time_warp * s.segment.time_warp +
+  return cost(s) + w.load * excessLoad(s.segment.load) + w.time_warp * routeWarp(s.segment) +
          w.distance * excessDistance(s.segment.distance);
 }
 

@@ -1,5 +1,7 @@
 #include "logistics/router.hpp"
 
+#include "logistics/multi_trip.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -287,6 +289,13 @@ VrpSolution solveVrp(const VrpProblem& problem, const RouterSettings& settings) 
         }
       }
     }
+  }
+  if (problem.multi_trip) {
+    // The construction's routes are trips: onto the fleet, and what the fleet cannot fly left out.
+    const SegmentAlgebra algebra(problem);
+    best.vehicles = assignTrips(algebra, best.routes);
+    best.cost = evaluateSchedule(problem, best.routes, best.vehicles).cost;
+    if (!checkSchedule(problem, best).empty()) dropInfeasible(problem, best);
   }
   return best;
 }

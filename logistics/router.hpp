@@ -50,6 +50,8 @@ struct RouterSettings {
 
 /// Best solution found; always feasible (every customer served, capacity, distance limit and time
 /// windows kept) because each customer alone is a feasible route (VrpProblem::validate checks that).
+/// Multi-trip problems: the routes are trips on at most `max_vehicles` vehicles (`vehicles`), and a
+/// customer the fleet cannot serve in time is left out and listed in `unserved`.
 VrpSolution solveVrp(const VrpProblem& problem, const RouterSettings& settings = {});
 
 /// Improves routes in place with the construction's local search alone.

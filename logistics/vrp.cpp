@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "logistics/multi_trip.hpp"
+
 namespace gmaponet::logistics {
 
 namespace {
@@ -60,6 +62,15 @@ void VrpProblem::validate() const {
   sized(deadline.size(), "deadline");
   sized(coords.size(), "coords");
   sized(names.size(), "names");
+  sized(release.size(), "release");
+  if (!release.empty() && window.empty()) throw std::invalid_argument("vrp: release dates need time windows");
+  for (std::size_t i = 1; i < release.size(); ++i) {
+    if (!(release[i] >= 0.0) || !std::isfinite(release[i]))
+      throw std::invalid_argument("vrp: release date of " + nodeName(static_cast<int>(i)) + " must be finite and >= 0");
+  }
+  if (max_vehicles < 0) throw std::invalid_argument("vrp: max_vehicles must be >= 0");
+  if (!(turnaround >= 0.0) || !std::isfinite(turnaround))
+    throw std::invalid_argument("vrp: turnaround must be finite and >= 0");
   for (std::size_t i = 0; i < window.size(); ++i) {
     const TimeWindow w = window[i];
     if (!std::isfinite(w.earliest) || std::isnan(w.latest) || !(w.earliest <= w.latest)) {
@@ -89,7 +100,7 @@ void VrpProblem::validate() const {
       const RouteEvaluation alone = evaluateRoute(*this, {c});
       if (alone.time_warp > kTimeEps) {
         const TimeWindow w = windowOf(c);
-        const double arrive = std::max(windowOf(0).earliest + travelTime(0, c), w.earliest);
+        const double arrive = std::max(std::max(windowOf(0).earliest, releaseOf(c)) + travelTime(0, c), w.earliest);
         throw std::invalid_argument(
             "vrp: the time window of " + nodeName(c) + " cannot be kept even by a vehicle serving it alone (" +
             (arrive > w.latest + kTimeEps
@@ -103,11 +114,16 @@ void VrpProblem::validate() const {
 }
 
 RouteEvaluation evaluateRoute(const VrpProblem& p, const Route& route) {
+  return evaluateRouteFrom(p, route, p.windowOf(0).earliest);
+}
+
+RouteEvaluation evaluateRouteFrom(const VrpProblem& p, const Route& route, double ready) {
   RouteEvaluation e;
   if (route.empty()) return e;
   for (int c : route) e.load += p.demand[static_cast<std::size_t>(c)];
   double on_board = e.load + p.cost.return_load;
-  double t = p.windowOf(0).earliest;
+  double t = std::max({ready, p.windowOf(0).earliest, routeRelease(p, route)});
+  e.depart = t;
   int prev = 0;
   const auto arrive = [&](int node) {
     const double g = p.distance[static_cast<std::size_t>(prev)][static_cast<std::size_t>(node)];
@@ -162,7 +178,7 @@ double routeCost(const VrpProblem& p, const Route& route) {
 
 std::vector<double> serviceStartTimes(const VrpProblem& p, const Route& route) {
   std::vector<double> starts;
-  double t = p.windowOf(0).earliest;
+  double t = std::max(p.windowOf(0).earliest, routeRelease(p, route));
   int prev = 0;
   for (int c : route) {
     t = std::max(t + p.travelTime(prev, c), p.windowOf(c).earliest);
@@ -185,6 +201,13 @@ double routeUrgency(const VrpProblem& p, const Route& route) {
   return u;
 }
 
+double routeRelease(const VrpProblem& p, const Route& route) {
+  double r = 0.0;
+  if (p.release.empty()) return r;
+  for (int c : route) r = std::max(r, p.release[static_cast<std::size_t>(c)]);
+  return r;
+}
+
 double solutionCost(const VrpProblem& p, const std::vector<Route>& routes) {
   double sum = 0.0;
   for (const auto& r : routes) sum += routeCost(p, r);
@@ -192,7 +215,14 @@ double solutionCost(const VrpProblem& p, const std::vector<Route>& routes) {
 }
 
 std::string checkSolution(const VrpProblem& p, const VrpSolution& s) {
+  if (p.multi_trip) return checkSchedule(p, s);
+  if (p.max_vehicles > 0 && s.routes.size() > static_cast<std::size_t>(p.max_vehicles)) {
+    return std::to_string(s.routes.size()) + " routes, more than the fleet of " + std::to_string(p.max_vehicles);
+  }
   std::vector<int> seen(p.demand.size(), 0);
+  for (int c : s.unserved) {
+    if (c >= 1 && static_cast<std::size_t>(c) < seen.size()) seen[static_cast<std::size_t>(c)] = 1;
+  }
   for (std::size_t r = 0; r < s.routes.size(); ++r) {
     for (int c : s.routes[r]) {
       if (c < 1 || static_cast<std::size_t>(c) >= p.demand.size()) {

@@ -57,17 +57,30 @@ struct VrpProblem {
   std::vector<std::pair<double, double>> coords;
   /// Optional node names for messages (n+1, empty: "customer i").
   std::vector<std::string> names;
+  /// Optional release dates (n+1, empty: none; release[0] unused): a trip serving node i leaves the
+  /// depot no earlier than release[i] (the goods arrive at the depot then; Cattaruzza et al. 2016).
+  std::vector<double> release;
+  /// Fleet size: at most this many vehicles fly (0: unbounded). A hard limit of the search.
+  int max_vehicles = 0;
+  /// Multi-trip: a vehicle flies several routes (trips) in sequence, reloading at the depot; the
+  /// solution's `vehicles` says which vehicle flies which trips, and windows, deadlines and release
+  /// dates are judged on that schedule (multi_trip.hpp). False: every route is its own vehicle.
+  bool multi_trip = false;
+  /// Multi-trip: time spent at the depot between two trips of a vehicle (reload, battery swap).
+  double turnaround = 0.0;
 
   std::size_t customers() const { return demand.empty() ? 0 : demand.size() - 1; }
   bool hasTimeWindows() const { return !window.empty(); }
   bool hasDeadlines() const { return !deadline.empty(); }
   /// True when any time data (windows, service times or deadlines) is given.
-  bool timed() const { return hasTimeWindows() || hasDeadlines(); }
+  bool timed() const { return hasTimeWindows() || hasDeadlines() || hasReleaseDates(); }
   double travelTime(int from, int to) const {
     return distance[static_cast<std::size_t>(from)][static_cast<std::size_t>(to)] / cost.speed_mps;
   }
   TimeWindow windowOf(int node) const { return window.empty() ? TimeWindow{} : window[static_cast<std::size_t>(node)]; }
   double serviceOf(int node) const { return service.empty() ? 0.0 : service[static_cast<std::size_t>(node)]; }
+  double releaseOf(int node) const { return release.empty() ? 0.0 : release[static_cast<std::size_t>(node)]; }
+  bool hasReleaseDates() const { return !release.empty(); }
   double deadlineOf(int node) const {
     return deadline.empty() ? std::numeric_limits<double>::infinity() : deadline[static_cast<std::size_t>(node)];
   }
@@ -86,7 +99,13 @@ using Route = std::vector<int>;
 /// A set of routes serving every customer once.
 struct VrpSolution {
   std::vector<Route> routes;
-  double cost = 0.0;  ///< Σ routeCost
+  double cost = 0.0;  ///< Σ routeCost (multi-trip: the cost of the schedule, multi_trip.hpp)
+  /// Multi-trip problems: per vehicle, the indices into `routes` of its trips in the order flown
+  /// (empty: every route is flown by its own vehicle from the depot's opening).
+  std::vector<std::vector<int>> vehicles;
+  /// Customers no route serves because the fleet limit leaves no room for them (reported, never
+  /// silent); empty for a solution that serves everyone.
+  std::vector<int> unserved;
 };
 
 /// Everything one pass over a route measures.
@@ -101,12 +120,17 @@ struct RouteEvaluation {
   /// window is kept); time-warp semantics (Vidal et al. 2013): a late vehicle continues as if it had
   /// started service at the latest time, so later violations are counted on their own.
   double time_warp = 0.0;
+  double depart = 0.0;       ///< leaves the depot
   double return_time = 0.0;  ///< back at the depot
   double cost = 0.0;         ///< flight_time + ρ · energy + lateness_weight · lateness
 };
 
-/// One forward pass: the reference evaluation every faster evaluation is tested against.
+/// One forward pass: the reference evaluation every faster evaluation is tested against. The vehicle
+/// leaves the depot at its earliest time or at the route's latest release date, whichever is later.
 RouteEvaluation evaluateRoute(const VrpProblem& problem, const Route& route);
+/// The same for a vehicle that is ready at the depot at `ready` (a later trip of a multi-trip
+/// schedule): it leaves at max(ready, the depot's earliest time, the route's latest release date).
+RouteEvaluation evaluateRouteFrom(const VrpProblem& problem, const Route& route, double ready);
 
 /// Eq 32 for one sortie, Σ_legs g / v + ρ Σ_legs ϑ_leg g, where the load ϑ on a leg is what is still on
 /// board (the route's total demand minus what was delivered so far; the return leg carries
@@ -125,8 +149,13 @@ bool routeFeasible(const VrpProblem& problem, const Route& route);
 /// multi-trip schedule are flown most urgent first.
 double routeUrgency(const VrpProblem& problem, const Route& route);
 
+/// The latest release date among the route's customers (0 when none).
+double routeRelease(const VrpProblem& problem, const Route& route);
+
 /// Empty when the solution is feasible; else one sentence saying what is wrong (a customer missing or
-/// served twice, a route over capacity, over the distance limit or outside a time window).
+/// served twice, a route over capacity, over the distance limit or outside a time window, more
+/// vehicles than `max_vehicles`; multi-trip problems: checkSchedule of multi_trip.hpp). Customers in
+/// `unserved` are not reported missing (the caller reports them).
 std::string checkSolution(const VrpProblem& problem, const VrpSolution& solution);
 
 /// Σ routeCost over the routes.

@@ -107,6 +107,7 @@ gmaponet_test_suite(logistics_tests
   SOURCES
     logistics/delivery_test.cpp
     logistics/hgs_test.cpp
+    logistics/multi_trip_test.cpp
     logistics/router_test.cpp
     logistics/solomon_test.cpp
   LIBS gmaponet::logistics gmaponet::delivery)

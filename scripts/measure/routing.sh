@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # The tables of docs/results/routing.md: `gmaponet route` on the small CVRPLIB instances (proven
 # optima, 5 seeds, 1 s), the five X instances (3 seeds, 60 s of search-thread CPU each) and Solomon
-# C101 / R101 (3 seeds, 60 s); one route process at a time, then every solution.sol re-checked by
-# scripts/check_cvrp_sol.py (CVRPLIB). Several hours in full; QUICK=1 routes A-n32-k5, X-n106-k14 and
-# C101 with one seed and a 1 s limit.
+# C101 / R101 (3 seeds, 60 s), the four MTVRPTWR multi-trip instances (MT_SEEDS seeds, default 1, 60 s);
+# one route process at a time, then every solution.sol re-checked by scripts/check_cvrp_sol.py
+# (CVRPLIB) and every multi-trip .sol by reading it back as a best-known solution. Several hours in
+# full; QUICK=1 routes A-n32-k5, X-n106-k14, C101 and R201R0.5 with one seed and a 1 s limit.
 #
 #   scripts/measure/routing.sh [--quick] OUT_DIR
 #
 # METHODS (default "hgs"; "hgs construction" adds the construction router's rows). Writes
-# OUT_DIR/{cvrp-small,cvrp-x,solomon}.{csv,md}; see scripts/measure/lib.sh for GMAPONET and RUNNER.
+# OUT_DIR/{cvrp-small,cvrp-x,solomon,mtvrptwr}.{csv,md}; see scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -76,4 +77,26 @@ for m in "${methods[@]}"; do
   done
 done
 table solomon data/vrp/solomon "${ss[@]}"
+
+# Multi-trip VRPTW with release dates (MTVRPTWR, proven optima; three of 100 clients, one of 200):
+# every solution re-checked by the router's own validator when it is read back (route --vrplib --sol
+# of the written file would refuse an infeasible or mispriced one).
+seeds=${MT_SEEDS:-1} limit=60
+((quick)) && seeds=1 limit=1
+multi=(C201R0.25 R201R0.5 RC201R0.75 C2_2_01R0.5)
+((quick)) && multi=(R201R0.5)
+ms=()
+for m in "${methods[@]}"; do
+  for x in "${multi[@]}"; do
+    OK_CODES="0 1" cpu_run "$raw/$x-$m.txt" "$gmaponet" route --vrplib "data/vrp/mtvrptwr/$x.vrp" \
+      --sol "data/vrp/mtvrptwr/$x.sol" --method "$m" --seeds "$seeds" --time-limit-s "$limit" --out "$raw/$x-$m"
+    if grep -q ',true,' "$raw/$x-$m/results.csv"; then
+      OK_CODES="0 1" cpu_run "$raw/$x-$m-recheck.txt" "$gmaponet" route --vrplib "data/vrp/mtvrptwr/$x.vrp" \
+        --sol "$raw/$x-$m/$x.sol" --iterations 1 --out "$raw/$x-$m-recheck"
+      echo "$raw/$x-$m/$x.sol: feasible, cost as stated (route --sol re-read it)" >>"$raw/check.log"
+    fi
+    ms+=("$raw/$x-$m/results.csv")
+  done
+done
+table mtvrptwr "${ms[@]}"
 echo "routing: $(grep -c " MATCH" "$raw/check.log" || true) CVRPLIB solutions re-checked, $(grep -c MISMATCH "$raw/check.log" || true) mismatches (raw/check.log)" >&2

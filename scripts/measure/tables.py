@@ -29,6 +29,7 @@ TABLES = {
     "builtin-smoothing": trajectory.builtin_smoothing, "ipopt-levers": trajectory.ipopt_levers,
     "ipopt-options": trajectory.ipopt_options,
     "cvrp-small": logistics.cvrp_small, "cvrp-x": logistics.cvrp_x, "solomon": logistics.solomon,
+    "mtvrptwr": logistics.mtvrptwr,
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,

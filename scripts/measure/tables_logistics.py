@@ -88,6 +88,25 @@ def solomon(out, data_dir, *results):
                            "seeds", "CPU s to that cost"], rows, ["mean_cost", "mean_gap_pct", "max_best_cpu_s"], extra)
 
 
+def mtvrptwr(out, *results):
+    """Multi-trip instances (route --vrplib): gap to the proven optimum and feasibility of every seed."""
+    rows, extra = [], []
+    for inst, rs in by_instance(route_rows(results)).items():
+        costs = [float(r["cost"]) for r in rs]
+        gaps = [float(r["gap_pct"]) for r in rs]
+        cpu = [float(r["best_cpu_s"]) for r in rs]
+        feasible = sum(r["feasible"] == "true" for r in rs)
+        hw = t_half_width(gaps)
+        rows.append([inst, rs[0]["n"], rs[0]["best_known"], f"{statistics.mean(costs):.1f}",
+                     f"{statistics.mean(gaps):.2f}" + (f" ± {hw:.2f}" if not math.isnan(hw) else ""),
+                     f"{min(gaps):.2f}", f"{feasible}/{len(rs)}", "–".join(sorted({r["routes"] for r in rs})),
+                     "–".join(sorted({r["vehicles"] for r in rs})), len(rs), f"{statistics.mean(cpu):.1f}"])
+        extra.append([rs[0]["method"], statistics.mean(costs), statistics.mean(gaps), hw, feasible])
+    write(out, "mtvrptwr", ["instance", "n", "optimum", "mean cost", "mean gap % (95 % CI)", "best gap %",
+                            "feasible", "trips", "vehicles flying", "seeds", "CPU s to that cost (mean)"], rows,
+          ["method", "mean_cost", "mean_gap_pct", "gap_half_width", "feasible_seeds"], extra)
+
+
 def solve_row(path):
     s = read_json(path)
     if "F" not in s:

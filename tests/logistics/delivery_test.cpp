@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "core/builtin_scenarios.hpp"
@@ -207,6 +208,28 @@ TEST(Delivery, MtcrMatchesTheFlownArrivalTimes) {
   EXPECT_DOUBLE_EQ(j_out.at("mtcr").get<double>(), r.timeliness.mtcr);
   EXPECT_EQ(j_out.at("timeliness").at("on_time").get<int>(), on_time);
   RecordProperty("mtcr", std::to_string(r.timeliness.mtcr));
+}
+
+// A parcel that is never dropped (its leg failed, or no sortie covered it) counts as not on time:
+// the drop time of such a customer is +inf, not 0 (which counted it on time whatever its deadline).
+TEST(Delivery, UndeliveredParcelIsNotOnTime) {
+  nlohmann::json j = smallInstance();
+  j["customers"][0]["deadline_s"] = 100.0;
+  j["customers"][1]["deadline_s"] = 100.0;
+  j["customers"][2]["window_s"] = {0.0, 500.0};
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  const double never = std::numeric_limits<double>::infinity();
+  const logistics::Timeliness t = logistics::measureTimeliness(d, {50.0, never, never, 10.0});
+  EXPECT_EQ(t.with_deadline, 2);
+  EXPECT_EQ(t.on_time, 1);
+  EXPECT_DOUBLE_EQ(t.mtcr, 0.5);
+  EXPECT_EQ(t.undelivered, 2);
+  EXPECT_EQ(t.missing, (std::vector<std::string>{"b", "c"}));
+  EXPECT_EQ(t.late, (std::vector<std::string>{"b"}));
+  EXPECT_DOUBLE_EQ(t.lateness_s, 0.0);  // lateness sums the dropped parcels only
+  EXPECT_EQ(t.window_violations, 0);
+  const logistics::Timeliness nothing = logistics::measureTimeliness(d, {never, never, never, never});
+  EXPECT_DOUBLE_EQ(nothing.mtcr, 0.0);
 }
 
 // Hard windows: every drop happens inside its window, checked on the flight as flown (not on the

@@ -101,6 +101,19 @@ def data_readme(src):
         if m:
             check(float(m.group(1)) == float(cost), f"data/README.md quotes {name} = {cost}, {name}.sol says {m.group(1)}")
 
+    # The multi-trip instances' optima ("C201R0.25 = 15006"), against their "Cost: N" lines.
+    multi = re.findall(r"\b([A-Z][A-Z0-9_]*R\d\.\d+) = (\d+)\b", readme)
+    check(len(multi) == len(glob.glob(os.path.join(data, "vrp/mtvrptwr/*.vrp"))),
+          f"data/README.md quotes {len(multi)} MTVRPTWR optima, data/vrp/mtvrptwr holds a different number of instances")
+    for name, cost in multi:
+        path = os.path.join(data, "vrp", "mtvrptwr", name + ".sol")
+        if not os.path.exists(path):
+            failures.append(f"data/README.md quotes {name} = {cost}, but there is no vrp/mtvrptwr/{name}.sol")
+            continue
+        m = one(r"(?mi)^cost:\s*(\S+)\s*$", read(path), os.path.relpath(path, src))
+        if m:
+            check(float(m.group(1)) == float(cost), f"data/README.md quotes {name} = {cost}, {name}.sol says {m.group(1)}")
+
     # "a soft deadline of 150 s on every third customer (c3, c6, …, c30) and `lateness_weight` 10".
     quoted = one(r"soft deadline of (\d+) s on every third customer \(c3, c6, …, c(\d+)\) and\s+`lateness_weight` (\d+)",
                  readme, "data/README.md")

@@ -35,7 +35,8 @@ case $area in
   routing)
     tables=("cvrp-small.md|| instance | n | optimum | mean cost ("
       "cvrp-x.md|| instance | n | best known | mean cost ("
-      "solomon.md|| instance | n | best known distance | mean cost | gap % | vehicles (the file's fleet) |") ;;
+      "solomon.md|| instance | n | best known distance | mean cost | gap % | vehicles (the file's fleet) |"
+      "mtvrptwr.md|| instance | n | optimum | mean cost | mean gap % (95 % CI) | best gap % | feasible |") ;;
   delivery)
     tables=("-end-to-end.md|| instance | router | smooth | F (eq 32) |"
       "deadlines.md|| instance | lateness weight | UAVs | MTCR | late s (sum) | F (eq 32) |"
