@@ -80,7 +80,7 @@ RoutingInstance loadRoutingInstance(const std::string& path, InstanceFormat form
     inst.best_known_path = sol_path;
   } else if (!sol_path.empty()) {
     const logistics::CvrpSolutionFile sol = logistics::readCvrpSolution(sol_path);
-    const std::string problem = logistics::checkSolution(inst.problem, {sol.routes, sol.cost});
+    const std::string problem = logistics::checkSolution(inst.problem, {sol.routes, sol.cost, {}, {}});
     if (!problem.empty())
       throw core::InputError(sol_path, "", "not a feasible solution of " + inst.name + ": " + problem);
     const double priced = logistics::solutionCost(inst.problem, sol.routes);

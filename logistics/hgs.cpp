@@ -238,12 +238,9 @@ class HybridGeneticSearch {
     if (best_routes_.empty() && p_.multi_trip) {
       // No feasible schedule within the fleet: the least violating one, with the customers it cannot
       // serve left out and reported.
-      result.solution.routes = fallback_routes_;
-      result.solution.vehicles = fallback_vehicles_;
-      if (result.solution.routes.empty()) {
+      result.solution = fallback_;
+      if (!std::isfinite(fallback_unserved_)) {
         for (std::size_t c = 1; c < p_.demand.size(); ++c) result.solution.unserved.push_back(static_cast<int>(c));
-      } else {
-        dropInfeasible(p_, result.solution);
       }
       result.found_by_search = false;
     } else if (best_routes_.empty()) {
@@ -282,12 +279,16 @@ class HybridGeneticSearch {
     std::unique_ptr<Individual> ind = makeIndividual(std::move(routes));
     if (p_.multi_trip) ind = scheduleAware(std::move(ind), w_);
     recordFeasibility(*ind);
-    if (p_.multi_trip && !ind->feasible()) {
-      const double violation = ind->time_warp + ind->excess_load + ind->excess_distance;
-      if (violation < fallback_violation_) {
-        fallback_violation_ = violation;
-        fallback_routes_ = ind->routes;
-        fallback_vehicles_ = ind->vehicles;
+    if (p_.multi_trip && !ind->feasible() && best_routes_.empty()) {
+      // While no schedule serves everyone: the one that leaves the fewest customers out (then the
+      // cheapest), kept for the report.
+      VrpSolution dropped{ind->routes, 0.0, ind->vehicles, {}};
+      dropInfeasible(p_, dropped);
+      const double left_out = static_cast<double>(dropped.unserved.size());
+      if (left_out < fallback_unserved_ || (left_out == fallback_unserved_ && dropped.cost < fallback_cost_)) {
+        fallback_unserved_ = left_out;
+        fallback_cost_ = dropped.cost;
+        fallback_ = std::move(dropped);
       }
     }
     bool improved = false;
@@ -472,9 +473,9 @@ class HybridGeneticSearch {
   double best_cost_ = std::numeric_limits<double>::infinity();
   std::vector<Route> best_routes_;
   std::vector<std::vector<int>> best_vehicles_;
-  std::vector<Route> fallback_routes_;  ///< multi-trip: the least violating schedule, when none is feasible
-  std::vector<std::vector<int>> fallback_vehicles_;
-  double fallback_violation_ = std::numeric_limits<double>::infinity();
+  VrpSolution fallback_;  ///< multi-trip: the schedule leaving the fewest customers out, while none is feasible
+  double fallback_unserved_ = std::numeric_limits<double>::infinity();
+  double fallback_cost_ = std::numeric_limits<double>::infinity();
   double best_seconds_ = 0.0;
   std::int64_t best_iteration_ = 0;
 };

@@ -70,8 +70,8 @@ struct HgsResult {
   VrpSolution solution;  ///< the best feasible solution, cost = Σ routeCost (multi-trip: with its vehicles)
   /// False when the search ended without a feasible solution (only possible with very tight windows
   /// and an early stop): `solution` is then the savings construction (router.hpp), which is feasible;
-  /// for a multi-trip problem, the least violating schedule found with the customers it cannot serve
-  /// within the fleet left out (`solution.unserved`, multi_trip.hpp's dropInfeasible).
+  /// for a multi-trip problem, of the schedules found made feasible by leaving customers out
+  /// (multi_trip.hpp's dropInfeasible), the one leaving the fewest out (`solution.unserved`).
   bool found_by_search = true;
   std::int64_t iterations = 0;
   int restarts = 0;

@@ -281,6 +281,36 @@ TEST(Delivery, DropsKeepTheirWindows) {
   EXPECT_EQ(waited, 1);  // b
 }
 
+// The fleet is a hard limit: two parcels whose windows close a second after they open, far apart,
+// cannot both be served by one UAV; with one UAV one of them is reported unserved (never flown, not
+// on time), with two UAVs both are served. Every sortie is flown by a UAV of the fleet.
+TEST(Delivery, FleetLimitReportsUnservedParcels) {
+  for (int fleet : {1, 2}) {
+    nlohmann::json j = smallInstance();
+    j["fleet"]["count"] = fleet;
+    j["customers"][0]["window_s"] = {300.0, 301.0};
+    j["customers"][1]["window_s"] = {300.0, 301.0};
+    j["customers"][0]["deadline_s"] = 301.0;
+    j["customers"][1]["deadline_s"] = 301.0;
+    const auto d = logistics::deliveryFromJson(j, "i.json");
+    const auto r = delivery::solveDelivery(d, delivery::DeliverySettings{});
+    for (const auto& s : r.sorties) EXPECT_LT(s.uav, fleet);
+    if (fleet == 1) {
+      ASSERT_EQ(r.unserved.size(), 1u);
+      EXPECT_TRUE(r.unserved[0] == "a" || r.unserved[0] == "b") << r.unserved[0];
+      EXPECT_EQ(r.status, delivery::DeliveryStatus::Unserved) << r.message;
+      EXPECT_EQ(r.timeliness.undelivered, 1);
+      EXPECT_LE(r.timeliness.mtcr, 0.5);
+      const nlohmann::json out = delivery::toJson(r, d, delivery::DeliverySettings{});
+      EXPECT_EQ(out.at("unserved").size(), 1u);
+      EXPECT_EQ(out.at("status"), "unserved");
+    } else {
+      EXPECT_TRUE(r.unserved.empty());
+      EXPECT_EQ(r.timeliness.undelivered, 0);
+    }
+  }
+}
+
 // A window the straight line at v_max can reach (so the file loads) but the A* distances at grid
 // speed cannot is rejected when solving, naming the customer.
 TEST(Delivery, ImpossibleWindowIsAnInputErrorNamingTheCustomer) {

@@ -149,8 +149,9 @@ TEST(Mtvrptwr, BadFilesNameTheFileAndTheField) {
   EXPECT_NE(error(replaced("TYPE: MTVRPTWR", "TYPE: CVRP")).find("bad.vrp: line 3: TYPE"), std::string::npos);
   EXPECT_NE(error(replaced("RELEASE_TIME_SECTION", "X_SECTION")).find("unknown section"), std::string::npos);
   EXPECT_NE(error(replaced("VEHICLES: 8\n", "")).find("bad.vrp: VEHICLES: missing"), std::string::npos);
-  EXPECT_NE(error(good.substr(0, good.find("RELEASE_TIME_SECTION"))).find("RELEASE_TIME_SECTION: missing"),
-            std::string::npos);
+  const std::string no_release = good.substr(0, good.find("RELEASE_TIME_SECTION")) +
+                                 good.substr(good.find("VEHICLES_RELOAD_DEPOT_SECTION"));
+  EXPECT_NE(error(no_release).find("bad.vrp: RELEASE_TIME_SECTION: missing"), std::string::npos) << error(no_release);
   EXPECT_NE(error(replaced("2\t311\t471", "2\t471\t311")).find("TIME_WINDOW_SECTION: node 2"), std::string::npos);
   EXPECT_NE(error(replaced("DEMAND_SECTION\n1\t0\n2\t10", "DEMAND_SECTION\n1\t0\n2\tten")).find("line"),
             std::string::npos);
@@ -242,8 +243,8 @@ TEST(MultiTrip, SearchKeepsTheFleetOrReportsWhoItCannotServe) {
 TEST(MultiTrip, SearchFindsFeasibleSchedulesOfTheShippedInstance) {
   const MultiTripInstance inst = readMtvrptwr(path("R201R0.5", ".vrp"));
   HgsSettings s;
-  s.max_iterations = 400;
-  s.max_iterations_without_improvement = 400;
+  s.max_iterations = 50;  // after the initial population of 100 educated individuals
+  s.max_iterations_without_improvement = 50;
   const HgsResult r = solveHgs(inst.problem, s);
   EXPECT_EQ(checkSolution(inst.problem, r.solution), "");
   EXPECT_TRUE(r.solution.unserved.empty());

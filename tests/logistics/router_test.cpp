@@ -28,7 +28,7 @@ TEST_P(CvrplibInstances, PublishedSolutionReproducesItsCost) {
   const CvrpInstance inst = readCvrplib(test::dataPath(std::string("vrp/cvrp/") + k.name + ".vrp"));
   const CvrpSolutionFile sol = readCvrpSolution(test::dataPath(std::string("vrp/cvrp/") + k.name + ".sol"));
   EXPECT_DOUBLE_EQ(sol.cost, k.optimum);
-  VrpSolution s{sol.routes, 0.0};
+  VrpSolution s{sol.routes, 0.0, {}, {}};
   EXPECT_EQ(checkSolution(inst.problem, s), "");
   EXPECT_DOUBLE_EQ(solutionCost(inst.problem, sol.routes), k.optimum);
 }

@@ -75,7 +75,7 @@ TEST_P(SolomonOptima, PublishedSolutionIsFeasibleAndReproducesItsCost) {
   EXPECT_EQ(checkWindows(inst.problem, sol.routes, distance), "");
   EXPECT_NEAR(distance, k.optimum, 1e-6);
   EXPECT_NEAR(solutionCost(inst.problem, sol.routes), k.optimum, 1e-6);
-  EXPECT_EQ(checkSolution(inst.problem, {sol.routes, sol.cost}), "");
+  EXPECT_EQ(checkSolution(inst.problem, {sol.routes, sol.cost, {}, {}}), "");
   // With exact (untruncated) distances the same routes cost more, as they must.
   const SolomonInstance exact =
       readSolomon(test::dataPath(std::string("vrp/solomon/") + k.name + ".txt"), SolomonDistance::Exact);
