@@ -1,4 +1,4 @@
-// `gmaponet route`: routing benchmarks without a map (CVRPLIB, Solomon), outputs and bad input.
+// `gmaponet route`: routing benchmarks without a map (CVRPLIB, Solomon, MTVRPTWR), outputs and bad input.
 
 #include <gtest/gtest.h>
 
@@ -104,6 +104,44 @@ TEST(RouteCli, BadInputExitsTwoNamingTheFileAndLineAndWritesNothing) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
     EXPECT_LT(r.err.size(), 400u) << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+}
+
+// MTVRPTWR (multi-trip, windows, release dates): `<name>.sol` in the instances' own form, which
+// reads back as a feasible reference pricing to its stated cost; bad input exits 2 naming the file
+// and the field, with no output.
+TEST(RouteCli, MultiTripInstanceWritesItsSolutionInTheSameForm) {
+  test::TempDir tmp;
+  const std::string vrp = test::dataPath("vrp/mtvrptwr/R201R0.5.vrp");
+  const std::string out = tmp.file("mt");
+  const auto r = runGmaponet("route --vrplib " + vrp + " --sol " + test::dataPath("vrp/mtvrptwr/R201R0.5.sol") +
+                                 " --iterations 20 --out " + out,
+                             tmp);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("best known 14426"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("vehicles (fleet 8)"), std::string::npos) << r.out;
+  const std::string sol = test::readAll(out + "/R201R0.5.sol");
+  EXPECT_NE(sol.find("Route #1:"), std::string::npos) << sol;
+  EXPECT_NE(sol.find("\nCost: "), std::string::npos) << sol;
+  const auto j = nlohmann::json::parse(test::readAll(out + "/summary.json"));
+  EXPECT_TRUE(j["runs"][0]["feasible"].get<bool>());
+  EXPECT_LE(j["runs"][0]["vehicles"].size(), 8u);
+  const auto again = runGmaponet("route --vrplib " + vrp + " --sol " + out + "/R201R0.5.sol --iterations 1 --out " +
+                                     tmp.file("again"),
+                                 tmp);
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("best known " + std::to_string(j["runs"][0]["cost"].get<long long>())), std::string::npos)
+      << again.out;
+  const std::string wrong = tmp.write("wrong.sol", "Route #1: 1 2\nCost: 5\n");
+  const std::string cvrp = test::dataPath("vrp/cvrp/E-n13-k4.vrp");
+  for (const auto& [args, says] : std::vector<std::pair<std::string, std::string>>{
+           {"--vrplib " + cvrp, cvrp + ": line 3: TYPE"},
+           {"--vrplib " + vrp + " --sol " + wrong, wrong + ": not a feasible solution"},
+           {"--vrplib " + vrp + " --cvrp " + cvrp, "give exactly one of"}}) {
+    const auto bad = runGmaponet("route " + args + " --out " + tmp.file("bad"), tmp);
+    EXPECT_EQ(bad.code, 2) << args;
+    EXPECT_NE(bad.err.find(says), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(tmp.file("bad")));
   }
 }
 
