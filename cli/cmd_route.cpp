@@ -15,6 +15,7 @@
 #include "delivery/routing.hpp"
 #include "study/study.hpp"
 #include "logistics/cvrplib.hpp"
+#include "logistics/mtvrptwr.hpp"
 
 namespace gmaponet::cli {
 
@@ -30,8 +31,17 @@ std::string describe(const delivery::RoutingRun& r) {
     s << ", best known " << logistics::formatCost(*r.best_known) << ", gap " << r.gap_pct << " %";
   }
   s.precision(1);
-  s << ", " << r.solution.routes.size() << " routes";
-  if (r.vehicles_allowed > 0) s << " (file's fleet: " << r.vehicles_allowed << ")";
+  if (!r.solution.vehicles.empty()) {
+    s << ", " << r.solution.routes.size() << " trips on " << r.vehicles_used << " vehicles (fleet "
+      << r.vehicles_allowed << ")";
+  } else {
+    s << ", " << r.solution.routes.size() << " routes";
+    if (r.vehicles_allowed > 0) s << " (file's fleet: " << r.vehicles_allowed << ")";
+  }
+  if (!r.solution.unserved.empty()) {
+    s << ", UNSERVED:";
+    for (int c : r.solution.unserved) s << ' ' << c;
+  }
   s << ", " << r.cpu_seconds << " s CPU";
   if (r.method == "hgs") s << " (best at " << r.best_cpu_seconds << " s), " << r.iterations << " iterations";
   if (!r.check.empty()) s << ", INFEASIBLE: " << r.check;
@@ -52,6 +62,8 @@ int runRoute(const RouteOptions& o) {
   const bool single = list.size() == 1 && seeds.size() == 1;
   bool all_feasible = true;
   for (const auto& inst : list) {
+    const bool multi_trip = inst.format == delivery::InstanceFormat::Mtvrptwr;
+    std::ptrdiff_t best = -1;  // index into runs (which grows)
     for (std::uint64_t seed : seeds) {
       logistics::RouterSettings s = base;
       s.seed = seed;
@@ -59,6 +71,16 @@ int runRoute(const RouteOptions& o) {
       const delivery::RoutingRun& r = runs.back();
       all_feasible = all_feasible && r.check.empty();
       std::cout << describe(r) << "\n" << std::flush;
+      if (multi_trip) {
+        // <name>.sol in the instances' own form; one file per seed beside it when there are several.
+        const std::string sol = logistics::formatMultiTripSolution(r.solution);
+        if (seeds.size() > 1) out.add("solutions/" + r.instance + ".seed" + std::to_string(seed) + ".sol", sol);
+        const auto at = static_cast<std::ptrdiff_t>(runs.size()) - 1;
+        if (best < 0 || (r.check.empty() && (!runs[static_cast<std::size_t>(best)].check.empty() ||
+                                             r.solution.cost < runs[static_cast<std::size_t>(best)].solution.cost)))
+          best = at;
+        continue;
+      }
       const std::string sol = logistics::formatCvrpSolution(r.solution.routes, r.solution.cost);
       if (single) {
         std::cout << sol;
@@ -66,6 +88,10 @@ int runRoute(const RouteOptions& o) {
       } else {
         out.add("solutions/" + r.instance + ".seed" + std::to_string(seed) + ".sol", sol);
       }
+    }
+    if (best >= 0) {
+      const delivery::RoutingRun& b = runs[static_cast<std::size_t>(best)];
+      out.add(b.instance + ".sol", logistics::formatMultiTripSolution(b.solution));
     }
   }
   nlohmann::json summary{{"command", "route"}, {"method", o.method}, {"runs", nlohmann::json::array()}};
@@ -83,7 +109,10 @@ int runRoute(const RouteOptions& o) {
   out.add("summary.json", summary.dump(1) + "\n");
   out.commit();
   if (!single) std::cout << table;
-  std::cout << "  wrote " << o.out_dir << "/{" << (single ? "solution.sol," : "solutions/,")
+  const bool vrplib = !o.vrplib_file.empty() || !o.vrplib_dir.empty();
+  std::cout << "  wrote " << o.out_dir << "/{"
+            << (vrplib ? "<instance>.sol," + std::string(seeds.size() > 1 ? "solutions/," : "")
+                       : single ? "solution.sol," : "solutions/,")
             << "results.csv,results.md,summary.json}\n";
   return all_feasible ? 0 : 1;
 }
@@ -93,9 +122,13 @@ int runRoute(const RouteOptions& o) {
 CommandFn addRouteCommand(CLI::App& app) {
   auto o = std::make_shared<RouteOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "route", "Route CVRPLIB / Solomon instances without a map (benchmarks: cost, gap to the best known, time)");
+      "route", "Route CVRPLIB / Solomon / MTVRPTWR instances without a map (benchmarks: cost, gap to the best known, time)");
   cmd->add_option("--cvrp", o->cvrp_file, "CVRPLIB .vrp instance");
   cmd->add_option("--vrptw", o->vrptw_file, "Solomon VRPTW .txt instance");
+  cmd->add_option("--vrplib", o->vrplib_file,
+                  "VRPLIB instance of TYPE MTVRPTWR (multi-trip, time windows, release dates, VEHICLES the fleet); "
+                  "writes <name>.sol");
+  cmd->add_option("--vrplib-dir", o->vrplib_dir, "Every MTVRPTWR .vrp of a folder (with .sol files beside them)");
   cmd->add_option("--cvrp-dir", o->cvrp_dir, "Every .vrp of a folder (with the .sol of the same name when present)");
   cmd->add_option("--vrptw-dir", o->vrptw_dir, "Every Solomon .txt of a folder (with .sol files beside them)");
   cmd->add_option("--sol", o->sol_file, "Best known solution (.sol) of the single instance, for the gap");

@@ -6,10 +6,13 @@
 namespace gmaponet::cli {
 
 std::vector<delivery::RoutingInstance> routeInstances(const RouteOptions& o) {
-  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty();
-  if (given != 1)
-    throw core::InputError("command line", "--cvrp", "give exactly one of --cvrp, --vrptw, --cvrp-dir, --vrptw-dir");
-  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty())) {
+  const int given = !o.cvrp_file.empty() + !o.vrptw_file.empty() + !o.cvrp_dir.empty() + !o.vrptw_dir.empty() +
+                    !o.vrplib_file.empty() + !o.vrplib_dir.empty();
+  if (given != 1) {
+    throw core::InputError("command line", "--cvrp",
+                           "give exactly one of --cvrp, --vrptw, --vrplib, --cvrp-dir, --vrptw-dir, --vrplib-dir");
+  }
+  if (!o.sol_file.empty() && (!o.cvrp_dir.empty() || !o.vrptw_dir.empty() || !o.vrplib_dir.empty())) {
     throw core::InputError("command line", "--sol",
                            "with a folder, each instance's .sol is the file of the same name beside it");
   }
@@ -20,6 +23,10 @@ std::vector<delivery::RoutingInstance> routeInstances(const RouteOptions& o) {
                                                            : logistics::SolomonDistance::Exact;
   using delivery::InstanceFormat;
   if (!o.cvrp_file.empty()) return {delivery::loadRoutingInstance(o.cvrp_file, InstanceFormat::Cvrplib, o.sol_file)};
+  if (!o.vrplib_file.empty()) {
+    return {delivery::loadRoutingInstance(o.vrplib_file, InstanceFormat::Mtvrptwr, o.sol_file)};
+  }
+  if (!o.vrplib_dir.empty()) return delivery::loadRoutingFolder(o.vrplib_dir, InstanceFormat::Mtvrptwr);
   if (!o.vrptw_file.empty()) {
     return {delivery::loadRoutingInstance(o.vrptw_file, InstanceFormat::Solomon, o.sol_file, distances)};
   }

@@ -17,6 +17,8 @@ struct RouteOptions {
   std::string vrptw_file;
   std::string cvrp_dir;
   std::string vrptw_dir;
+  std::string vrplib_file;  ///< --vrplib: a VRPLIB MTVRPTWR instance
+  std::string vrplib_dir;   ///< --vrplib-dir
   std::string sol_file;
   std::string method = "hgs";
   double time_limit_s = 0.0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "core/builtin_scenarios.hpp"
@@ -209,6 +210,28 @@ TEST(Delivery, MtcrMatchesTheFlownArrivalTimes) {
   RecordProperty("mtcr", std::to_string(r.timeliness.mtcr));
 }
 
+// A parcel that is never dropped (its leg failed, or no sortie covered it) counts as not on time:
+// the drop time of such a customer is +inf, not 0 (which counted it on time whatever its deadline).
+TEST(Delivery, UndeliveredParcelIsNotOnTime) {
+  nlohmann::json j = smallInstance();
+  j["customers"][0]["deadline_s"] = 100.0;
+  j["customers"][1]["deadline_s"] = 100.0;
+  j["customers"][2]["window_s"] = {0.0, 500.0};
+  const auto d = logistics::deliveryFromJson(j, "i.json");
+  const double never = std::numeric_limits<double>::infinity();
+  const logistics::Timeliness t = logistics::measureTimeliness(d, {50.0, never, never, 10.0});
+  EXPECT_EQ(t.with_deadline, 2);
+  EXPECT_EQ(t.on_time, 1);
+  EXPECT_DOUBLE_EQ(t.mtcr, 0.5);
+  EXPECT_EQ(t.undelivered, 2);
+  EXPECT_EQ(t.missing, (std::vector<std::string>{"b", "c"}));
+  EXPECT_EQ(t.late, (std::vector<std::string>{"b"}));
+  EXPECT_DOUBLE_EQ(t.lateness_s, 0.0);  // lateness sums the dropped parcels only
+  EXPECT_EQ(t.window_violations, 0);
+  const logistics::Timeliness nothing = logistics::measureTimeliness(d, {never, never, never, never});
+  EXPECT_DOUBLE_EQ(nothing.mtcr, 0.0);
+}
+
 // Hard windows: every drop happens inside its window, checked on the flight as flown (not on the
 // router's estimate): a UAV early for customer b's late-opening window hovers there until it opens,
 // the drop point of its track is at the window's start, and its mission holds before the release.
@@ -256,6 +279,36 @@ TEST(Delivery, DropsKeepTheirWindows) {
     }
   }
   EXPECT_EQ(waited, 1);  // b
+}
+
+// The fleet is a hard limit: two parcels whose windows close a second after they open, far apart,
+// cannot both be served by one UAV; with one UAV one of them is reported unserved (never flown, not
+// on time), with two UAVs both are served. Every sortie is flown by a UAV of the fleet.
+TEST(Delivery, FleetLimitReportsUnservedParcels) {
+  for (int fleet : {1, 2}) {
+    nlohmann::json j = smallInstance();
+    j["fleet"]["count"] = fleet;
+    j["customers"][0]["window_s"] = {300.0, 301.0};
+    j["customers"][1]["window_s"] = {300.0, 301.0};
+    j["customers"][0]["deadline_s"] = 301.0;
+    j["customers"][1]["deadline_s"] = 301.0;
+    const auto d = logistics::deliveryFromJson(j, "i.json");
+    const auto r = delivery::solveDelivery(d, delivery::DeliverySettings{});
+    for (const auto& s : r.sorties) EXPECT_LT(s.uav, fleet);
+    if (fleet == 1) {
+      ASSERT_EQ(r.unserved.size(), 1u);
+      EXPECT_TRUE(r.unserved[0] == "a" || r.unserved[0] == "b") << r.unserved[0];
+      EXPECT_EQ(r.status, delivery::DeliveryStatus::Unserved) << r.message;
+      EXPECT_EQ(r.timeliness.undelivered, 1);
+      EXPECT_LE(r.timeliness.mtcr, 0.5);
+      const nlohmann::json out = delivery::toJson(r, d, delivery::DeliverySettings{});
+      EXPECT_EQ(out.at("unserved").size(), 1u);
+      EXPECT_EQ(out.at("status"), "unserved");
+    } else {
+      EXPECT_TRUE(r.unserved.empty());
+      EXPECT_EQ(r.timeliness.undelivered, 0);
+    }
+  }
 }
 
 // A window the straight line at v_max can reach (so the file loads) but the A* distances at grid

@@ -36,7 +36,8 @@ case $area in
   routing)
     tables=("cvrp-small.md|| instance | n | optimum | mean cost ("
       "cvrp-x.md|| instance | n | best known | mean cost ("
-      "solomon.md|| instance | n | best known distance | mean cost | gap % | vehicles (the file's fleet) |") ;;
+      "solomon.md|| instance | n | best known distance | mean cost | gap % | vehicles (the file's fleet) |"
+      "mtvrptwr.md|| instance | n | optimum | mean cost | mean gap % (95 % CI) | best gap % | feasible |") ;;
   safe-flight)
     tables=("safety.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "safety-guard.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
