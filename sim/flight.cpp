@@ -235,10 +235,10 @@ FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot&
     if (observer) observer(k, in, d);
     rec.replanned = d.replanned;
     rec.vetoed = d.vetoed;
-    rec.safety_level = rec.budget_miss ? -1 : d.safety_level;
     rec.status = d.status;
     rec.budget_miss = settings.time_per_step_ms > 0.0 && (rec.cpu_ms > settings.time_per_step_ms ||
                                                           (d.replanned && d.status == core::PlanStatus::Timeout));
+    rec.safety_level = rec.budget_miss ? -1 : d.safety_level;  // a discarded decision: the held plan, unchecked
     rec.planner_failed = d.replanned && !rec.budget_miss && d.status != core::PlanStatus::Success;
     if (!d.keep && !rec.budget_miss) {
       checkPlan(d.plan, agent, conn, pilot.name());

@@ -34,7 +34,7 @@ fly() {  # DIR fly-options...: one gmaponet fly run, skipped when DIR/summary.js
   [[ -f $dir/summary.json ]] && return 0
   echo "safe-flight: $*" >&2
   OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --no-paths \
-    --procedural "$size" --moving "$movers" --count "$episodes" --time-per-step-ms "$budget" "$@" \
+    --procedural "$size" --moving "$movers" --count "$episodes" --time-per-step-ms "${BUDGET:-$budget}" "$@" \
     "${fly_extra[@]}" --out "$dir"
 }
 
@@ -42,7 +42,10 @@ d1="$out/$size-m$movers-d1-silent0.2"
 d0="$out/$size-m$movers-d0-cooperative"
 fly "$d1" --deviation 1 --noncooperative 0.2 --planners "$planners" --prediction cv,intent,safe --shield on,off
 fly "$d0" --deviation 0 --noncooperative 0 --planners sipp,astar_replan --prediction cv,intent --shield on,off
-table safety "$d1/summary.csv" "$d0/summary.csv"
+# The same at deviation 0 without a per-step budget (the intent is then exact for both planners).
+d0n="$out/$size-m$movers-d0-cooperative-nobudget"
+BUDGET=0 fly "$d0n" --deviation 0 --noncooperative 0 --planners sipp,astar_replan --prediction intent
+table safety "$d1/summary.csv" "$d0/summary.csv" "no budget=$d0n/summary.csv"
 
 # The guard of the safe prediction (steps grown by the calibrated radius): 1 (the default), 2, 3.
 guards=()
