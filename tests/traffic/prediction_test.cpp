@@ -233,7 +233,9 @@ TEST(Prediction, SafeGrowsTheBoxesOverTheGuardOnly) {
   q->boxesAt(1.0, boxes);
   ASSERT_EQ(boxes.size(), 2u);
   EXPECT_NEAR(boxes[0].half_extent_m.x(), 4.5 + 5.0, 1e-12);
-  EXPECT_NEAR(boxes[1].half_extent_m.x(), 4.5 + 40.0, 1e-12);
+  // A cooperative mover's reachable set is bounded by twice its announced speed (10 m/s), not by the
+  // traffic's bound for silent movers (40 m/s here).
+  EXPECT_NEAR(boxes[1].half_extent_m.x(), 4.5 + 20.0, 1e-12);
   EXPECT_EQ(boxes[1].center_m, Vec3(55, 55, 5));
 }
 
