@@ -71,12 +71,8 @@ core::World predictedWorld(const core::VoxelGrid& known, const std::vector<Mover
 }
 
 Prediction::Prediction(core::World nominal, std::vector<MoverForecast> forecasts, PredictionSettings settings,
-                       const Calibration* calibration, double reach_speed_mps)
-    : world_(std::move(nominal)),
-      forecasts_(std::move(forecasts)),
-      settings_(settings),
-      calibration_(calibration),
-      reach_speed_mps_(reach_speed_mps) {}
+                       const Calibration* calibration)
+    : world_(std::move(nominal)), forecasts_(std::move(forecasts)), settings_(settings), calibration_(calibration) {}
 
 double Prediction::radiusM(const MoverForecast& f, int step) const {
   if (settings_.model != PredictionModel::Safe || calibration_ == nullptr) return 0.0;
@@ -143,7 +139,7 @@ std::unique_ptr<Prediction> predict(const core::VoxelGrid& known, const std::vec
     forecasts.push_back(f);
   }
   return std::make_unique<Prediction>(core::World(known, {}, std::move(nominal), origin, time_step_s),
-                                      std::move(forecasts), settings, calibration, reach_speed_mps);
+                                      std::move(forecasts), settings, calibration);
 }
 
 }  // namespace gmaponet::traffic

@@ -91,7 +91,7 @@ struct MoverForecast {
 class Prediction {
  public:
   Prediction(core::World nominal, std::vector<MoverForecast> forecasts, PredictionSettings settings,
-             const Calibration* calibration, double reach_speed_mps);
+             const Calibration* calibration);
   Prediction(const Prediction&) = delete;
   Prediction& operator=(const Prediction&) = delete;
 
@@ -119,7 +119,6 @@ class Prediction {
   std::vector<MoverForecast> forecasts_;
   PredictionSettings settings_;
   const Calibration* calibration_;
-  double reach_speed_mps_;
   mutable std::unique_ptr<core::MoverTimeline> shared_[2];  ///< [conservative]
 };
 

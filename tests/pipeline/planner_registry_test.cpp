@@ -46,8 +46,12 @@ TEST(PlannerRegistry, EveryClassicalPlannerIsBuiltInEachOfItsLoops) {
   sim::PilotOptions fo;
   for (const auto& e : plannerRegistry()) {
     if (e.name.rfind("gmaponet", 0) == 0) continue;  // needs a policy: below
-    if (e.plan) EXPECT_NE(makePlanner(e.name, po), nullptr) << e.name;
-    if (e.fly) EXPECT_EQ(makePilot(e.name, fo)->name(), e.name);
+    if (e.plan) {
+      EXPECT_NE(makePlanner(e.name, po), nullptr) << e.name;
+    }
+    if (e.fly) {
+      EXPECT_EQ(makePilot(e.name, fo)->name(), e.name);
+    }
   }
 }
 
