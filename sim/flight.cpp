@@ -122,15 +122,6 @@ bool legalAndClear(const core::VoxelGrid& grid, core::MoverTimeline& real, const
   return grid.inBounds(to) && core::moveLegal(from, m, blocked) && !core::moveCollidesWithMovers(real, from, m, t0_s);
 }
 
-// Every move of the connectivity and hovering.
-std::vector<core::Move> movesAndWait(core::Connectivity conn) {
-  std::vector<core::Move> moves = core::movesFor(conn);
-  core::Move wait;
-  wait.length_cells = 0.0;
-  moves.insert(moves.begin(), wait);
-  return moves;
-}
-
 CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& traffic, const core::VoxelGrid& grid,
                         core::MoverTimeline& real, core::Connectivity conn, std::size_t mover, int step,
                         const Cell& agent, const std::vector<Cell>& cells, double dt) {
@@ -144,7 +135,7 @@ CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& t
   }
   const int first = sensor.firstSeen(mover);
   c.steps_known = first < 0 ? -1 : step - first;
-  const std::vector<core::Move> moves = movesAndWait(conn);
+  const std::vector<core::Move>& moves = movesWithWait(conn);
   for (const core::Move& m : moves) c.avoidable = c.avoidable || legalAndClear(grid, real, agent, m, step * dt);
   if (step >= 1 && cells.size() >= 2) {
     const Cell& before = cells[cells.size() - 2];

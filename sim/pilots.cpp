@@ -54,6 +54,34 @@ const Move* moveBetween(const Cell& from, const Cell& to, Connectivity connectiv
   return nullptr;
 }
 
+const std::vector<core::Move>& movesWithWait(core::Connectivity conn) {
+  static const auto build = [](core::Connectivity c) {
+    std::vector<core::Move> moves;
+    core::Move wait;
+    wait.length_cells = 0.0;
+    moves.push_back(wait);
+    for (const core::Move& m : core::movesFor(c)) moves.push_back(m);
+    return moves;
+  };
+  static const std::vector<core::Move> k4 = build(core::Connectivity::Four);
+  static const std::vector<core::Move> k8 = build(core::Connectivity::Eight);
+  static const std::vector<core::Move> k6 = build(core::Connectivity::Six);
+  static const std::vector<core::Move> k18 = build(core::Connectivity::Eighteen);
+  static const std::vector<core::Move> k26 = build(core::Connectivity::TwentySix);
+  switch (conn) {
+    case core::Connectivity::Four:
+      return k4;
+    case core::Connectivity::Eight:
+      return k8;
+    case core::Connectivity::Six:
+      return k6;
+    case core::Connectivity::Eighteen:
+      return k18;
+    default:
+      return k26;
+  }
+}
+
 bool planConflicts(const core::World& world, core::MoverTimeline& movers, const std::vector<Cell>& plan,
                    Connectivity connectivity) {
   const core::VoxelGrid& grid = world.grid();

@@ -89,6 +89,9 @@ std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& options);           
 /// null when no single move connects them.
 const core::Move* moveBetween(const core::Cell& from, const core::Cell& to, core::Connectivity connectivity);
 
+/// Hovering (a zero move) first, then every move of the connectivity.
+const std::vector<core::Move>& movesWithWait(core::Connectivity connectivity);
+
 /// True when flying `plan` (one cell per step from time 0) breaks the known static map's move rule
 /// or collides with a mover of `movers` by core::moveCollidesWithMovers, or when a step of it is not
 /// a single move.

@@ -36,34 +36,6 @@ bool stepClear(const core::World& world, core::MoverTimeline& occ, const Cell& f
          !core::moveCollidesWithMovers(occ, from, m, t * world.timeStep());
 }
 
-const std::vector<core::Move>& movesWithWait(core::Connectivity conn) {
-  static const auto build = [](core::Connectivity c) {
-    std::vector<core::Move> moves;
-    core::Move wait;
-    wait.length_cells = 0.0;
-    moves.push_back(wait);
-    for (const core::Move& m : core::movesFor(c)) moves.push_back(m);
-    return moves;
-  };
-  static const std::vector<core::Move> k4 = build(core::Connectivity::Four);
-  static const std::vector<core::Move> k8 = build(core::Connectivity::Eight);
-  static const std::vector<core::Move> k6 = build(core::Connectivity::Six);
-  static const std::vector<core::Move> k18 = build(core::Connectivity::Eighteen);
-  static const std::vector<core::Move> k26 = build(core::Connectivity::TwentySix);
-  switch (conn) {
-    case core::Connectivity::Four:
-      return k4;
-    case core::Connectivity::Eight:
-      return k8;
-    case core::Connectivity::Six:
-      return k6;
-    case core::Connectivity::Eighteen:
-      return k18;
-    default:
-      return k26;
-  }
-}
-
 // Depth-first: a safe sequence of `depth` steps from `at` at step t (hovering first).
 bool continuation(const core::World& world, core::MoverTimeline& occ, const Cell& at, int t, int depth,
                   core::Connectivity conn, std::vector<Cell>& out) {
