@@ -12,12 +12,6 @@ namespace {
 constexpr double kEps = 1e-9;
 constexpr double kTimeEps = 1e-6;
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
 
 /// One trip's departure window [earliest, latest], duration and own time warp.
 struct TripWindow {
@@ -174,22 +168,22 @@ std::string checkSchedule(const VrpProblem& p, const VrpSolution& sol) {
       ++k;
       const std::string where = "vehicle " + std::to_string(v + 1) + ", trip " + std::to_string(k);
       if (routeLoad(p, route) > p.capacity + kEps)
-        return where + " carries " + num(routeLoad(p, route)) + ", over the capacity " + num(p.capacity);
+        return where + " carries " + formatNumber(routeLoad(p, route)) + ", over the capacity " + formatNumber(p.capacity);
       if (routeDistance(p, route) > p.max_route_distance + kEps) return where + " exceeds the route distance limit";
       double t = std::max({ready, p.windowOf(0).earliest, routeRelease(p, route)});
       int prev = 0;
       for (int c : route) {
         t = std::max(t + p.travelTime(prev, c), p.windowOf(c).earliest);
         if (t > p.windowOf(c).latest + kTimeEps) {
-          return where + " serves " + p.nodeName(c) + " at " + num(t) + ", after its window closes at " +
-                 num(p.windowOf(c).latest);
+          return where + " serves " + p.nodeName(c) + " at " + formatNumber(t) + ", after its window closes at " +
+                 formatNumber(p.windowOf(c).latest);
         }
         t += p.serviceOf(c);
         prev = c;
       }
       t += p.travelTime(prev, 0);
       if (t > p.windowOf(0).latest + kTimeEps)
-        return where + " returns to the depot at " + num(t) + ", after it closes at " + num(p.windowOf(0).latest);
+        return where + " returns to the depot at " + formatNumber(t) + ", after it closes at " + formatNumber(p.windowOf(0).latest);
       ready = t + p.turnaround;
     }
   }

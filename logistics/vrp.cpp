@@ -14,12 +14,6 @@ constexpr double kEps = 1e-9;
 /// Time tolerance for windows: Solomon times are sums of one-decimal values, exact up to rounding.
 constexpr double kTimeEps = 1e-6;
 
-std::string num(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
-}
 
 }  // namespace
 
@@ -76,7 +70,7 @@ void VrpProblem::validate() const {
     if (!std::isfinite(w.earliest) || std::isnan(w.latest) || !(w.earliest <= w.latest)) {
       throw std::invalid_argument(
           "vrp: time window of " + (i == 0 ? std::string("the depot") : nodeName(static_cast<int>(i))) +
-          " is empty or not finite (earliest " + num(w.earliest) + ", latest " + num(w.latest) + ")");
+          " is empty or not finite (earliest " + formatNumber(w.earliest) + ", latest " + formatNumber(w.latest) + ")");
     }
   }
   for (std::size_t i = 0; i < service.size(); ++i) {
@@ -104,9 +98,9 @@ void VrpProblem::validate() const {
         throw std::invalid_argument(
             "vrp: the time window of " + nodeName(c) + " cannot be kept even by a vehicle serving it alone (" +
             (arrive > w.latest + kTimeEps
-                 ? "earliest arrival " + num(arrive) + " after the window closes at " + num(w.latest)
-                 : "back at the depot at " + num(alone.return_time) + ", after the depot closes at " +
-                       num(windowOf(0).latest)) +
+                 ? "earliest arrival " + formatNumber(arrive) + " after the window closes at " + formatNumber(w.latest)
+                 : "back at the depot at " + formatNumber(alone.return_time) + ", after the depot closes at " +
+                       formatNumber(windowOf(0).latest)) +
             ")");
       }
     }
@@ -239,15 +233,15 @@ std::string checkSolution(const VrpProblem& p, const VrpSolution& s) {
       for (std::size_t k = 0; k < starts.size(); ++k) {
         const int c = s.routes[r][k];
         if (starts[k] > p.windowOf(c).latest + kTimeEps) {
-          return "route " + std::to_string(r) + " serves " + p.nodeName(c) + " at " + num(starts[k]) +
-                 ", after its window closes at " + num(p.windowOf(c).latest);
+          return "route " + std::to_string(r) + " serves " + p.nodeName(c) + " at " + formatNumber(starts[k]) +
+                 ", after its window closes at " + formatNumber(p.windowOf(c).latest);
         }
       }
       const int last = s.routes[r].back();
       const double back = starts.back() + p.serviceOf(last) + p.travelTime(last, 0);
       if (back > p.windowOf(0).latest + kTimeEps) {
-        return "route " + std::to_string(r) + " returns to the depot at " + num(back) + ", after it closes at " +
-               num(p.windowOf(0).latest);
+        return "route " + std::to_string(r) + " returns to the depot at " + formatNumber(back) + ", after it closes at " +
+               formatNumber(p.windowOf(0).latest);
       }
     }
   }
@@ -255,6 +249,13 @@ std::string checkSolution(const VrpProblem& p, const VrpSolution& s) {
     if (!seen[c]) return p.nodeName(static_cast<int>(c)) + " is not served";
   }
   return {};
+}
+
+std::string formatNumber(double v) {
+  std::string s = std::to_string(v);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
 }
 
 }  // namespace gmaponet::logistics

@@ -161,4 +161,7 @@ std::string checkSolution(const VrpProblem& problem, const VrpSolution& solution
 /// Σ routeCost over the routes.
 double solutionCost(const VrpProblem& problem, const std::vector<Route>& routes);
 
+/// A number as the feasibility messages print it: std::to_string without its trailing zeros.
+std::string formatNumber(double v);
+
 }  // namespace gmaponet::logistics
