@@ -115,13 +115,6 @@ std::size_t moverHit(const traffic::Traffic& traffic, const core::World& world, 
   return 0;
 }
 
-bool legalAndClear(const core::VoxelGrid& grid, core::MoverTimeline& real, const Cell& from, const core::Move& m,
-                   double t0_s) {
-  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
-  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
-  return grid.inBounds(to) && core::moveLegal(from, m, blocked) && !core::moveCollidesWithMovers(real, from, m, t0_s);
-}
-
 CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& traffic, const core::VoxelGrid& grid,
                         core::MoverTimeline& real, core::Connectivity conn, std::size_t mover, int step,
                         const Cell& agent, const std::vector<Cell>& cells, double dt) {
@@ -136,15 +129,15 @@ CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& t
   const int first = sensor.firstSeen(mover);
   c.steps_known = first < 0 ? -1 : step - first;
   const std::vector<core::Move>& moves = movesWithWait(conn);
-  for (const core::Move& m : moves) c.avoidable = c.avoidable || legalAndClear(grid, real, agent, m, step * dt);
+  for (const core::Move& m : moves) c.avoidable = c.avoidable || moveClear(grid, real, agent, m, step * dt);
   if (step >= 1 && cells.size() >= 2) {
     const Cell& before = cells[cells.size() - 2];
     for (const core::Move& m1 : moves) {
       if (c.avoidable_step_before) break;
-      if (!legalAndClear(grid, real, before, m1, (step - 1) * dt)) continue;
+      if (!moveClear(grid, real, before, m1, (step - 1) * dt)) continue;
       const Cell mid{before.x + m1.dx, before.y + m1.dy, before.z + m1.dz};
       for (const core::Move& m2 : moves) {
-        if (legalAndClear(grid, real, mid, m2, step * dt)) {
+        if (moveClear(grid, real, mid, m2, step * dt)) {
           c.avoidable_step_before = true;
           break;
         }

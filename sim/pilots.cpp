@@ -54,6 +54,13 @@ const Move* moveBetween(const Cell& from, const Cell& to, Connectivity connectiv
   return nullptr;
 }
 
+bool moveClear(const core::VoxelGrid& grid, core::MoverTimeline& movers, const Cell& from, const Move& m,
+               double t0_s) {
+  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
+  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+  return grid.inBounds(to) && core::moveLegal(from, m, blocked) && !core::moveCollidesWithMovers(movers, from, m, t0_s);
+}
+
 const std::vector<core::Move>& movesWithWait(core::Connectivity conn) {
   static const auto build = [](core::Connectivity c) {
     std::vector<core::Move> moves;

@@ -89,6 +89,11 @@ std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& options);           
 /// null when no single move connects them.
 const core::Move* moveBetween(const core::Cell& from, const core::Cell& to, core::Connectivity connectivity);
 
+/// True when `move` from `from` at time t0 stays on `grid`, is legal there (core::moveLegal) and
+/// meets no mover of `movers` (core::moveCollidesWithMovers).
+bool moveClear(const core::VoxelGrid& grid, core::MoverTimeline& movers, const core::Cell& from,
+               const core::Move& move, double t0_s);
+
 /// Hovering (a zero move) first, then every move of the connectivity.
 const std::vector<core::Move>& movesWithWait(core::Connectivity connectivity);
 

@@ -29,11 +29,7 @@ namespace {
 
 // One step from `from` at step t is legal on the known map and meets no predicted box.
 bool stepClear(const core::World& world, core::MoverTimeline& occ, const Cell& from, const core::Move& m, int t) {
-  const core::VoxelGrid& g = world.grid();
-  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
-  const auto blocked = [&](const Cell& c) { return g.occupied(c); };
-  return g.inBounds(to) && core::moveLegal(from, m, blocked) &&
-         !core::moveCollidesWithMovers(occ, from, m, t * world.timeStep());
+  return moveClear(world.grid(), occ, from, m, t * world.timeStep());
 }
 
 // Depth-first: a safe sequence of `depth` steps from `at` at step t (hovering first).
