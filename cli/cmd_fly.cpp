@@ -43,6 +43,8 @@ struct FlyOptions {
   double max_mover_speed_cells = 0.0;
   int calibration_rollouts = 4;
   int shield_steps = 3;
+  std::string least_risk = "on";
+  std::string sets = "directional";
   int window = 16;
   long long max_expansions = 20000;
   std::string policy_dir;
@@ -192,6 +194,12 @@ int runFly(const FlyOptions& o) {
   s.calibration_rollouts = o.calibration_rollouts;
   if (o.shield_steps < 1) throw core::InputError("command line", "--shield-steps", "must be >= 1");
   s.shield_lookahead_steps = o.shield_steps;
+  if (o.least_risk != "on" && o.least_risk != "off")
+    throw core::InputError("command line", "--least-risk", "must be 'on' or 'off', got '" + o.least_risk + "'");
+  s.shield_least_risk = o.least_risk == "on";
+  if (o.sets != "directional" && o.sets != "isotropic")
+    throw core::InputError("command line", "--sets", "must be 'directional' or 'isotropic', got '" + o.sets + "'");
+  s.flight.prediction.directional = o.sets == "directional";
   if (o.window < 1) throw core::InputError("command line", "--window", "must be >= 1");
   s.pilots.sipp_window_steps = o.window;
   if (o.max_expansions < 1) throw core::InputError("command line", "--max-expansions", "must be >= 1");
@@ -264,6 +272,12 @@ CommandFn addFlyCommand(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--shield-steps", o->shield_steps, "Safety layer: steps a move and its continuation are checked over")
+      ->capture_default_str();
+  cmd->add_option("--least-risk", o->least_risk,
+                  "Safety layer: where no move is certain, fly the one of least estimated collision risk (on, off)")
+      ->capture_default_str();
+  cmd->add_option("--sets", o->sets,
+                  "safe: prediction sets 'directional' (along x across the track, per forecast class) or 'isotropic'")
       ->capture_default_str();
   cmd->add_option("--delta", o->delta, "safe: the calibrated radius covers the realised position w.p. >= 1 - delta")
       ->capture_default_str();

@@ -90,7 +90,8 @@ std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const Campa
         if (shield) {
           c.pilot = std::make_unique<ShieldedPilot>(std::move(c.pilot),
                                                     ShieldSettings{settings.shield_lookahead_steps,
-                                                                   settings.flight.connectivity});
+                                                                   settings.flight.connectivity,
+                                                                   settings.shield_least_risk});
         }
         configs.push_back(std::move(c));
       }

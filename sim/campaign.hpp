@@ -52,6 +52,7 @@ struct CampaignSettings {
   std::vector<traffic::PredictionModel> predictions{traffic::PredictionModel::Safe};
   std::vector<bool> shields{true};  ///< with and / or without the safety layer (sim/shield.hpp)
   int shield_lookahead_steps = 3;   ///< the safety layer's lookahead
+  bool shield_least_risk = true;    ///< the safety layer's least-risk fallback (ShieldSettings::least_risk)
   int calibration_rollouts = 4;     ///< traffic rollouts per episode behind the `safe` radii
   PilotOptions pilots;
   FlightSettings flight;

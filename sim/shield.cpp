@@ -6,6 +6,7 @@
 
 #include "core/grid_moves.hpp"
 #include "sim/pilots.hpp"
+#include "traffic/risk.hpp"
 
 namespace gmaponet::sim {
 
@@ -44,6 +45,63 @@ bool continuation(const core::World& world, core::MoverTimeline& occ, const Cell
     out.pop_back();
   }
   return false;
+}
+
+// The legal move of least estimated collision risk over this step and the best next one
+// (traffic/risk.hpp), the proposed move first among equals, then the one nearest the goal; with
+// the next move as its continuation.
+template <class Heuristic>
+std::vector<Cell> leastRisk(const core::World& world, const traffic::Prediction& prediction, const Cell& at,
+                            const Cell& want, core::Connectivity conn, const Heuristic& h) {
+  constexpr double kTie = 1e-9;
+  const traffic::LocalRisk risk(prediction, at);
+  const core::VoxelGrid& grid = world.grid();
+  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+  const auto legal = [&](const Cell& from, const core::Move& m, Cell& to) {
+    to = {from.x + m.dx, from.y + m.dy, from.z + m.dz};
+    return grid.inBounds(to) && core::moveLegal(from, m, blocked);
+  };
+  // The first step's risk of every legal move, lowest first: a continuation only adds risk, so
+  // the moves whose first step alone is worse than the best found are never continued.
+  struct Candidate {
+    double r1;
+    const core::Move* m;
+    Cell to;
+  };
+  std::vector<Candidate> first;
+  for (const core::Move& m : movesWithWait(conn)) {
+    Cell to;
+    if (legal(at, m, to)) first.push_back({risk.moveRisk(at, m, 1), &m, to});
+  }
+  std::stable_sort(first.begin(), first.end(), [](const Candidate& a, const Candidate& b) { return a.r1 < b.r1; });
+  std::vector<Cell> plan;
+  double best = 2.0;
+  for (const Candidate& c : first) {
+    if (c.r1 > best + kTie) break;
+    double r2 = 1.0;
+    Cell next = c.to;
+    for (const core::Move& m2 : movesWithWait(conn)) {
+      Cell to2;
+      if (!legal(c.to, m2, to2)) continue;
+      const double r = risk.moveRisk(c.to, m2, 2);
+      if (r < r2) {
+        r2 = r;
+        next = to2;
+        if (r2 <= 0.0) break;
+      }
+    }
+    const double r = 1.0 - (1.0 - c.r1) * (1.0 - r2);
+    bool better = r < best - kTie;
+    if (!better && r <= best + kTie) {
+      const bool was_want = plan[1] == want;
+      better = c.to == want ? !was_want : !was_want && h(c.to) < h(plan[1]) - 1e-12;
+    }
+    if (better) {
+      best = r;
+      plan = {at, c.to, next};
+    }
+  }
+  return plan;
 }
 
 }  // namespace
@@ -112,6 +170,10 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
   if (plan.empty()) {
     level = 3;
     plan = bestVerified(conservative, 1, nullptr);
+  }
+  if (plan.empty() && nominal && settings_.least_risk && in.prediction != nullptr && in.prediction->hasRiskModel()) {
+    level = 4;
+    plan = leastRisk(world, *in.prediction, in.agent, want, conn, h);
   }
   if (plan.empty() && nominal) {
     level = 4;

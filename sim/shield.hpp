@@ -37,6 +37,9 @@ namespace gmaponet::sim {
 struct ShieldSettings {
   int lookahead_steps = 3;  ///< steps the move and its continuation are checked over (≥ 1)
   std::optional<core::Connectivity> connectivity;  ///< the UAV's moves; empty: 8 in 2D, 26 in 3D
+  /// Where nothing passes the conservative checks, fly the move of least estimated collision risk
+  /// (traffic/risk.hpp; with a prediction that has a risk model) instead of the nominal check alone.
+  bool least_risk = true;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;

@@ -87,7 +87,7 @@ if(TARGET gmaponet)
 endif()
 
 gmaponet_test_suite(traffic_tests
-  SOURCES traffic/traffic_test.cpp traffic/prediction_test.cpp
+  SOURCES traffic/traffic_test.cpp traffic/prediction_test.cpp traffic/risk_test.cpp
   LIBS gmaponet::traffic)
 
 gmaponet_test_suite(sim_tests

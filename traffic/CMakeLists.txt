@@ -5,6 +5,7 @@ add_library(gmaponet_traffic
   intent.cpp
   prediction.cpp
   calibration.cpp
+  risk.cpp
   sensing.cpp
   traffic.cpp
 )

@@ -80,19 +80,48 @@ double Prediction::radiusM(const MoverForecast& f, int step) const {
   return calibration_->radius(f.follows_intent, step);
 }
 
+core::MoverBox Prediction::setBox(std::size_t i, double t_s) const {
+  const double dt = world_.timeStep();
+  // The step a time falls in, rounded up (a time between two steps gets the larger set).
+  const int k = static_cast<int>(std::ceil(t_s / dt - 1e-9));
+  const MoverForecast& f = forecasts_[i];
+  const core::MovingObstacle& nominal = world_.movers()[i];
+  const core::Vec3 at = nominal.positionAt(t_s);
+  const bool guarded = settings_.model == PredictionModel::Safe && calibration_ != nullptr && k >= 1 &&
+                       k <= settings_.guard_steps;
+  if (!guarded || !settings_.directional) return {at, f.half_extent_m + core::Vec3::Constant(radiusM(f, k))};
+  const bool junction = f.kind == ForecastClass::Intent && junctionAhead(nominal, k, dt);
+  const PredictionSet& set = calibration_->set(f.kind, junction, k);
+  const core::Vec3 step = nominal.positionAt(k * dt) - nominal.positionAt((k - 1) * dt);
+  const double len = step.norm();
+  if (!(len > 1e-9 * world_.cellSize())) return {at, f.half_extent_m + core::Vec3::Constant(set.iso_m)};
+  // [lo, hi] along u times the cross radius: its bounding box. Across an axis-aligned u the cross
+  // radius grows only the other two axes.
+  const core::Vec3 u = step / len;
+  core::Vec3 half = f.half_extent_m;
+  for (int a = 0; a < 3; ++a) {
+    half[a] += std::abs(u[a]) * 0.5 * (set.along_hi_m - set.along_lo_m);
+    if (std::abs(u[a]) < 1.0 - 1e-9) half[a] += set.cross_m;
+  }
+  return {at + u * (0.5 * (set.along_hi_m + set.along_lo_m)), half};
+}
+
 void Prediction::boxesAt(double t_s, std::vector<core::MoverBox>& out) const {
   const double dt = world_.timeStep();
-  // The step a time falls in, rounded up (a time between two steps gets the larger radius).
   const int k = static_cast<int>(std::ceil(t_s / dt - 1e-9));
   const bool safe = settings_.model == PredictionModel::Safe;
   for (std::size_t i = 0; i < forecasts_.size(); ++i) {
     const MoverForecast& f = forecasts_[i];
-    const double grow = radiusM(f, k);
-    out.push_back({world_.movers()[i].positionAt(t_s), f.half_extent_m + core::Vec3::Constant(grow)});
+    out.push_back(setBox(i, t_s));
     if (safe && f.reachable_set && t_s > 0.0 && k <= settings_.reach_steps) {
       out.push_back({f.position_m, f.half_extent_m + core::Vec3::Constant(f.reach_speed_mps * t_s)});
     }
   }
+}
+
+bool Prediction::hasRiskModel() const {
+  return settings_.model == PredictionModel::Safe && calibration_ != nullptr &&
+         calibration_->offsetSamples(ForecastClass::ConstantVelocity) > 0;
 }
 
 core::MoverTimeline Prediction::occupancy(bool conservative) const {
@@ -127,6 +156,10 @@ std::unique_ptr<Prediction> predict(const core::VoxelGrid& known, const std::vec
     // The reachable set where the velocity is unknown (a first sighting) or the mover left its intent;
     // a silent mover with a measured velocity has its calibrated constant-velocity radius.
     f.reachable_set = !f.follows_intent && (!m.has_velocity || m.intent != nullptr);
+    f.kind = f.follows_intent                                                     ? ForecastClass::Intent
+             : !m.has_velocity                                                    ? ForecastClass::Unmeasured
+             : m.intent != nullptr && settings.model != PredictionModel::ConstantVelocity ? ForecastClass::NonConforming
+                                                                                  : ForecastClass::ConstantVelocity;
     f.reach_speed_mps = m.intent != nullptr && settings.max_mover_speed_cells <= 0.0 ? 2.0 * m.intent->speed_mps
                                                                                       : reach_speed_mps;
     if (f.follows_intent) {

@@ -51,6 +51,16 @@ std::string toString(PredictionModel model);
 /// Parses "cv" / "intent" / "safe"; throws std::invalid_argument otherwise.
 PredictionModel parsePredictionModel(const std::string& text);
 
+/// How one forecast predicts its mover; each class is calibrated on its own (Mondrian conformal
+/// prediction: the errors of one kind of forecast say nothing about another's).
+enum class ForecastClass {
+  Intent,          ///< a conforming cooperative mover, along its operational intent
+  NonConforming,   ///< a cooperative mover that left its intent, at constant velocity
+  ConstantVelocity,  ///< any other mover with a measured velocity (silent ones, every mover under `cv`)
+  Unmeasured,      ///< no velocity yet (a silent mover at its first sighting): where it is now
+};
+constexpr int kForecastClasses = 4;
+
 /// Options of the prediction.
 struct PredictionSettings {
   PredictionModel model = PredictionModel::Safe;
@@ -60,6 +70,9 @@ struct PredictionSettings {
   /// on the safety family (docs/results/safe-flight.md): longer guards detour far more for no
   /// significant gain in collisions.
   int guard_steps = 1;
+  /// `safe`: directional prediction sets (along the track × across it, per forecast class and
+  /// junction flag: traffic/calibration.hpp) instead of one isotropic radius per model and step.
+  bool directional = true;
   /// `safe`: steps 1 … reach_steps hold the reachable sets of silent and non-conforming movers (≥ 0).
   int reach_steps = 1;
   /// Reachable sets: the movers' speed bound, cells per step (0: twice the announced speed, the
@@ -79,6 +92,7 @@ struct MoverForecast {
   std::size_t mover = 0;        ///< index into the true world's movers
   bool cooperative = true;
   bool follows_intent = false;  ///< predicted along its operational intent (else constant velocity)
+  ForecastClass kind = ForecastClass::ConstantVelocity;  ///< which calibrated errors describe it
   core::Vec3 position_m;        ///< centre now
   core::Vec3 half_extent_m;
   bool reachable_set = false;   ///< holds its reachable set over the first reach_steps steps
@@ -113,6 +127,13 @@ class Prediction {
   bool hasUncertainty() const { return settings_.model == PredictionModel::Safe; }
   /// The calibrated radius, metres, of a forecast at step k (0 outside the guard or without one).
   double radiusM(const MoverForecast& forecast, int step) const;
+  /// The box of forecast i's calibrated set at time t from now (step k: t rounded up to a step):
+  /// its nominal box grown by the radius, or by the directional set of its class and step.
+  core::MoverBox setBox(std::size_t i, double t_s) const;
+  /// True when traffic::LocalRisk estimates from calibrated errors (`safe` with a calibration).
+  bool hasRiskModel() const;
+  /// The calibration behind the radii and the risk (null: none).
+  const Calibration* calibration() const { return calibration_; }
 
  private:
   core::World world_;

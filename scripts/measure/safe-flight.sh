@@ -11,7 +11,8 @@
 # EPISODES (default 100) per family; map seeds 1000.., traffic seeds 1.. (common random numbers).
 # PLANNERS (default sipp,astar_replan,astar_static,gmaponet) and BUDGET (default 2, ms) choose the
 # runs. Writes OUT_DIR/safety.{csv,md} (both families), OUT_DIR/safety-guard.{csv,md} (the guard of
-# the safe prediction, 1 to 3 steps), OUT_DIR/paired.md, and each run's folder
+# the safe prediction, 1 to 3 steps), OUT_DIR/safety-parts.{csv,md} (the directional sets and the
+# least-risk fallback, each off), OUT_DIR/paired.md, and each run's folder
 # OUT_DIR/<family>/ (flights.csv, with every collision explained, and summary.json); a run whose
 # summary.json exists is skipped. See scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
@@ -55,6 +56,21 @@ for g in 1 2 3; do
   guards+=("guard $g=$dir/summary.csv")
 done
 table safety-guard "${guards[@]}"
+
+# What each part of the default `safe` buys: the directional sets and the safety layer's least-risk
+# fallback, each turned off, and both (the isotropic radius with the nominal fallback).
+parts=()
+ablation() {  # LABEL NAME fly-options...
+  local label=$1 dir="$out/$size-m$movers-d1-silent0.2-$2"
+  shift 2
+  fly "$dir" --deviation 1 --noncooperative 0.2 --planners sipp,gmaponet --prediction safe --shield on "$@"
+  parts+=("$label=$dir/summary.csv")
+}
+ablation "directional, least risk" parts-default
+ablation "isotropic, least risk" isotropic --sets isotropic
+ablation "directional, nominal fallback" nominal-fallback --least-risk off
+ablation "isotropic, nominal fallback" isotropic-nominal-fallback --sets isotropic --least-risk off
+table safety-parts "${parts[@]}"
 
 # Paired on the same episodes: the safe, shielded SIPP against each planner as it flew before the
 # intent and the safety layer (cv, no shield), against SIPP with the intent alone, and against the

@@ -115,6 +115,8 @@ TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
       {base + " --max-expansions 0" + ok, "--max-expansions"},
       {base + " --shield maybe" + ok, "--shield"},
       {base + " --shield-steps 0" + ok, "--shield-steps"},
+      {base + " --least-risk maybe" + ok, "--least-risk"},
+      {base + " --sets round" + ok, "--sets"},
       {base + " --guard-steps 0" + ok, "--guard-steps"},
       {base + " --reach-steps -1" + ok, "--reach-steps"},
       {base + " --conformance-tolerance-cells 0" + ok, "--conformance-tolerance-cells"},

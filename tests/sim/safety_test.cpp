@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "sim/hindsight.hpp"
 #include "sim/pilots.hpp"
 #include "sim/shield.hpp"
+#include "traffic/risk.hpp"
 #include "tests/sim/sim_test_util.hpp"
 
 namespace gmaponet::sim {
@@ -194,6 +196,50 @@ TEST(Shield, NeverFliesAMoveItsPredictionForbids) {
   EXPECT_GT(decisions, 100);
   EXPECT_GT(vetoed, 0);
   EXPECT_LT(collisions_with, collisions_without);
+}
+
+// Where no move passes the conservative checks, the layer flies the move of least estimated
+// collision risk over the move and its best next one (traffic/risk.hpp), and it gets there.
+TEST(Shield, WhereNothingIsCertainItFliesTheLeastRiskMove) {
+  int uncertain = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const core::Scenario sc = test::proceduralScenario(14, 14, 4, 40, 60 + seed);
+    FlightSettings fs;
+    fs.max_steps = 60;
+    const traffic::DeviationSettings dev = traffic::DeviationSettings::fromLevel(1.0, 0.2);
+    const traffic::Traffic t = traffic::simulateTraffic(sc.world, dev, 60, seed);
+    const traffic::Calibration cal = traffic::calibrate(sc.world, dev, fs.prediction, 0.5, 60, seed);
+    Mission mission{sc.name, &sc.world, sc.start, sc.goal};
+    mission.calibration = &cal;
+    const core::Connectivity conn = fs.connectivityFor(sc.world.grid());
+    ShieldedPilot shielded(std::make_unique<WanderingPilot>(seed), {});
+    (void)fly(mission, t, shielded, fs, 1, [&](int, const PilotInput& in, const PilotDecision& d) {
+      if (d.safety_level != 4) return;
+      ASSERT_TRUE(in.prediction->hasRiskModel());
+      ++uncertain;
+      const Cell next = d.keep ? (in.held_plan->size() > 1 ? (*in.held_plan)[1] : in.agent)
+                               : (d.plan.size() > 1 ? d.plan[1] : in.agent);
+      const traffic::LocalRisk risk(*in.prediction, in.agent);
+      const core::VoxelGrid& grid = in.world->grid();
+      const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+      double least = 2.0;
+      double flown = 2.0;
+      for (const core::Move& m : movesWithWait(conn)) {
+        const Cell to{in.agent.x + m.dx, in.agent.y + m.dy, in.agent.z + m.dz};
+        if (!grid.inBounds(to) || !core::moveLegal(in.agent, m, blocked)) continue;
+        double r2 = 1.0;
+        for (const core::Move& m2 : movesWithWait(conn)) {
+          const Cell to2{to.x + m2.dx, to.y + m2.dy, to.z + m2.dz};
+          if (grid.inBounds(to2) && core::moveLegal(to, m2, blocked)) r2 = std::min(r2, risk.moveRisk(to, m2, 2));
+        }
+        const double r = 1.0 - (1.0 - risk.moveRisk(in.agent, m, 1)) * (1.0 - r2);
+        least = std::min(least, r);
+        if (to == next) flown = r;
+      }
+      EXPECT_LE(flown, least + 1e-9) << "seed " << seed << " step " << in.step;
+    });
+  }
+  EXPECT_GT(uncertain, 0);
 }
 
 // A 10 × 7 open world, 10 m cells, 1 s steps; the UAV flies straight along row 3.

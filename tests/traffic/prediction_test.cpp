@@ -204,7 +204,8 @@ TEST(Calibration, TheRadiusCoversHeldOutTraffic) {
   }
 }
 
-// The safe occupancy grows the nominal boxes by the radius over the guard and no further.
+// The safe occupancy with isotropic sets grows the nominal boxes by the radius over the guard and
+// no further.
 TEST(Prediction, SafeGrowsTheBoxesOverTheGuardOnly) {
   const core::VoxelGrid g(20, 20, 1, 10.0);
   core::MovingObstacle route;
@@ -219,6 +220,7 @@ TEST(Prediction, SafeGrowsTheBoxesOverTheGuardOnly) {
   c.cv_m = {0.0, 5.0, 10.0, 15.0};
   PredictionSettings ps;
   ps.guard_steps = 3;
+  ps.directional = false;
   const auto p = predict(g, {e}, ps, &c, 1.0, 30, 40.0);
   for (int k = 0; k <= 5; ++k) {
     std::vector<core::MoverBox> boxes;
