@@ -12,7 +12,8 @@
 # PLANNERS (default sipp,astar_replan,astar_static,gmaponet) and BUDGET (default 2, ms) choose the
 # runs. Writes OUT_DIR/safety.{csv,md} (both families), OUT_DIR/safety-guard.{csv,md} (the guard of
 # the safe prediction, 1 to 3 steps), OUT_DIR/safety-parts.{csv,md} (the directional sets and the
-# least-risk fallback, each off), OUT_DIR/paired.md, and each run's folder
+# least-risk fallback, each off), OUT_DIR/safety-delta.{csv,md} (the level of the sets against
+# collisions and length), OUT_DIR/paired.md, and each run's folder
 # OUT_DIR/<family>/ (flights.csv, with every collision explained, and summary.json); a run whose
 # summary.json exists is skipped. See scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
@@ -71,6 +72,15 @@ ablation "isotropic, least risk" isotropic --sets isotropic
 ablation "directional, nominal fallback" nominal-fallback --least-risk off
 ablation "isotropic, nominal fallback" isotropic-nominal-fallback --sets isotropic --least-risk off
 table safety-parts "${parts[@]}"
+
+# The price of safety: the level delta of the calibrated sets against collisions and length.
+deltas=()
+for d in 0.01 0.05 0.1 0.2 0.4; do
+  dir="$out/$size-m$movers-d1-silent0.2-delta$d"
+  fly "$dir" --deviation 1 --noncooperative 0.2 --planners sipp,gmaponet --prediction safe --shield on --delta "$d"
+  deltas+=("delta $d=$dir/summary.csv")
+done
+table safety-delta "${deltas[@]}"
 
 # Paired on the same episodes: the safe, shielded SIPP against each planner as it flew before the
 # intent and the safety layer (cv, no shield), against SIPP with the intent alone, and against the

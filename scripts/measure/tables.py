@@ -34,7 +34,9 @@ TABLES = {
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,
-    "safety": safety.safety, "safety-guard": safety.safety_guard, "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,
+    "safety": safety.safety, "safety-guard": safety.safety_guard,
+    "safety-parts": safety.safety_parts, "safety-delta": safety.safety_delta,
+    "safety-campaign": safety.safety_campaign, "safety-budgets": safety.safety_budgets, "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,
 }
 
 

@@ -47,3 +47,23 @@ def safety(out, *summaries, name="safety"):
 def safety_guard(out, *summaries):
     """The same table over runs that differ in the guard of the `safe` prediction (LABEL=PATH)."""
     safety(out, *summaries, name="safety-guard")
+
+
+def safety_parts(out, *summaries):
+    """The same table over runs of the default `safe` with one part of it turned off (LABEL=PATH)."""
+    safety(out, *summaries, name="safety-parts")
+
+
+def safety_delta(out, *summaries):
+    """The same table over runs that differ in the level delta of the calibrated sets (LABEL=PATH)."""
+    safety(out, *summaries, name="safety-delta")
+
+
+def safety_campaign(out, *summaries):
+    """The same table over the campaign's families and budgets (LABEL=PATH)."""
+    safety(out, *summaries, name="safety-campaign")
+
+
+def safety_budgets(out, *summaries):
+    """The same table over runs of one family at several per-step budgets (LABEL=PATH)."""
+    safety(out, *summaries, name="safety-budgets")
