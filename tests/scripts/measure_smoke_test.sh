@@ -41,7 +41,13 @@ case $area in
   safe-flight)
     tables=("safety.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "safety-guard.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "safety-parts.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "safety-delta.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "-paired.md|| family | episodes |") ;;
+  safe-flight-campaign)
+    tables=("safety-campaign.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "safety-budgets.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "-paired-campaign.md|| family | episodes |") ;;
   delivery)
     tables=("-end-to-end.md|| instance | router | smooth | F (eq 32) |"
       "deadlines.md|| instance | lateness weight | UAVs | MTCR | late s (sum) | F (eq 32) |"
@@ -105,7 +111,7 @@ done
 # Every table has its CSV beside it, with a header and at least one row.
 for md in "$tmp/out"/*.md; do
   csv=${md%.md}.csv
-  case $(basename "$md") in paired.md) continue ;; study-tables.md) csv="$tmp/out/study.csv" ;; esac
+  case $(basename "$md") in paired*.md) continue ;; study-tables.md) csv="$tmp/out/study.csv" ;; esac
   [[ -s $csv && $(wc -l <"$csv") -ge 2 ]] || { echo "FAIL: $(basename "$csv") is missing or has no row"; exit 1; }
 done
 echo "scripts/measure/$area.sh --quick: $(ls "$tmp/out"/*.md | wc -l) tables in ${seconds} s"
