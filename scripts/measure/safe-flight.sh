@@ -13,7 +13,8 @@
 # runs. Writes OUT_DIR/safety.{csv,md} (both families), OUT_DIR/safety-guard.{csv,md} (the guard of
 # the safe prediction, 1 to 3 steps), OUT_DIR/safety-parts.{csv,md} (the directional sets and the
 # least-risk fallback, each off), OUT_DIR/safety-delta.{csv,md} (the level of the sets against
-# collisions and length), OUT_DIR/paired.md, and each run's folder
+# collisions and length), OUT_DIR/paired-retrained.md (the policy retrained on `safe` against the
+# shipped one), OUT_DIR/paired.md, and each run's folder
 # OUT_DIR/<family>/ (flights.csv, with every collision explained, and summary.json); a run whose
 # summary.json exists is skipped. See scripts/measure/lib.sh for GMAPONET and RUNNER.
 set -euo pipefail
@@ -81,6 +82,23 @@ for d in 0.01 0.05 0.1 0.2 0.4; do
   deltas+=("delta $d=$dir/summary.csv")
 done
 table safety-delta "${deltas[@]}"
+
+# The policy retrained in the closed loop on the safe prediction (the shipped recipe's environment,
+# RETRAIN_EPISODES episodes, default 2000), flown like the shipped one and paired against it.
+retrain_episodes=${RETRAIN_EPISODES:-2000}
+((quick)) && retrain_episodes=20
+policy="$out/policy-safe-$retrain_episodes"
+if [[ ! -f $policy/policy.pt ]]; then
+  echo "safe-flight: training $policy" >&2
+  cpu_run "$raw/train-safe.out" "$gmaponet" train --env procedural --size 16x16x6 --density 0.2 --moving 6 \
+    --algo gmaponet --episodes "$retrain_episodes" --seed 1 --closed-loop --deviation 1 --noncooperative 0.2 \
+    --prediction safe --out "$policy"
+fi
+dr="$out/$size-m$movers-d1-silent0.2-retrained"
+fly "$dr" --deviation 1 --noncooperative 0.2 --planners gmaponet --prediction safe --shield on,off --policy "$policy"
+/usr/bin/python3 scripts/fly_compare.py --markdown "shipped/safe/shield=$d1:gmaponet/safe/shield" \
+  "retrained/safe/shield=$dr:gmaponet/shield" "shipped/safe/noshield=$d1:gmaponet/safe/noshield" \
+  "retrained/safe/noshield=$dr:gmaponet/noshield" >"$out/paired-retrained.md"
 
 # Paired on the same episodes: the safe, shielded SIPP against each planner as it flew before the
 # intent and the safety layer (cv, no shield), against SIPP with the intent alone, and against the

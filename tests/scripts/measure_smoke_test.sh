@@ -43,6 +43,7 @@ case $area in
       "safety-guard.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "safety-parts.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "safety-delta.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
+      "-paired-retrained.md|| family | episodes |"
       "-paired.md|| family | episodes |") ;;
   safe-flight-campaign)
     tables=("safety-campaign.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
