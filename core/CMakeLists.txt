@@ -1,6 +1,7 @@
 add_library(gmaponet_core
   builtin_scenarios.cpp
   coarse_grid.cpp
+  continuous_collision.cpp
   data_root.cpp
   geometry.cpp
   grid_moves.cpp

@@ -24,6 +24,7 @@ endfunction()
 gmaponet_test_suite(core_tests
   SOURCES
     core/coarse_grid_test.cpp
+    core/continuous_collision_test.cpp
     core/data_root_test.cpp
     core/grid_moves_test.cpp
     core/moving_obstacle_test.cpp
