@@ -164,6 +164,8 @@ std::vector<FlyRow> runCampaign(const std::vector<Family>& families, const Campa
         r.vetoes = f.vetoes;
         r.records = f.records;
         if (settings.record_paths) r.cells = f.cells;
+        r.continuous = judgeContinuous(f, traffic, scenario.world, settings.flight.connectivityFor(grid), scenario.uav,
+                                       scenario.load_kg);
         rows.push_back(std::move(r));
         if (progress) progress(++done, total);
       }
@@ -236,7 +238,9 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
   }
   s.collisions = {{"static", 0}, {"left_map", 0}, {"mover", 0}, {"noncooperative_mover", 0}};
   std::size_t success = 0, collided = 0, near = 0, step_limit = 0, avoidable = 0;
-  std::vector<double> length_ratio, time_ratio, cost_ratio, near_counts, replans, cpu, wall;
+  std::vector<double> length_ratio, time_ratio, cost_ratio, near_counts, replans, cpu, wall, gaps, flown_f;
+  std::size_t continuous = 0;
+  s.judgement_differences = {{"grid_only", 0}, {"continuous_only", 0}, {"continuous_earlier", 0}};
   for (const FlyRow* r : rows) {
     success += r->success ? 1 : 0;
     step_limit += r->end == "step_limit" ? 1 : 0;
@@ -262,6 +266,14 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
     s.budget_misses += static_cast<std::size_t>(r->budget_misses);
     s.planner_failures += static_cast<std::size_t>(r->planner_failures);
     s.vetoes += static_cast<std::size_t>(r->vetoes);
+    const ContinuousJudgement& c = r->continuous;
+    continuous += c.contact.collided ? 1 : 0;
+    gaps.push_back(c.contact.min_separation_m);
+    if (c.difference != JudgementDifference::None) {
+      ++s.judgement_differences[toString(c.difference)];
+      ++s.difference_causes[toString(c.cause)];
+    }
+    if (r->success) flown_f.push_back(c.flown_objective.total());
   }
   s.episodes = rows.size();
   const auto rate = [&](std::size_t k) { return s.episodes ? static_cast<double>(k) / s.episodes : 0.0; };
@@ -292,10 +304,17 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
   s.p99_step_wall_ms = quantile(wall, 0.99);
   s.mean_replans = meanInterval(replans).mean;
   s.budget_miss_rate = s.decisions ? static_cast<double>(s.budget_misses) / s.decisions : 0.0;
+  s.continuous_collision_rate = rate(continuous);
+  s.continuous_collision_ci95 = wilson95(continuous, s.episodes);
+  s.min_separation_m = gaps.empty() ? 0.0 : *std::min_element(gaps.begin(), gaps.end());
+  s.median_min_separation_m = quantile(gaps, 0.5);
+  s.mean_flown_F = meanInterval(flown_f).mean;
   return s;
 }
 
 nlohmann::json toJson(const FlySummary& s) {
+  // JSON has no infinity: a separation without movers is null.
+  const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   const auto pair = [](const std::pair<double, double>& p) { return nlohmann::json::array({p.first, p.second}); };
   return {
       {"episodes", s.episodes},
@@ -331,6 +350,13 @@ nlohmann::json toJson(const FlySummary& s) {
       {"budget_miss_rate", s.budget_miss_rate},
       {"planner_failures", s.planner_failures},
       {"vetoes", s.vetoes},
+      {"continuous_collision_rate", s.continuous_collision_rate},
+      {"continuous_collision_rate_ci95", pair(s.continuous_collision_ci95)},
+      {"min_separation_m", finite(s.min_separation_m)},
+      {"median_min_separation_m", finite(s.median_min_separation_m)},
+      {"judgement_differences", s.judgement_differences},
+      {"judgement_difference_causes", s.difference_causes},
+      {"mean_flown_F", s.mean_flown_F},
   };
 }
 
@@ -393,7 +419,9 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
   os << "planner,family,map,moving,deviation,episodes,infeasible,success_rate,success_lo,success_hi,collision_rate,"
         "collision_lo,collision_hi,near_miss_rate,near_miss_lo,near_miss_hi,mean_length_ratio,length_ratio_lo,"
         "length_ratio_hi,mean_time_ratio,mean_cost_ratio,median_step_ms,p99_step_ms,p99_step_lo,p99_step_hi,"
-        "max_step_ms,mean_replans,budget_miss_rate,cooperative_collision_rate,silent_collision_rate,feasible_rate\n";
+        "max_step_ms,mean_replans,budget_miss_rate,cooperative_collision_rate,silent_collision_rate,feasible_rate,"
+        "continuous_collision_rate,continuous_collision_lo,continuous_collision_hi,min_separation_m,"
+        "median_min_separation_m,grid_only,continuous_only,continuous_earlier,mean_flown_F\n";
   for (const FlySummary& s : summaries) {
     if (s.family.empty()) continue;
     os << s.planner << ',' << s.family << ',' << s.map << ',' << s.moving << ',' << number(s.deviation) << ','
@@ -406,7 +434,12 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
        << ',' << number(s.median_step_ms) << ',' << number(s.p99_step_ms) << ',' << number(s.p99_step_ci95.first) << ','
        << number(s.p99_step_ci95.second) << ',' << number(s.max_step_ms) << ',' << number(s.mean_replans) << ','
        << number(s.budget_miss_rate) << ',' << number(s.cooperative_collision_rate) << ','
-       << number(s.silent_collision_rate) << ',' << number(s.feasible_rate) << '\n';
+       << number(s.silent_collision_rate) << ',' << number(s.feasible_rate) << ','
+       << number(s.continuous_collision_rate) << ',' << number(s.continuous_collision_ci95.first) << ','
+       << number(s.continuous_collision_ci95.second) << ',' << number(s.min_separation_m) << ','
+       << number(s.median_min_separation_m) << ',' << s.judgement_differences.at("grid_only") << ','
+       << s.judgement_differences.at("continuous_only") << ',' << s.judgement_differences.at("continuous_earlier")
+       << ',' << number(s.mean_flown_F) << '\n';
   }
   return os.str();
 }
@@ -418,7 +451,9 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
         "near_miss_steps,min_separation_cells,decisions,replans,budget_misses,planner_failures,vetoes,"
         "median_step_ms,p99_step_ms,max_step_ms,median_step_wall_ms,max_step_wall_ms,base_planner,prediction,shield,"
         "collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
-        "collision_avoidable,collision_avoidable_step_before,collision_safety_level\n";
+        "collision_avoidable,collision_avoidable_step_before,collision_safety_level,"
+        "continuous_collision,continuous_contact_s,continuous_contact_step,continuous_contact_mover,"
+        "continuous_min_separation_m,judgement_difference,difference_cause,flown_F,flown_F_time_s,flown_F_energy\n";
   for (const FlyRow& r : rows) {
     const bool ratio = r.success && r.optimal_length_m > 0.0;
     std::vector<double> cpu = cpuTimes(r);
@@ -441,10 +476,16 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
       const CollisionReport& c = *r.collision;
       os << ',' << c.mover << ',' << (c.cooperative ? 1 : 0) << ',' << (c.known ? 1 : 0) << ','
          << (c.conforming ? 1 : 0) << ',' << c.steps_known << ',' << (c.avoidable ? 1 : 0) << ','
-         << (c.avoidable_step_before ? 1 : 0) << ',' << c.safety_level << '\n';
+         << (c.avoidable_step_before ? 1 : 0) << ',' << c.safety_level;
     } else {
-      os << ",,,,,,,,\n";
+      os << ",,,,,,,,";
     }
+    const ContinuousJudgement& j = r.continuous;
+    os << ',' << (j.contact.collided ? 1 : 0) << ',' << number(j.contact.first_contact_s) << ',';
+    if (j.contact.collided) os << j.contact_step << ',' << j.contact.first_mover;
+    os << ',' << number(j.contact.min_separation_m) << ',' << toString(j.difference) << ',' << toString(j.cause) << ','
+       << number(j.flown_objective.total()) << ',' << number(j.flown_objective.time_s) << ','
+       << number(j.flown_objective.energy) << '\n';
   }
   return os.str();
 }

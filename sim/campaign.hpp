@@ -29,6 +29,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/scenario.hpp"
+#include "sim/continuous_judge.hpp"
 #include "sim/flight.hpp"
 #include "sim/pilots.hpp"
 #include "traffic/traffic.hpp"
@@ -101,6 +102,7 @@ struct FlyRow {
   int vetoes = 0;
   std::vector<StepRecord> records;  ///< one per decision
   std::vector<core::Cell> cells;    ///< the flown cells (when record_paths)
+  ContinuousJudgement continuous;   ///< the flight judged in continuous time (sim/continuous_judge.hpp)
 };
 
 /// The summary of a set of rows (one planner; all families or one).
@@ -144,6 +146,18 @@ struct FlySummary {
   double budget_miss_rate = 0.0;  ///< per decision
   std::size_t planner_failures = 0;
   std::size_t vetoes = 0;
+  /// In continuous time (sim/continuous_judge.hpp): flights whose box overlapped a mover's.
+  double continuous_collision_rate = 0.0;
+  std::pair<double, double> continuous_collision_ci95;
+  /// Smallest gap between the UAV's box and a mover's over every flight, metres (0: some contact;
+  /// ∞ without movers), and the median over the flights of each flight's smallest gap.
+  double min_separation_m = 0.0;
+  double median_min_separation_m = 0.0;
+  /// Flights where the two judgements differ, by JudgementDifference ("grid_only",
+  /// "continuous_only", "continuous_earlier") and by DifferenceCause.
+  std::map<std::string, std::size_t> judgement_differences;
+  std::map<std::string, std::size_t> difference_causes;
+  double mean_flown_F = 0.0;  ///< eq 32 on the flown trajectory, successful flights, seconds
 };
 
 /// Progress: (flights done, flights in total).

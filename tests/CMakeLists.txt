@@ -94,6 +94,7 @@ gmaponet_test_suite(traffic_tests
 gmaponet_test_suite(sim_tests
   SOURCES
     sim/closed_loop_training_test.cpp
+    sim/continuous_judge_test.cpp
     sim/flight_test.cpp
     sim/safety_test.cpp
   LIBS gmaponet::sim gmaponet::pipeline)
