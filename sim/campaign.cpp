@@ -453,7 +453,8 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
         "collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
         "collision_avoidable,collision_avoidable_step_before,collision_safety_level,"
         "continuous_collision,continuous_contact_s,continuous_contact_step,continuous_contact_mover,"
-        "continuous_min_separation_m,judgement_difference,difference_cause,flown_F,flown_F_time_s,flown_F_energy\n";
+        "continuous_min_separation_m,judgement_difference,difference_cause,flown_F,flown_F_time_s,flown_F_energy,"
+        "continuous_contact_cooperative,continuous_contact_uav_move_cells,continuous_contact_mover_move_cells\n";
   for (const FlyRow& r : rows) {
     const bool ratio = r.success && r.optimal_length_m > 0.0;
     std::vector<double> cpu = cpuTimes(r);
@@ -482,10 +483,21 @@ std::string flightsCsv(const std::vector<FlyRow>& rows) {
     }
     const ContinuousJudgement& j = r.continuous;
     os << ',' << (j.contact.collided ? 1 : 0) << ',' << number(j.contact.first_contact_s) << ',';
-    if (j.contact.collided) os << j.contact_step << ',' << j.contact.first_mover;
+    if (j.contact.collided) {
+      os << j.contact_step << ',' << j.contact.first_mover;
+    } else {
+      os << ',';
+    }
     os << ',' << number(j.contact.min_separation_m) << ',' << toString(j.difference) << ',' << toString(j.cause) << ','
        << number(j.flown_objective.total()) << ',' << number(j.flown_objective.time_s) << ','
-       << number(j.flown_objective.energy) << '\n';
+       << number(j.flown_objective.energy) << ',';
+    if (j.contact.collided) {
+      os << (j.contact_cooperative ? 1 : 0) << ',' << number(j.contact_uav_move_cells) << ','
+         << number(j.contact_mover_move_cells);
+    } else {
+      os << ",,";
+    }
+    os << '\n';
   }
   return os.str();
 }

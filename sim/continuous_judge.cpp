@@ -125,6 +125,12 @@ ContinuousJudgement judgeContinuous(const FlightResult& flight, const traffic::T
   if (j.contact.collided) {
     const int last_step = std::max(0, static_cast<int>(flown.size()) - 2);
     j.contact_step = std::min(last_step, static_cast<int>(std::floor(j.contact.first_contact_s / dt + 1e-9)));
+    const auto k = static_cast<std::size_t>(j.contact_step);
+    const double cs = grid.cellSize();
+    if (k + 1 < flown.size()) j.contact_uav_move_cells = (grid.center(flown[k + 1]) - grid.center(flown[k])).norm() / cs;
+    const traffic::MoverTrack& hit = traffic.movers[j.contact.first_mover];
+    j.contact_mover_move_cells = (hit.at(j.contact_step + 1) - hit.at(j.contact_step)).norm() / cs;
+    j.contact_cooperative = hit.cooperative;
     // An overlap found by the grid's rule holds at an arrival instant; one it missed did not (but
     // at t = 0, which the rule never reads).
     const bool earlier = j.grid_collision && j.contact_step < flight.end_step;

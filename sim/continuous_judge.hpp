@@ -65,6 +65,11 @@ std::string toString(DifferenceCause c);
 struct ContinuousJudgement {
   core::ContinuousContact contact;  ///< the flown trajectory against every mover's realised track
   int contact_step = -1;            ///< contact: the step whose move the first contact falls in (−1: none)
+  /// Contact: how far the UAV and the mover of the first contact moved in the contact step, cells
+  /// (the UAV: 0 hovering, 1, √2 or √3), and whether that mover broadcasts.
+  double contact_uav_move_cells = 0.0;
+  double contact_mover_move_cells = 0.0;
+  bool contact_cooperative = true;
   bool grid_collision = false;      ///< the grid's rule ended the flight on a mover
   JudgementDifference difference = JudgementDifference::None;
   DifferenceCause cause = DifferenceCause::None;

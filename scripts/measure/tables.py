@@ -18,6 +18,7 @@ from table_io import InputError  # noqa: E402
 import tables_learning as learning  # noqa: E402
 import tables_logistics as logistics  # noqa: E402
 import tables_ops as ops  # noqa: E402
+import tables_continuous as continuous  # noqa: E402
 import tables_planners as planners  # noqa: E402
 import tables_safety as safety  # noqa: E402
 import tables_trajectory as trajectory  # noqa: E402
@@ -34,6 +35,7 @@ TABLES = {
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,
+    "continuous-judgement": continuous.continuous_judgement, "continuous-contacts": continuous.continuous_contacts,
     "safety": safety.safety, "safety-guard": safety.safety_guard,
     "safety-parts": safety.safety_parts, "safety-delta": safety.safety_delta,
     "safety-campaign": safety.safety_campaign, "safety-budgets": safety.safety_budgets, "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,

@@ -89,6 +89,9 @@ TEST(ContinuousJudge, ContinuousOnlyACrossingBetweenTheStepInstants) {
   EXPECT_EQ(j.contact_step, 0);
   EXPECT_EQ(j.difference, JudgementDifference::ContinuousOnly);
   EXPECT_EQ(j.cause, DifferenceCause::BetweenSteps);
+  EXPECT_NEAR(j.contact_uav_move_cells, 1.0, 1e-12);
+  EXPECT_NEAR(j.contact_mover_move_cells, 4.0, 1e-12);
+  EXPECT_TRUE(j.contact_cooperative);
 }
 
 // A mover that sits on the start at t = 0 and leaves during the first move: the grid judges cells

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -84,6 +85,22 @@ TEST(FlyCli, PredictionsAndShieldMultiplyThePlanners) {
   EXPECT_NE(rows.find("collided_mover,collided_cooperative,collided_known,collided_conforming,collided_steps_known,"
                       "collision_avoidable,collision_avoidable_step_before"),
             std::string::npos);
+  // The continuous judgement's columns come last, and every row has a field per column.
+  std::istringstream in(rows);
+  std::string header;
+  std::getline(in, header);
+  const std::string tail = "continuous_contact_cooperative,continuous_contact_uav_move_cells,"
+                           "continuous_contact_mover_move_cells";
+  EXPECT_EQ(header.substr(header.size() - tail.size()), tail);
+  const auto fields = [](const std::string& line) { return std::count(line.begin(), line.end(), ',') + 1; };
+  for (std::string line; std::getline(in, line);) EXPECT_EQ(fields(line), fields(header)) << line;
+  for (const auto& [name, summary] : j.items()) {
+    for (const char* key : {"continuous_collision_rate", "continuous_collision_rate_ci95", "min_separation_m",
+                            "median_min_separation_m", "judgement_differences", "mean_flown_F"}) {
+      EXPECT_TRUE(summary.contains(key)) << name << " " << key;
+    }
+    EXPECT_LE(summary["judgement_differences"]["grid_only"].get<int>(), summary["episodes"].get<int>()) << name;
+  }
 }
 
 TEST(FlyCli, BadOptionsExitTwoNamingTheOptionAndWriteNothing) {
