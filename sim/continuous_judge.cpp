@@ -34,8 +34,12 @@ std::string toString(DifferenceCause c) {
       return "target";
     case DifferenceCause::Swap:
       return "swap";
-    case DifferenceCause::BetweenSteps:
-      return "between_steps";
+    case DifferenceCause::EnteredAsItLeft:
+      return "entered_as_it_left";
+    case DifferenceCause::LeftAsItEntered:
+      return "left_as_it_entered";
+    case DifferenceCause::CrossedMidStep:
+      return "crossed_mid_step";
     case DifferenceCause::AtStart:
       return "at_start";
   }
@@ -139,7 +143,19 @@ ContinuousJudgement judgeContinuous(const FlightResult& flight, const traffic::T
       const Vec3 offset = movers[j.contact.first_mover].positionAt(0.0) - uav_box.positionAt(0.0);
       const Vec3 half_sum = uav_box.half_extent_m + movers[j.contact.first_mover].half_extent_m;
       const bool at_start = (offset.cwiseAbs() - half_sum).maxCoeff() < 0.0;
-      j.cause = at_start ? DifferenceCause::AtStart : DifferenceCause::BetweenSteps;
+      const Cell& from = flown[k];
+      const Cell& to = k + 1 < flown.size() ? flown[k + 1] : from;
+      const double t0 = static_cast<double>(j.contact_step) * dt;
+      const Vec3& h = hit.half_extent_m;
+      if (at_start) {
+        j.cause = DifferenceCause::AtStart;
+      } else if (to != from && core::boxOverlapsCell(traffic.positionAt(j.contact.first_mover, t0), h, to, cs)) {
+        j.cause = DifferenceCause::EnteredAsItLeft;
+      } else if (to != from && core::boxOverlapsCell(traffic.positionAt(j.contact.first_mover, t0 + dt), h, from, cs)) {
+        j.cause = DifferenceCause::LeftAsItEntered;
+      } else {
+        j.cause = DifferenceCause::CrossedMidStep;
+      }
     }
   } else if (j.grid_collision) {
     j.difference = JudgementDifference::GridOnly;

@@ -17,9 +17,13 @@
 ///   not enter (BoundingBoxCell);
 /// - continuous only (the boxes overlapped, the grid called no mover collision), or continuous
 ///   earlier (both, but the boxes overlapped in a step before the one the grid called): the overlap
-///   began and ended between two step instants, a mover crossing the UAV's move within a step
-///   (BetweenSteps), or it held at t = 0, before the first move (AtStart: the grid judges a cell on
-///   arrival, and the start is never arrived at).
+///   began and ended between two step instants. The rule forbids a swap (the mover in the UAV's
+///   target at the start of the step and in its source at the end), not one half of it: the UAV
+///   entered a cell the mover was leaving within the step (EnteredAsItLeft: the mover covered the
+///   target at the start of the step), or left a cell the mover was entering (LeftAsItEntered: it
+///   covered the source at the end); otherwise the mover crossed the move mid-step, in neither of
+///   its cells at either instant (CrossedMidStep). Or the overlap held at t = 0, before the first
+///   move (AtStart: the grid judges a cell on arrival, and the start is never arrived at).
 /// Target and Swap name the grid's other clauses; they imply an overlap (at arrival; half-way
 /// through the step), so a grid-only difference with those causes would be a rounding at touching
 /// boxes.
@@ -52,19 +56,27 @@ enum class DifferenceCause {
   BoundingBoxCell,  ///< the grid's rule: a mover in a bounding-box cell of the move at arrival
   Target,           ///< the grid's rule: a mover in the cell reached at arrival
   Swap,             ///< the grid's rule: the mover and the UAV swapped cells
-  BetweenSteps,     ///< an overlap that began and ended between two step instants
+  EnteredAsItLeft,  ///< between the step instants: the UAV entered the cell the mover was leaving
+  LeftAsItEntered,  ///< between the step instants: the UAV left the cell the mover was entering
+  CrossedMidStep,   ///< between the step instants, the mover in neither cell of the move at either instant
   AtStart,          ///< an overlap at t = 0, before the first move
 };
 
 /// "none", "grid_only", "continuous_only", "continuous_earlier".
 std::string toString(JudgementDifference d);
-/// "", "bounding_box_cell", "target", "swap", "between_steps", "at_start".
+/// "", "bounding_box_cell", "target", "swap", "entered_as_it_left", "left_as_it_entered",
+/// "crossed_mid_step", "at_start".
 std::string toString(DifferenceCause c);
 
 /// One flight judged in continuous time.
 struct ContinuousJudgement {
   core::ContinuousContact contact;  ///< the flown trajectory against every mover's realised track
   int contact_step = -1;            ///< contact: the step whose move the first contact falls in (−1: none)
+  /// True for the three causes of an overlap between the step instants.
+  static bool betweenSteps(DifferenceCause c) {
+    return c == DifferenceCause::EnteredAsItLeft || c == DifferenceCause::LeftAsItEntered ||
+           c == DifferenceCause::CrossedMidStep;
+  }
   /// Contact: how far the UAV and the mover of the first contact moved in the contact step, cells
   /// (the UAV: 0 hovering, 1, √2 or √3), and whether that mover broadcasts.
   double contact_uav_move_cells = 0.0;

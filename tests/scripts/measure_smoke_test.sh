@@ -49,6 +49,9 @@ case $area in
     tables=("safety-campaign.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "safety-budgets.md|| family | configuration | episodes | success [95 % CI] | collisions [95 % CI] |"
       "-paired-campaign.md|| family | episodes |") ;;
+  continuous-flight)
+    tables=("continuous-judgement.md|| family | configuration | episodes | grid collisions [95 % CI] | with movers | continuous collisions [95 % CI] |"
+      "continuous-contacts.md|| configuration | judgements | flights | cause |") ;;
   delivery)
     tables=("-end-to-end.md|| instance | router | smooth | F (eq 32) |"
       "deadlines.md|| instance | lateness weight | UAVs | MTCR | late s (sum) | F (eq 32) |"

@@ -88,10 +88,31 @@ TEST(ContinuousJudge, ContinuousOnlyACrossingBetweenTheStepInstants) {
   EXPECT_NEAR(j.contact.first_contact_s, 0.2625, 1e-12);
   EXPECT_EQ(j.contact_step, 0);
   EXPECT_EQ(j.difference, JudgementDifference::ContinuousOnly);
-  EXPECT_EQ(j.cause, DifferenceCause::BetweenSteps);
+  EXPECT_EQ(j.cause, DifferenceCause::CrossedMidStep);
   EXPECT_NEAR(j.contact_uav_move_cells, 1.0, 1e-12);
   EXPECT_NEAR(j.contact_mover_move_cells, 4.0, 1e-12);
   EXPECT_TRUE(j.contact_cooperative);
+}
+
+// The grid's rule forbids a swap of cells, not half of one. The UAV enters (2, 2) while the mover
+// leaves it sideways for (2, 3); then the UAV leaves (1, 2) while a mover enters it from (1, 3).
+// At both ends of each step the two are in different cells; half-way through they overlap.
+TEST(ContinuousJudge, ContinuousOnlyHalfASwap) {
+  const traffic::Traffic leaving = trafficOf({mover({{2.5, 1.5, 0.5}, {2.5, 2.5, 0.5}, {2.5, 3.5, 0.5}})});
+  ASSERT_FALSE(gridCollides(leaving, {1, 2, 0}, {2, 2, 0}, 0.0));
+  const ContinuousJudgement a = judge(flight({{1, 2, 0}, {2, 2, 0}}, {{2, 2, 0}}, FlightEnd::Goal, 0), leaving);
+  ASSERT_TRUE(a.contact.collided);
+  EXPECT_NEAR(a.contact.first_contact_s, 0.05, 1e-12);
+  EXPECT_EQ(a.difference, JudgementDifference::ContinuousOnly);
+  EXPECT_EQ(a.cause, DifferenceCause::EnteredAsItLeft);
+
+  const traffic::Traffic entering = trafficOf({mover({{1.5, 4.5, 0.5}, {1.5, 3.5, 0.5}, {1.5, 2.5, 0.5}})});
+  ASSERT_FALSE(gridCollides(entering, {1, 2, 0}, {2, 2, 0}, 0.0));
+  const ContinuousJudgement b = judge(flight({{1, 2, 0}, {2, 2, 0}}, {{2, 2, 0}}, FlightEnd::Goal, 0), entering);
+  ASSERT_TRUE(b.contact.collided);
+  EXPECT_EQ(b.difference, JudgementDifference::ContinuousOnly);
+  EXPECT_EQ(b.cause, DifferenceCause::LeftAsItEntered);
+  EXPECT_EQ(toString(b.cause), "left_as_it_entered");
 }
 
 // A mover that sits on the start at t = 0 and leaves during the first move: the grid judges cells
@@ -118,7 +139,7 @@ TEST(ContinuousJudge, ContinuousEarlierThanTheGridsCollision) {
   EXPECT_EQ(j.contact.first_mover, 0u);
   EXPECT_EQ(j.contact_step, 0);
   EXPECT_EQ(j.difference, JudgementDifference::ContinuousEarlier);
-  EXPECT_EQ(j.cause, DifferenceCause::BetweenSteps);
+  EXPECT_EQ(j.cause, DifferenceCause::CrossedMidStep);
 }
 
 // The grid's and the continuous judgement agree on a mover parked on the target.
@@ -202,7 +223,7 @@ TEST(ContinuousJudge, RandomFlightsAgreeWithDenseSamplingAndTheGridsRule) {
     if (j.difference == JudgementDifference::GridOnly) {
       EXPECT_EQ(j.cause, DifferenceCause::BoundingBoxCell) << seed;
     }
-    if (j.cause == DifferenceCause::BetweenSteps) {
+    if (ContinuousJudgement::betweenSteps(j.cause)) {
       for (int k = 1; k <= j.contact_step + 1; ++k) {
         for (const core::BoxTrack& b : movers) EXPECT_FALSE(overlapAt(box, b, k * dt)) << seed << " step " << k;
       }
