@@ -239,7 +239,7 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
   s.collisions = {{"static", 0}, {"left_map", 0}, {"mover", 0}, {"noncooperative_mover", 0}};
   std::size_t success = 0, collided = 0, near = 0, step_limit = 0, avoidable = 0;
   std::vector<double> length_ratio, time_ratio, cost_ratio, near_counts, replans, cpu, wall, gaps, flown_f;
-  std::size_t continuous = 0;
+  std::size_t continuous = 0, continuous_success = 0;
   s.judgement_differences = {{"grid_only", 0}, {"continuous_only", 0}, {"continuous_earlier", 0}};
   for (const FlyRow* r : rows) {
     success += r->success ? 1 : 0;
@@ -268,6 +268,7 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
     s.vetoes += static_cast<std::size_t>(r->vetoes);
     const ContinuousJudgement& c = r->continuous;
     continuous += c.contact.collided ? 1 : 0;
+    continuous_success += r->success && !c.contact.collided ? 1 : 0;
     gaps.push_back(c.contact.min_separation_m);
     if (c.difference != JudgementDifference::None) {
       ++s.judgement_differences[toString(c.difference)];
@@ -306,6 +307,8 @@ FlySummary summarizeRows(const std::vector<const FlyRow*>& all) {
   s.budget_miss_rate = s.decisions ? static_cast<double>(s.budget_misses) / s.decisions : 0.0;
   s.continuous_collision_rate = rate(continuous);
   s.continuous_collision_ci95 = wilson95(continuous, s.episodes);
+  s.continuous_success_rate = rate(continuous_success);
+  s.continuous_success_ci95 = wilson95(continuous_success, s.episodes);
   s.min_separation_m = gaps.empty() ? 0.0 : *std::min_element(gaps.begin(), gaps.end());
   s.median_min_separation_m = quantile(gaps, 0.5);
   s.mean_flown_F = meanInterval(flown_f).mean;
@@ -352,6 +355,8 @@ nlohmann::json toJson(const FlySummary& s) {
       {"vetoes", s.vetoes},
       {"continuous_collision_rate", s.continuous_collision_rate},
       {"continuous_collision_rate_ci95", pair(s.continuous_collision_ci95)},
+      {"continuous_success_rate", s.continuous_success_rate},
+      {"continuous_success_rate_ci95", pair(s.continuous_success_ci95)},
       {"min_separation_m", finite(s.min_separation_m)},
       {"median_min_separation_m", finite(s.median_min_separation_m)},
       {"judgement_differences", s.judgement_differences},
@@ -421,7 +426,8 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
         "length_ratio_hi,mean_time_ratio,mean_cost_ratio,median_step_ms,p99_step_ms,p99_step_lo,p99_step_hi,"
         "max_step_ms,mean_replans,budget_miss_rate,cooperative_collision_rate,silent_collision_rate,feasible_rate,"
         "continuous_collision_rate,continuous_collision_lo,continuous_collision_hi,min_separation_m,"
-        "median_min_separation_m,grid_only,continuous_only,continuous_earlier,mean_flown_F\n";
+        "median_min_separation_m,grid_only,continuous_only,continuous_earlier,mean_flown_F,continuous_success_rate,"
+        "continuous_success_lo,continuous_success_hi\n";
   for (const FlySummary& s : summaries) {
     if (s.family.empty()) continue;
     os << s.planner << ',' << s.family << ',' << s.map << ',' << s.moving << ',' << number(s.deviation) << ','
@@ -439,7 +445,8 @@ std::string summaryCsv(const std::vector<FlySummary>& summaries) {
        << number(s.continuous_collision_ci95.second) << ',' << number(s.min_separation_m) << ','
        << number(s.median_min_separation_m) << ',' << s.judgement_differences.at("grid_only") << ','
        << s.judgement_differences.at("continuous_only") << ',' << s.judgement_differences.at("continuous_earlier")
-       << ',' << number(s.mean_flown_F) << '\n';
+       << ',' << number(s.mean_flown_F) << ',' << number(s.continuous_success_rate) << ','
+       << number(s.continuous_success_ci95.first) << ',' << number(s.continuous_success_ci95.second) << '\n';
   }
   return os.str();
 }

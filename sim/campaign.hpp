@@ -149,6 +149,9 @@ struct FlySummary {
   /// In continuous time (sim/continuous_judge.hpp): flights whose box overlapped a mover's.
   double continuous_collision_rate = 0.0;
   std::pair<double, double> continuous_collision_ci95;
+  /// Flights that reached the goal with no contact in continuous time.
+  double continuous_success_rate = 0.0;
+  std::pair<double, double> continuous_success_ci95;
   /// Smallest gap between the UAV's box and a mover's over every flight, metres (0: some contact;
   /// ∞ without movers), and the median over the flights of each flight's smallest gap.
   double min_separation_m = 0.0;

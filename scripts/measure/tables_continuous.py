@@ -41,18 +41,21 @@ def continuous_judgement(out, *runs):
                 sig(mover, 2),
                 f"{sig(_f(r, 'continuous_collision_rate'), 2)} [{sig(_f(r, 'continuous_collision_lo'), 2)}, "
                 f"{sig(_f(r, 'continuous_collision_hi'), 2)}]",
+                f"{sig(_f(r, 'success_rate'), 2)} → {sig(_f(r, 'continuous_success_rate'), 2)}",
                 r["grid_only"], r["continuous_only"], r["continuous_earlier"],
                 f"{sig(_f(r, 'min_separation_m'), 2)} / {sig(_f(r, 'median_min_separation_m'), 3)}",
                 sig(_f(r, "mean_flown_F"), 4),
             ])
-            extra.append([r["collision_rate"], mover, r["continuous_collision_rate"], r["min_separation_m"],
+            extra.append([r["collision_rate"], mover, r["continuous_collision_rate"], r["success_rate"],
+                          r["continuous_success_rate"], r["min_separation_m"],
                           r["median_min_separation_m"], r["mean_flown_F"]])
     write(out, "continuous-judgement",
           ["family", "configuration", "episodes", "grid collisions [95 % CI]", "with movers",
-           "continuous collisions [95 % CI]", "grid only", "continuous only", "continuous earlier",
+           "continuous collisions [95 % CI]", "success: grid → continuous", "grid only", "continuous only", "continuous earlier",
            "smallest / median gap (m)", "F (eq 32), arrivals"],
           rows,
-          ["collision_rate", "mover_collision_rate", "continuous_collision_rate", "min_separation_m",
+          ["collision_rate", "mover_collision_rate", "continuous_collision_rate", "success_rate",
+           "continuous_success_rate", "min_separation_m",
            "median_min_separation_m", "mean_flown_F"], extra)
 
 

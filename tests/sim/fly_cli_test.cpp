@@ -96,10 +96,12 @@ TEST(FlyCli, PredictionsAndShieldMultiplyThePlanners) {
   for (std::string line; std::getline(in, line);) EXPECT_EQ(fields(line), fields(header)) << line;
   for (const auto& [name, summary] : j.items()) {
     for (const char* key : {"continuous_collision_rate", "continuous_collision_rate_ci95", "min_separation_m",
-                            "median_min_separation_m", "judgement_differences", "mean_flown_F"}) {
+                            "median_min_separation_m", "judgement_differences", "mean_flown_F", "continuous_success_rate"}) {
       EXPECT_TRUE(summary.contains(key)) << name << " " << key;
     }
     EXPECT_LE(summary["judgement_differences"]["grid_only"].get<int>(), summary["episodes"].get<int>()) << name;
+    // A flight that arrives without a contact arrived by the grid's judgement too.
+    EXPECT_LE(summary["continuous_success_rate"].get<double>(), summary["success_rate"].get<double>()) << name;
   }
 }
 
