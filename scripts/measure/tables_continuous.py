@@ -93,7 +93,7 @@ def continuous_contacts(out, *runs):
                 diagonal = len(uav) - hover - straight
                 rows.append([
                     f"`{config}` ({label})" if label else f"`{config}`", name, len(group),
-                    ", ".join(f"{c} {n}" for c, n in sorted(causes.items())) if group else "—",
+                    ", ".join(f"{c} {n}" for c, n in sorted(causes.items())) if group and kind else "—",
                     f"{silent} of {len(contact)}" if contact else "—",
                     f"{hover} / {straight} / {diagonal}" if contact else "—",
                     sig(statistics.median(moved), 2) if moved else "—",
