@@ -12,7 +12,6 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "cli/rl_env_options.hpp"
-#include "cli/seed_options.hpp"
 #include "cli/train_options.hpp"
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
@@ -50,7 +49,8 @@ constexpr const char* kRunShapingOptions[] = {"--env",
                                               "--closed-loop",
                                               "--deviation",
                                               "--noncooperative",
-                                              "--sensing-radius-cells"};
+                                              "--sensing-radius-cells",
+                                              "--prediction"};
 
 // The episode source with the set --env options applied onto `s` (the checkpoint's source).
 rl::EpisodeSource applyEnvOptions(const RlEnvOptions& env, const Given& given, rl::EpisodeSource s) {
@@ -131,10 +131,7 @@ void checkAgainstCheckpoint(const TrainOptions& o, const Given& given, const rl:
 
 int runTrain(const TrainOptions& o, const Given& given) {
   using core::InputError;
-  if (o.episodes < 1) throw InputError("command line", "--episodes", "must be >= 1");
-  if (o.checkpoint_every < 1) throw InputError("command line", "--checkpoint-every", "must be >= 1");
-  if (!(o.checkpoint_seconds >= 0.0)) throw InputError("command line", "--checkpoint-seconds", "must be >= 0");
-  if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
+  checkRecordingOptions(o);
   const std::filesystem::path dir(o.out_dir);
   const std::filesystem::path checkpoint = dir / rl::kPolicyFile;
   std::unique_ptr<rl::Trainer> trainer;
@@ -190,48 +187,12 @@ CommandFn addTrainCommand(CLI::App& app) {
       "train",
       "Train a G-MAPONet policy with GRPO (or a PPO, TRPO, A3C, DQN baseline); writes DIR/{policy.pt,episodes.csv,"
       "config.json,summary.json}");
-  o->env.addOptions(*cmd, false);
-  cmd->add_option("--algo", o->algo,
-                  "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "
-                  "inter_grpo, pos_grpo; or a baseline with the MLP encoder: ppo, trpo, a3c, dqn")
-      ->capture_default_str();
-  cmd->add_option("--method", o->method,
-                  "Override the algorithm's training method: grpo, group_grpo, ppo, trpo, a3c or dqn");
-  cmd->add_option("--encoder", o->encoder,
-                  "Override the algorithm's encoder: mlp, gat, mha, gat_mha, self, inter or pos");
-  cmd->add_option("--episodes", o->episodes, "Train until this many episodes in total (counting a resumed run)")
-      ->capture_default_str();
-  addSeedOption(*cmd, o->seed, "Seed of weights, sampling and training maps");
+  addTrainOptions(*cmd, *o);
   cmd->add_option("--out", o->out_dir, "Policy folder")->required();
   cmd->add_flag("--resume", o->resume,
                 "Continue from DIR/policy.pt with its settings: an option that shapes the run (--env, --algo, --lr, "
                 "...) may be repeated only with the checkpoint's value (exit 2 otherwise); --checkpoint-every, "
                 "--checkpoint-seconds and --eval-episodes keep the checkpoint's values unless given");
-  cmd->add_option("--grpo", o->grpo, "paper (Algorithm 1: value net, GAE, rollback) or group (canonical GRPO)")
-      ->capture_default_str()
-      ->each([o](const std::string&) { o->grpo_given = true; });
-  cmd->add_option("--policy-step", o->policy_step, "adam, or normalized (the paper's eq 11)")->capture_default_str();
-  cmd->add_option("--lr", o->lr, "Policy learning rate")->capture_default_str();
-  cmd->add_option("--value-lr", o->value_lr, "Value-network learning rate")->capture_default_str();
-  cmd->add_option("--discount", o->discount, "Discount factor")->capture_default_str();
-  cmd->add_option("--episodes-per-update", o->episodes_per_update, "Episodes per update")->capture_default_str();
-  cmd->add_option("--group-size", o->group_size, "Group GRPO: rollouts per start")->capture_default_str();
-  cmd->add_option("--connectivity", o->connectivity, "Moves: 4 or 8 (2D), 6, 18 or 26 (3D); default 8 / 26");
-  cmd->add_option("--window", o->window, "Observation window radius along x and y, cells")->capture_default_str();
-  cmd->add_option("--window-z", o->window_z, "Observation window radius along z, cells (3D)")->capture_default_str();
-  cmd->add_option("--observation", o->observation,
-                  "full (ours: the paper's state plus map-derived features, geodesic shaping) or paper (only the "
-                  "paper's state, straight-line shaping); recorded in the policy folder")
-      ->capture_default_str();
-  cmd->add_option("--max-steps", o->max_steps, "Step limit per episode (0: 4 (nx+ny+nz))")->capture_default_str();
-  cmd->add_flag("--no-hover", o->no_hover, "Do not offer hovering as an action");
-  cmd->add_option("--checkpoint-every", o->checkpoint_every, "Updates between checkpoints")->capture_default_str();
-  cmd->add_option("--checkpoint-seconds", o->checkpoint_seconds,
-                  "Also a checkpoint after the first update this many seconds (wall time) after the previous one or "
-                  "the start; 0: only --checkpoint-every")
-      ->capture_default_str();
-  cmd->add_option("--eval-episodes", o->eval_episodes, "Greedy episodes on unseen maps for summary.json")
-      ->capture_default_str();
   return [o, cmd] { return runTrain(*o, [cmd](const std::string& name) { return cmd->count(name) > 0; }); };
 }
 

@@ -1,5 +1,6 @@
 #include "cli/train_options.hpp"
 
+#include "cli/seed_options.hpp"
 #include "core/error.hpp"
 #include "core/grid_moves.hpp"
 
@@ -155,6 +156,101 @@ rl::TrainerSettings settingsFrom(const TrainOptions& o) {
   }
   return applyOptions(
       o, [](const std::string&) { return true; }, base);
+}
+
+void addTrainOptions(CLI::App& cmd, TrainOptions& o) {
+  o.env.addOptions(cmd, false);
+  cmd.add_option("--algo", o.algo,
+                 "GRPO with an encoder: gmaponet (GAT+MHA), grpo (MLP), gat_grpo, mha_grpo, self_grpo, "
+                 "inter_grpo, pos_grpo; or a baseline with the MLP encoder: ppo, trpo, a3c, dqn")
+      ->capture_default_str();
+  cmd.add_option("--method", o.method,
+                 "Override the algorithm's training method: grpo, group_grpo, ppo, trpo, a3c or dqn");
+  cmd.add_option("--encoder", o.encoder, "Override the algorithm's encoder: mlp, gat, mha, gat_mha, self, inter or pos");
+  cmd.add_option("--episodes", o.episodes, "Train until this many episodes in total (counting a resumed run)")
+      ->capture_default_str();
+  addSeedOption(cmd, o.seed, "Seed of weights, sampling and training maps");
+  cmd.add_option("--grpo", o.grpo, "paper (Algorithm 1: value net, GAE, rollback) or group (canonical GRPO)")
+      ->capture_default_str()
+      ->each([&o](const std::string&) { o.grpo_given = true; });
+  cmd.add_option("--policy-step", o.policy_step, "adam, or normalized (the paper's eq 11)")->capture_default_str();
+  cmd.add_option("--lr", o.lr, "Policy learning rate")->capture_default_str();
+  cmd.add_option("--value-lr", o.value_lr, "Value-network learning rate")->capture_default_str();
+  cmd.add_option("--discount", o.discount, "Discount factor")->capture_default_str();
+  cmd.add_option("--episodes-per-update", o.episodes_per_update, "Episodes per update")->capture_default_str();
+  cmd.add_option("--group-size", o.group_size, "Group GRPO: rollouts per start")->capture_default_str();
+  cmd.add_option("--connectivity", o.connectivity, "Moves: 4 or 8 (2D), 6, 18 or 26 (3D); default 8 / 26");
+  cmd.add_option("--window", o.window, "Observation window radius along x and y, cells")->capture_default_str();
+  cmd.add_option("--window-z", o.window_z, "Observation window radius along z, cells (3D)")->capture_default_str();
+  cmd.add_option("--observation", o.observation,
+                 "full (ours: the paper's state plus map-derived features, geodesic shaping) or paper (only the "
+                 "paper's state, straight-line shaping); recorded in the policy folder")
+      ->capture_default_str();
+  cmd.add_option("--max-steps", o.max_steps, "Step limit per episode (0: 4 (nx+ny+nz))")->capture_default_str();
+  cmd.add_flag("--no-hover", o.no_hover, "Do not offer hovering as an action");
+  cmd.add_option("--checkpoint-every", o.checkpoint_every, "Updates between checkpoints")->capture_default_str();
+  cmd.add_option("--checkpoint-seconds", o.checkpoint_seconds,
+                 "Also a checkpoint after the first update this many seconds (wall time) after the previous one or "
+                 "the start; 0: only --checkpoint-every")
+      ->capture_default_str();
+  cmd.add_option("--eval-episodes", o.eval_episodes, "Greedy episodes on unseen maps for summary.json")
+      ->capture_default_str();
+}
+
+void checkRecordingOptions(const TrainOptions& o) {
+  using core::InputError;
+  if (o.episodes < 1) throw InputError("command line", "--episodes", "must be >= 1");
+  if (o.checkpoint_every < 1) throw InputError("command line", "--checkpoint-every", "must be >= 1");
+  if (!(o.checkpoint_seconds >= 0.0)) throw InputError("command line", "--checkpoint-seconds", "must be >= 0");
+  if (o.eval_episodes < 1) throw InputError("command line", "--eval-episodes", "must be >= 1");
+}
+
+namespace {
+
+// The options of `args` read by a parser of the train command's options into `o`, which the
+// parser's options point into (RlEnvOptions::closed_loop_options): `app` must outlive their use.
+void parseInto(CLI::App& app, TrainOptions& o, const std::vector<std::string>& args) {
+  addTrainOptions(app, o);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+  app.parse(reversed);
+}
+
+// The option an argument sets: "--name" of "--name=value".
+std::string optionName(const std::string& arg) {
+  return arg.substr(0, arg.find('='));
+}
+
+}  // namespace
+
+TrainRun trainRunFrom(const std::vector<std::string>& args) {
+  TrainOptions o;
+  CLI::App app("train");
+  try {
+    parseInto(app, o, args);
+  } catch (const CLI::ParseError& e) {
+    // The argument the parser refused: the first that fails alone (an unknown option, a value that
+    // does not convert), else all of them.
+    std::string field = "train options";
+    for (const std::string& arg : args) {
+      TrainOptions alone;
+      CLI::App probe("train");
+      try {
+        parseInto(probe, alone, {arg});
+      } catch (const CLI::ParseError&) {
+        field = optionName(arg);
+        break;
+      }
+    }
+    std::string message = e.what();
+    if (message.rfind(field + ": ", 0) == 0) message.erase(0, field.size() + 2);
+    throw core::InputError("command line", field, message);
+  }
+  checkRecordingOptions(o);
+  if (!o.env.given()) throw core::InputError("command line", "--env", "is required");
+  TrainRun run;
+  run.source = o.env.resolve();
+  run.settings = settingsFrom(o);
+  return run;
 }
 
 }  // namespace gmaponet::cli

@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/rl_env_options.hpp"
 #include "rl/trainer.hpp"
@@ -40,6 +43,28 @@ struct TrainOptions {
   double checkpoint_seconds = 30.0;
   int eval_episodes = 20;
 };
+
+/// Adds the options of `gmaponet train` that shape a run or its recording, reading into `o`:
+/// --env and the other environment options (RlEnvOptions::addOptions), the method's, the
+/// observation's and the recording's (--episodes, --checkpoint-*, --eval-episodes). Not --out and
+/// --resume, the command's own. `o` must outlive the parse.
+void addTrainOptions(CLI::App& cmd, TrainOptions& o);
+
+/// The command's checks of the recording options (--episodes, --checkpoint-every,
+/// --checkpoint-seconds, --eval-episodes). Throws core::InputError naming the option.
+void checkRecordingOptions(const TrainOptions& o);
+
+/// What a fresh run of `gmaponet train` trains on and with.
+struct TrainRun {
+  rl::EpisodeSource source;      ///< the episodes (--env and the environment options)
+  rl::TrainerSettings settings;  ///< the trainer settings (the preset of --algo with every option applied)
+};
+
+/// The run that `gmaponet train ARGS` would start, ARGS being "--name=value" (or "--flag")
+/// arguments, parsed and checked as the command does (the Python module's keywords come this way).
+/// Throws core::InputError (source "command line") naming the option: for an unknown option or a
+/// value that does not convert, with the parser's message; otherwise with the command's.
+TrainRun trainRunFrom(const std::vector<std::string>& args);
 
 /// Whether the command line set an option (by its long name). A fresh run treats every option as
 /// set (its default included); a resumed run only those the command line gives.

@@ -47,14 +47,15 @@ def main():
     top.plot(path[:, 0], path[:, 1], "o-", ms=2, lw=1, color="tab:blue", label=f"{result.planner} path")
     if len(flight):
         top.plot(flight[:, 0], flight[:, 1], "-", lw=2, color="tab:red", label=f"flight ({result.flight_source})")
-    top.set(title=f"{scenario.name}: top view", xlabel="x [m]", ylabel="y [m]", aspect="equal")
+    top.set(title=f"{scenario.name}: top view (grey: blocked at some altitude)", xlabel="x [m]", ylabel="y [m]", aspect="equal")
     top.legend(loc="best", fontsize=8)
     if len(flight):
         alt.plot(t, flight[:, 2], color="tab:red")
         mids = 0.5 * (t[1:] + t[:-1])
         speed.step(mids, result.trajectory_speeds_mps, where="mid", color="tab:green")
     alt.set(title="altitude", xlabel="t [s]", ylabel="z [m]")
-    speed.set(title="segment speed", xlabel="t [s]", ylabel="[m/s]")
+    speed.set(title="segment speed", xlabel="t [s]", ylabel="[m/s]",
+              ylim=(0, 1.1 * np.max(result.trajectory_speeds_mps, initial=1.0)))
     fig.tight_layout()
     fig.savefig(a.out, dpi=110)
     print(f"wrote {a.out} ({len(flight)} trajectory points, flight time "

@@ -8,6 +8,7 @@
 // the map the trainer with --seed s draws for its episode k, and the observations and rewards are
 // those its collector records (tests/python/test_env.py checks both against Trainer::replay).
 
+#include <algorithm>
 #include <ctime>
 #include <memory>
 #include <optional>
@@ -30,69 +31,29 @@ namespace gmaponet::python {
 namespace {
 
 // The keywords of Env(...) and trainer_replay(...): the train command's options, dashes as
-// underscores. Unknown keywords raise TypeError, as a Python call does.
-cli::TrainOptions trainOptions(const py::dict& kwargs) {
-  cli::TrainOptions o;
-  std::vector<std::string> closed_loop_only;
+// underscores, read by the command's own parser (cli::trainRunFrom) as "--name=value" arguments. A
+// keyword set to None keeps the option's default; a bool is given as true or false (a flag's value:
+// closed_loop, no_hover); a size is (W, H[, D]) or the option's text; any other value as its
+// str(). An unknown keyword or a value of the wrong kind raises InputError naming the option, with
+// the parser's message.
+cli::TrainRun runSetup(const py::dict& kwargs) {
+  std::vector<std::string> args;
   for (const auto& [key_handle, value] : kwargs) {
-    const std::string key = key_handle.cast<std::string>();
-    const auto text = [&] {
-      return py::isinstance<py::str>(value) ? value.cast<std::string>() : py::str(value).cast<std::string>();
-    };
-    if (key == "env") o.env.env = value.cast<std::string>();
-    else if (key == "size") o.env.size = sizeText(value);
-    else if (key == "density") o.env.density = value.cast<double>();
-    else if (key == "moving") o.env.moving = value.cast<int>();
-    else if (key == "closed_loop") o.env.closed_loop = value.cast<bool>();
-    else if (key == "deviation" || key == "noncooperative" || key == "sensing_radius_cells") {
-      const double v = value.cast<double>();
-      (key == "deviation" ? o.env.deviation : key == "noncooperative" ? o.env.noncooperative : o.env.sensing_radius_cells) = v;
-      closed_loop_only.push_back(key);
-    } else if (key == "algo") o.algo = value.cast<std::string>();
-    else if (key == "method") o.method = value.cast<std::string>();
-    else if (key == "encoder") o.encoder = value.cast<std::string>();
-    else if (key == "seed") o.seed = value.cast<std::uint64_t>();
-    else if (key == "grpo") {
-      o.grpo = value.cast<std::string>();
-      o.grpo_given = true;
-    } else if (key == "policy_step") o.policy_step = value.cast<std::string>();
-    else if (key == "lr") o.lr = value.cast<double>();
-    else if (key == "value_lr") o.value_lr = value.cast<double>();
-    else if (key == "discount") o.discount = value.cast<double>();
-    else if (key == "episodes_per_update") o.episodes_per_update = value.cast<int>();
-    else if (key == "group_size") o.group_size = value.cast<int>();
-    else if (key == "connectivity") o.connectivity = value.is_none() ? std::string() : text();
-    else if (key == "window") o.window = value.cast<int>();
-    else if (key == "window_z") o.window_z = value.cast<int>();
-    else if (key == "observation") o.observation = value.cast<std::string>();
-    else if (key == "max_steps") o.max_steps = value.cast<int>();
-    else if (key == "no_hover") o.no_hover = value.cast<bool>();
-    else throw py::type_error("Env() got an unexpected keyword argument '" + key + "'");
+    std::string name = "--" + key_handle.cast<std::string>();
+    std::replace(name.begin(), name.end(), '_', '-');
+    if (value.is_none()) continue;
+    const std::string text = py::isinstance<py::bool_>(value)                   ? (value.cast<bool>() ? "true" : "false")
+                             : name == "--size" && !py::isinstance<py::str>(value) ? sizeText(value)
+                                                                                  : py::str(value).cast<std::string>();
+    args.push_back(name + "=" + text);
   }
-  // The command's rule for the closed-loop options (cli::RlEnvOptions::resolve).
-  if (!o.env.closed_loop && !closed_loop_only.empty()) {
-    std::string name = closed_loop_only.front();
-    for (char& c : name) c = c == '_' ? '-' : c;
-    throw core::InputError("command line", "--" + name, "needs --closed-loop");
-  }
-  return o;
-}
-
-struct RunSetup {
-  rl::EpisodeSource source;
-  rl::TrainerSettings settings;
-};
-
-RunSetup runSetup(const py::dict& kwargs) {
-  const cli::TrainOptions o = trainOptions(kwargs);
-  if (!o.env.given()) throw core::InputError("command line", "--env", "is required");
-  return {o.env.resolve(), cli::settingsFrom(o)};
+  return cli::trainRunFrom(args);
 }
 
 class Env {
  public:
   explicit Env(const py::dict& kwargs) {
-    RunSetup run = runSetup(kwargs);
+    cli::TrainRun run = runSetup(kwargs);
     source_ = std::move(run.source);
     settings_ = std::move(run.settings);
     try {
@@ -343,7 +304,7 @@ void addRl(py::module_& m) {
   m.def(
       "trainer_replay",
       [](const py::dict& options, std::uint64_t episode, const std::vector<std::int64_t>& actions) {
-        RunSetup run = runSetup(options);
+        cli::TrainRun run = runSetup(options);
         const rl::Trainer trainer(run.settings, run.source);
         const rl::ReplayedEpisode r = trainer.replay(episode, actions);
         const py::ssize_t obs = r.steps + 1;

@@ -4,6 +4,7 @@ episodes byte for byte (observations and rewards against the C++ trainer's own r
 policy acting from Python as the C++ rollout does, and the command's errors."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -17,6 +18,8 @@ CONFIGS = [
     dict(PROCEDURAL),
     dict(env="procedural", size=(12, 12), density=0.2, moving=3, observation="paper", algo="ppo"),
     dict(env="paper-3d", closed_loop=True, deviation=0.5),
+    dict(env="procedural", size=(12, 12, 4), density=0.1, moving=4, closed_loop=True, prediction="intent"),
+    dict(env="paper-3d", closed_loop=True, prediction="safe", noncooperative=0.5),
 ]
 
 
@@ -197,7 +200,8 @@ def test_policy_load_errors_name_the_file(tmp_path, cli):
 
 @pytest.mark.parametrize("kwargs, args, field", [
     (dict(env="paper-4d"), ["--env", "paper-4d"], "--env"),
-    (dict(env="procedural", size=(2, 2)), ["--env", "procedural", "--size", "2x2"], "--size/--density/--moving"),
+    (dict(env="procedural", size=(1, 1)), ["--env", "procedural", "--size", "1x1"], "--size/--density/--moving"),
+    (dict(env="procedural", size="axb"), ["--env", "procedural", "--size", "axb"], "--size"),
     (dict(env="paper-2d", observation="partial"), ["--env", "paper-2d", "--observation", "partial"],
      "--observation"),
     (dict(env="paper-2d", algo="sarsa"), ["--env", "paper-2d", "--algo", "sarsa"], "--algo"),
@@ -205,19 +209,73 @@ def test_policy_load_errors_name_the_file(tmp_path, cli):
     (dict(env="paper-2d", deviation=0.5), ["--env", "paper-2d", "--deviation", "0.5"], "--deviation"),
     (dict(env="paper-3d", closed_loop=True, deviation=2.0), ["--env", "paper-3d", "--closed-loop", "--deviation", "2"],
      "--deviation"),
+    (dict(env="paper-3d", prediction="safe"), ["--env", "paper-3d", "--prediction", "safe"], "--prediction"),
+    (dict(env="paper-3d", closed_loop=True, prediction="oracle"),
+     ["--env", "paper-3d", "--closed-loop", "--prediction", "oracle"], "--prediction"),
+    (dict(env="paper-2d", episodes=0), ["--env", "paper-2d", "--episodes", "0"], "--episodes"),
+    (dict(env="paper-2d", eval_episodes=0), ["--env", "paper-2d", "--eval-episodes", "0"], "--eval-episodes"),
+    (dict(env="paper-2d", grpo="group", algo="ppo"), ["--env", "paper-2d", "--grpo", "group", "--algo", "ppo"],
+     "--grpo"),
+    (dict(env="paper-2d", policy_step="normalized", algo="trpo"),
+     ["--env", "paper-2d", "--policy-step", "normalized", "--algo", "trpo"], "--policy-step"),
+    (dict(env="paper-2d", method="sgd"), ["--env", "paper-2d", "--method", "sgd"], "--method"),
 ])
 def test_bad_options_raise_the_train_commands_error(cli, kwargs, args, field):
     with pytest.raises(gmaponet.InputError) as info:
         gmaponet.Env(**kwargs)
     assert info.value.field == field
-    run = cli("train", *args, "--episodes", "1")
+    run = cli("train", *args, *([] if "--episodes" in args else ["--episodes", "1"]))
     assert run.code == 2
     assert str(info.value) == run.error
 
 
-def test_unknown_keyword_and_bad_action():
-    with pytest.raises(TypeError, match="windows"):
-        gmaponet.Env(env="paper-2d", windows=2)
+@pytest.mark.parametrize("kwargs, arg", [
+    (dict(windows=2), "--windows=2"),
+    (dict(out="folder"), None),  # the command's own option, not the environment's
+    (dict(density="dense"), "--density=dense"),
+    (dict(window=1.5), "--window=1.5"),
+    (dict(seed=-1), "--seed=-1"),
+    (dict(no_hover="yes please"), "--no-hover=yes please"),
+])
+def test_keywords_the_parser_refuses_raise_value_error_naming_them(cli, kwargs, arg):
+    """An unknown keyword or a value of the wrong kind: InputError (a ValueError) naming the
+    option, with the message the command's parser gives for the same argument."""
+    with pytest.raises(ValueError) as info:
+        gmaponet.Env(env="paper-2d", **kwargs)
+    assert isinstance(info.value, gmaponet.InputError) and info.value.source == "command line"
+    name = "--" + next(iter(kwargs)).replace("_", "-")
+    assert info.value.field == name
+    detail = str(info.value)[len(f"command line: {name}: "):]
+    if arg is None:  # --out is the command's: it accepts it, the environment does not
+        assert detail == f"The following argument was not expected: {name}=folder"
+        return
+    run = cli("train", "--env", "paper-2d", arg)
+    assert run.code == 2
+    assert run.err.splitlines()[0] in (detail, f"{name}: {detail}"), (str(info.value), run.err)
+
+
+def test_every_option_of_the_train_command_is_a_keyword(cli):
+    """Each option of `gmaponet train --help` but --out and --resume is a keyword of Env."""
+    run = cli("train", "--help", out=False)
+    options = sorted(set(re.findall(r"^\s+(--[a-z][a-z-]*)", run.out, re.M)) - {"--help", "--out", "--resume", "--seeds"})
+    assert "--prediction" in options and "--checkpoint-every" in options, options
+    defaults = {"--env": "paper-3d", "--size": (8, 8, 4), "--density": 0.1, "--moving": 2, "--closed-loop": True,
+                "--deviation": 0.5, "--noncooperative": 0.1, "--sensing-radius-cells": 4.0, "--prediction": "intent",
+                "--algo": "gmaponet", "--method": "grpo", "--encoder": "gat_mha", "--episodes": 10, "--seed": 2,
+                "--grpo": "paper", "--policy-step": "adam", "--lr": 1e-3, "--value-lr": 1e-3, "--discount": 0.9,
+                "--episodes-per-update": 8, "--group-size": 4, "--connectivity": 26, "--window": 1, "--window-z": 1,
+                "--observation": "full", "--max-steps": 50, "--no-hover": False, "--checkpoint-every": 5,
+                "--checkpoint-seconds": 10.0, "--eval-episodes": 5}
+    assert options == sorted(defaults), set(options) ^ set(defaults)
+    kwargs = {k[2:].replace("-", "_"): v for k, v in defaults.items()}
+    env = gmaponet.Env(**kwargs)
+    settings = json.loads(env.settings_json)
+    assert settings["env"]["reward"]["discount"] == 0.9 and settings["env"]["max_steps"] == 50
+    obs, _ = env.reset(seed=2)
+    assert env.observation_space.contains(obs)
+
+
+def test_bad_action():
     env = gmaponet.Env(env="paper-2d")
     env.reset(seed=1)
     with pytest.raises(ValueError):

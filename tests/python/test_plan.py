@@ -67,8 +67,8 @@ def test_no_path_is_a_status_not_an_error(tmp_path):
     r = gmaponet.plan(s, planner="astar", time_budget_ms=1000)
     assert r.status == "success"
     blocked = tmp_path / "walled.json"
-    blocked.write_text('{"version": 1, "name": "walled", "world": {"size": [5, 5], "obstacle_boxes": '
-                       '[{"min": [2, 0], "max": [2, 4]}]}, "start": [0, 0], "goal": [4, 4]}')
+    blocked.write_text('{"version": 1, "name": "walled", "world": {"size": [5, 5], "cell_size_m": 100.0, '
+                       '"obstacle_boxes": [{"min": [2, 0], "max": [2, 4]}]}, "start": [0, 0], "goal": [4, 4]}')
     r = gmaponet.plan(gmaponet.load_scenario(str(blocked)))
     assert r.status != "success" and r.leg_status == "plan_failed" and not r.ok
     assert r.path.shape == (0, 3) and r.validation is None
