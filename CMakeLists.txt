@@ -13,8 +13,9 @@ option(GMAPONET_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(GMAPONET_PARSERS_ONLY "Build only core, logistics, their tests and the fuzz replays" OFF)
 # The Python module (python/, docs/python.md): needs pybind11 and a Python with its development
 # headers. Debian's interpreter is preferred, the one python3-pybind11, python3-numpy and
-# python3-pytest are installed for (scripts/setup.sh). Off unless asked for: it makes every library
-# position-independent (below), a full rebuild of a tree built without it.
+# python3-pytest are installed for (scripts/setup.sh). On by default when pybind11 is found. It
+# makes every library position-independent (below): a tree built without it rebuilds in full, and
+# the planners run as fast as without it (docs/results/python.md measures the two builds).
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the module and the Python tests")
 endif()
@@ -22,7 +23,12 @@ find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
 if(Python3_FOUND)
   find_package(pybind11 CONFIG QUIET)
 endif()
-option(GMAPONET_BUILD_PYTHON "Build the Python module gmaponet (pybind11)" OFF)
+set(GMAPONET_PYTHON_DEFAULT OFF)
+if(pybind11_FOUND)
+  set(GMAPONET_PYTHON_DEFAULT ON)
+endif()
+option(GMAPONET_BUILD_PYTHON "Build the Python module gmaponet (pybind11; default: on when pybind11 is found)"
+       ${GMAPONET_PYTHON_DEFAULT})
 option(GMAPONET_SANITIZE "Instrument our targets with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GMAPONET_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang; implies the two above)" OFF)
 if(GMAPONET_BUILD_FUZZERS)

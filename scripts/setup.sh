@@ -55,5 +55,7 @@ else
 fi
 
 jobs="$(nproc 2>/dev/null || echo 2)"
-cmake -S "${here}" -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release
+# The Python module is on by default when pybind11 is found; said here too, so that a build folder
+# configured before that default builds it as well (its tests are part of the suite).
+cmake -S "${here}" -B "${build_dir}" -DCMAKE_BUILD_TYPE=Release -DGMAPONET_BUILD_PYTHON=ON
 cmake --build "${build_dir}" --parallel "${jobs}"

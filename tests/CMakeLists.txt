@@ -277,7 +277,8 @@ if(GMAPONET_BUILD_PYTHON)
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${part}.py)
     set_tests_properties(Python.${part} PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 900 LABELS python)
   endforeach()
-  # The examples, short: each must run to its end (exit 0) and print what it computes.
+  # The examples, short: each must print what it computes at its end and no traceback (with a pass
+  # expression CTest ignores the exit code; a Python error prints a traceback).
   set(examples ${PROJECT_SOURCE_DIR}/examples/python)
   add_test(NAME PythonExample.PlanAndPlot
            COMMAND ${Python3_EXECUTABLE} ${examples}/plan_and_plot.py --builtin paper-3d --smooth ipopt
@@ -294,7 +295,8 @@ if(GMAPONET_BUILD_PYTHON)
   set_tests_properties(PythonExample.Reinforce PROPERTIES PASS_REGULAR_EXPRESSION "episodes +21- +40: success")
   set_tests_properties(PythonExample.PlanAndPlot PythonExample.RouteCvrplib PythonExample.EnvRollouts
                        PythonExample.Reinforce
-                       PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 300 LABELS python)
+                       PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 300 LABELS python
+                                  FAIL_REGULAR_EXPRESSION "Traceback|Segmentation fault")
 else()
   add_test(NAME Python.ModuleNotBuilt
            COMMAND ${CMAKE_COMMAND} -E echo "the Python module is not built (configure with -DGMAPONET_BUILD_PYTHON=ON)")

@@ -137,15 +137,17 @@ class Env {
       clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
       return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
     };
-    py::gil_scoped_release release;
-    for (std::size_t k = 0; k < episodes.size(); ++k) {
-      env.reset(maps_->map(seed, rl::MapStream::Training, k));
-      env.observe(view);
-      for (const int a : episodes[k]) {
-        const std::int64_t t0 = now();
-        env.step(a);
+    {
+      py::gil_scoped_release release;  // taken back before the array is made
+      for (std::size_t k = 0; k < episodes.size(); ++k) {
+        env.reset(maps_->map(seed, rl::MapStream::Training, k));
         env.observe(view);
-        times.push_back(now() - t0);
+        for (const int a : episodes[k]) {
+          const std::int64_t t0 = now();
+          env.step(a);
+          env.observe(view);
+          times.push_back(now() - t0);
+        }
       }
     }
     return arrayOf(times, {static_cast<py::ssize_t>(times.size())});

@@ -10,6 +10,11 @@ the C++ loop of the binding (Env._cpp_step_times: GridEnv::step then GridEnv::ob
 buffers, each step timed alone with the same thread CPU clock). Both are the trainer's step; the
 overhead is the difference of the medians.
 
+Trainer equivalence: episodes of random legal actions through Env from Python, then the C++
+trainer's own replay of the same actions on the same episode of the same seed (trainer_replay,
+Trainer::replay: the collector the trainer learns from); the observations are compared byte for
+byte and the rewards exactly (float32, as the trainer records them).
+
 Plan time: `gmaponet plan --builtin paper-flight --planner P` and gmaponet.plan(builtin
 ("paper-flight"), planner=P), alternating; both report the planner's own planning_ms (the
 planner's steady clock, as summary.json records it), compared by their medians.
@@ -84,6 +89,51 @@ def env_rows(gmaponet, steps, rounds):
     return rows
 
 
+EQUIVALENCE_CONFIGS = [
+    ("paper-2d", dict(env="paper-2d")),
+    ("paper-3d, paper observation", dict(env="paper-3d", observation="paper")),
+    ("procedural 16×16×6, 6 movers", dict(env="procedural", size=(16, 16, 6), density=0.2, moving=6)),
+    ("procedural 12×12, ppo (discount 0.99)", dict(env="procedural", size=(12, 12), density=0.2, moving=3, algo="ppo")),
+    ("paper-3d, closed loop, cv", dict(env="paper-3d", closed_loop=True)),
+    ("procedural 12×12×4, closed loop, intent",
+     dict(env="procedural", size=(12, 12, 4), density=0.1, moving=4, closed_loop=True, prediction="intent")),
+    ("paper-3d, closed loop, safe", dict(env="paper-3d", closed_loop=True, prediction="safe")),
+]
+
+
+def equivalence_rows(gmaponet, seeds, episodes):
+    rows = []
+    for label, config in EQUIVALENCE_CONFIGS:
+        env = gmaponet.Env(**config)
+        compared = steps = obs_equal = rewards_equal = 0
+        for seed in seeds:
+            rng = np.random.default_rng(seed)
+            env.reset(seed=seed)
+            for k in range(episodes):
+                obs, info = env.reset(seed=seed) if k == 0 else env.reset()
+                assert info["episode"] == k
+                observations, rewards, actions, done = [obs], [], [], False
+                while not done:
+                    allowed = np.flatnonzero(obs["action_mask"])
+                    a = int(rng.choice(allowed)) if allowed.size else 0
+                    obs, reward, terminated, truncated, _ = env.step(a)
+                    observations.append(obs)
+                    rewards.append(reward)
+                    actions.append(a)
+                    done = terminated or truncated
+                replay = gmaponet.trainer_replay(actions, episode=k, seed=seed, **config)
+                same_obs = all(np.stack([o[key] for o in observations]).tobytes() == replay[key].tobytes()
+                               for key in ("nodes", "valid", "global", "action_mask"))
+                same_rewards = np.asarray(rewards, dtype=np.float32).tobytes() == replay["rewards"].tobytes()
+                compared += 1
+                steps += len(actions)
+                obs_equal += same_obs
+                rewards_equal += same_rewards
+        rows.append({"environment": label, "seeds": f"{seeds[0]}" if len(seeds) == 1 else f"{seeds[0]}–{seeds[-1]}", "episodes": compared, "steps": steps,
+                     "observations_identical": obs_equal, "rewards_identical": rewards_equal})
+    return rows
+
+
 def plan_rows(gmaponet, exe, planners, runs):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -111,6 +161,26 @@ def plan_rows(gmaponet, exe, planners, runs):
     return rows
 
 
+def pic_rows(raw, rounds):
+    """bench_astar of the two builds (raw/pic-{pic,nopic}-R.json, Google Benchmark's JSON):
+    per benchmark, the median over the rounds of its CPU time per iteration, and their ratio."""
+    times = {}
+    for build in ("nopic", "pic"):
+        for r in range(1, rounds + 1):
+            with open(os.path.join(raw, f"pic-{build}-{r}.json")) as f:
+                for b in json.load(f)["benchmarks"]:
+                    times.setdefault(b["name"], {}).setdefault(build, []).append(b["cpu_time"])
+    rows = []
+    for name, by_build in times.items():
+        if by_build.get("pic") is None or by_build.get("nopic") is None:
+            raise SystemExit(f"python_measure: {name} ran in one build only")
+        n, p = statistics.median(by_build["nopic"]), statistics.median(by_build["pic"])
+        rows.append({"benchmark": name, "rounds": rounds, "nopic_cpu_ms": round(n, 2), "pic_cpu_ms": round(p, 2),
+                     "ratio": round(p / n, 3), "nopic_range_ms": f"{min(by_build['nopic']):.2f}–{max(by_build['nopic']):.2f}",
+                     "pic_range_ms": f"{min(by_build['pic']):.2f}–{max(by_build['pic']):.2f}"})
+    return rows
+
+
 def write(out, name, rows, header, cells):
     with open(os.path.join(out, name + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -126,6 +196,10 @@ def write(out, name, rows, header, cells):
 
 ENV_HEADER = ["environment", "steps (× rounds)", "C++ step, median µs", "Python step, median µs",
               "overhead, median µs", "p90 C++ / Python µs"]
+EQUIVALENCE_HEADER = ["environment", "seeds", "episodes (steps)", "observations identical, byte for byte",
+                      "rewards identical"]
+PIC_HEADER = ["benchmark (bench_astar)", "rounds", "without the module, CPU ms / iteration (median)",
+              "position-independent, CPU ms / iteration (median)", "PIC / non-PIC", "ranges, ms (non-PIC; PIC)"]
 PLAN_HEADER = ["planner (paper-flight)", "runs", "CLI planning_ms, median", "Python planning_ms, median",
                "Python / CLI", "Python plan() call, median ms (wall)"]
 
@@ -138,6 +212,11 @@ def main():
     ap.add_argument("--rounds", type=int, required=True)
     ap.add_argument("--plan-runs", type=int, required=True)
     ap.add_argument("--planners", required=True)
+    ap.add_argument("--equivalence-seeds", type=int, required=True)
+    ap.add_argument("--equivalence-episodes", type=int, required=True)
+    ap.add_argument("--pic-rounds", type=int, default=0,
+                    help="rounds of bench_astar in the two builds found in --raw (0: none were run)")
+    ap.add_argument("--raw", default="")
     ap.add_argument("--page", default="")
     ap.add_argument("--provenance", default="")
     a = ap.parse_args()
@@ -151,13 +230,32 @@ def main():
     plan_md = write(a.out, "plan-time", plan, PLAN_HEADER, lambda r: [
         r["planner"], r["runs"], r["cli_planning_ms"], r["python_planning_ms"], f"**{r['ratio']}**",
         r["python_call_ms"]])
-    print(env_md + "\n" + plan_md)
+    seeds = list(range(1, a.equivalence_seeds + 1))
+    same = equivalence_rows(gmaponet, seeds, a.equivalence_episodes)
+    same_md = write(a.out, "trainer-equivalence", same, EQUIVALENCE_HEADER, lambda r: [
+        r["environment"], r["seeds"], f"{r['episodes']} ({r['steps']})", f"**{r['observations_identical']}** of "
+        f"{r['episodes']}", f"**{r['rewards_identical']}** of {r['episodes']}"])
+    print(env_md + "\n" + plan_md + "\n" + same_md)
+    pic_md = ""
+    if a.pic_rounds:
+        pic = pic_rows(a.raw, a.pic_rounds)
+        pic_md = write(a.out, "pic-cost", pic, PIC_HEADER, lambda r: [
+            f"`{r['benchmark']}`", r["rounds"], r["nopic_cpu_ms"], r["pic_cpu_ms"], f"**{r['ratio']}**",
+            f"{r['nopic_range_ms']}; {r['pic_range_ms']}"])
+        print(pic_md)
+    if any(r["observations_identical"] != r["episodes"] or r["rewards_identical"] != r["episodes"] for r in same):
+        raise SystemExit("python_measure: an episode from Python differs from the C++ trainer's (trainer-equivalence)")
     if a.page:
+        if not pic_md:
+            raise SystemExit("python_measure: the page needs the pic-cost table (--pic-rounds)")
         with open(a.provenance) as f:
             provenance = f.read().strip()
         worst_env = max(r["overhead_median_us"] for r in env)
         worst_plan = max(abs(r["ratio"] - 1) for r in plan)
         page = PAGE.format(provenance=provenance, env_table=env_md.strip(), plan_table=plan_md.strip(),
+                           same_table=same_md.strip(), same_episodes=sum(r["episodes"] for r in same),
+                           same_steps=sum(r["steps"] for r in same), pic_table=pic_md.strip(),
+                           worst_pic=f"{100 * (max(r['ratio'] for r in pic) - 1):+.1f}",
                            worst_env=worst_env, worst_plan=f"{100 * worst_plan:.1f}")
         with open(a.page, "w") as f:
             f.write(page)
@@ -167,33 +265,65 @@ def main():
 PAGE = """# Results: the Python module
 
 What calling the library from Python (`gmaponet`, docs/python.md) costs against calling it from
-C++: the training environment's step, and a plan query against the command line's.
-`scripts/measure/python.sh OUT` regenerates both tables (`OUT/env-step.md`, `OUT/plan-time.md`) and
-this page; `--quick` runs a miniature of each in seconds (CTest's `MeasureScript.python`).
+C++: the training environment's step and a plan query against the command line's; that the
+environment from Python runs the C++ trainer's episodes exactly; and what building the module
+costs the rest (it makes every library position-independent). `NOPIC_BENCH_DIR=build-nopic/bench
+scripts/measure/python.sh OUT` regenerates every table (`OUT/env-step.md`, `OUT/plan-time.md`,
+`OUT/trainer-equivalence.md`, `OUT/pic-cost.md`) and this page; `--quick` runs a miniature of each
+in seconds (CTest's `MeasureScript.python`).
 
 > **Provenance.** {provenance}
 
 ## Environment step from Python
 
-Each step is timed alone with the thread's CPU clock (`CLOCK_THREAD_CPUTIME_ID`; Python's
-`time.thread_time_ns`) on the same episodes, replayed from recorded random legal actions, in
-alternating rounds in one process. **C++ step**: `GridEnv::step` then `GridEnv::observe` into
-reused buffers, the trainer's step, looped in C++ (`Env._cpp_step_times`). **Python step**: one
-`env.step(a)` call from Python, which does the same and returns fresh NumPy arrays in a dict, the
-reward, the two flags and the info dict (the Gymnasium interface). Target: at most 20 µs of
-overhead (median); the largest measured is {worst_env} µs.
+Script: `scripts/measure/python.sh` (table `env-step`). Each step is timed alone with the thread's
+CPU clock (`CLOCK_THREAD_CPUTIME_ID`; Python's `time.thread_time_ns`) on the same episodes,
+replayed from recorded random legal actions, in alternating rounds in one process. **C++ step**:
+`GridEnv::step` then `GridEnv::observe` into reused buffers, the trainer's step, looped in C++
+(`Env._cpp_step_times`). **Python step**: one `env.step(a)` call from Python, which does the same
+and returns fresh NumPy arrays in a dict, the reward, the two flags and the info dict (the
+Gymnasium interface). Target: at most 20 µs of overhead (median); the largest measured is
+**{worst_env} µs**.
 
 {env_table}
 
 ## plan() from Python against the command line
 
-`gmaponet plan --builtin paper-flight --planner P --out DIR` and `gmaponet.plan(gmaponet.builtin
-("paper-flight"), planner=P)`, alternating, each reporting the planner's own `planning_ms` (its
-steady clock, as `summary.json` records it; both paths run the same `cli::runPlanQuery`). Target:
-within 5 %; the largest measured difference is {worst_plan} %. The last column is the whole Python
-call (planning, validation, the result's arrays), wall clock.
+Script: `scripts/measure/python.sh` (table `plan-time`). `gmaponet plan --builtin paper-flight
+--planner P --out DIR` and `gmaponet.plan(gmaponet.builtin("paper-flight"), planner=P)`,
+alternating, each reporting the planner's own `planning_ms` (its steady clock, as `summary.json`
+records it; both paths run the same `cli::runPlanQuery`, and the script checks that both find the
+same length). Target: within 5 %; the largest measured difference is **{worst_plan} %**. The last
+column is the whole Python call (planning, validation, the result's arrays), wall clock.
 
 {plan_table}
+
+## The same episodes as the C++ trainer
+
+Script: `scripts/measure/python.sh` (table `trainer-equivalence`). For each environment, seeds
+and training episodes 0, 1, ... of each seed: an episode of random legal actions through
+`gmaponet.Env` from Python (`reset(seed=s)`, then `reset()` per episode), then the C++ trainer
+replaying the same actions on its episode k of `--seed s` (`gmaponet.trainer_replay`, the
+trainer's own collector, `Trainer::replay`). Observations compared byte for byte (every array of
+every step), rewards exactly (float32, as the trainer records them). {same_episodes} episodes,
+{same_steps} steps; the script fails on any difference (the suite checks the same,
+`tests/python/test_env.py`).
+
+{same_table}
+
+## What the position-independent build costs
+
+Script: `scripts/measure/python.sh` with `NOPIC_BENCH_DIR` (table `pic-cost`). The module is a
+shared object linking the static libraries, so a build with it compiles every library
+position-independent (`-fPIC`); a build without it compiles them as the executables are (Debian's
+gcc defaults to `-fPIE`). The same commit built both ways (`build/`, the default with the module,
+and `build-nopic/`, configured with `-DGMAPONET_BUILD_PYTHON=OFF`), and `bench_astar` of each
+(exact A* on the 320 problems of den312d, 2D 8-connected, 20 times per run), run alternately, the
+first build of a round alternating. CPU time per iteration as Google Benchmark reports it. The
+largest difference is **{worst_pic} %**, within the rounds' spread: the module is built by default
+when pybind11 is found.
+
+{pic_table}
 """
 
 if __name__ == "__main__":

@@ -282,3 +282,23 @@ def test_bad_action():
         env.step(env.action_count)
     with pytest.raises(ValueError):
         env.reset(options={"stream": "test"})
+
+
+def test_the_cpp_step_timer_of_the_measurement():
+    """Env._cpp_step_times (scripts/measure/python.sh's baseline) replays the given actions on
+    training episodes 0, 1, ... in C++: one CPU time per action, each positive."""
+    env = gmaponet.Env(**PROCEDURAL)
+    episodes = []
+    for k in range(2):
+        obs, _ = env.reset(seed=1, options={"episode": k})
+        rng = np.random.default_rng(k)
+        actions, done = [], False
+        while not done and len(actions) < 5 * (k + 1):
+            a = random_legal(obs, rng)
+            obs, _, terminated, truncated, _ = env.step(a)
+            actions.append(a)
+            done = terminated or truncated
+        episodes.append(actions)
+    times = env._cpp_step_times(1, episodes)
+    assert times.dtype == np.int64 and times.shape == (sum(len(e) for e in episodes),)
+    assert np.all(times > 0)
