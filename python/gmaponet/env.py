@@ -8,14 +8,17 @@ from . import _gmaponet, spaces
 class Env(_gmaponet._Env):
     """The environment ``gmaponet train`` trains in, with the Gymnasium interface.
 
-    Keywords are the train command's options, dashes as underscores, with the command's defaults
-    and checks (bad values raise :class:`gmaponet.InputError` naming the option):
-    ``env`` ("paper-2d", "paper-3d", "paper-flight-coarse" or "procedural"), ``size`` ((W, H) or
-    (W, H, D), or "16x16x4"), ``density``, ``moving``, ``closed_loop``, ``deviation``,
-    ``noncooperative``, ``sensing_radius_cells``, ``observation`` ("full" or "paper"), ``window``,
-    ``window_z``, ``connectivity``, ``max_steps``, ``no_hover``, ``seed``, and the method's options
-    that shape the reward (``algo``, ``method``, ``discount``: the shaping's discount is the
-    method's, as in the trainer) or are only checked (``encoder``, ``lr``, ...).
+    Keywords are the train command's options (all but ``out`` and ``resume``), dashes as
+    underscores, read by the command's own parser with its defaults and checks: ``env``
+    ("paper-2d", "paper-3d", "paper-flight-coarse" or "procedural"), ``size`` ((W, H) or (W, H, D),
+    or "16x16x4"), ``density``, ``moving``, ``closed_loop`` with ``deviation``, ``noncooperative``,
+    ``sensing_radius_cells`` and ``prediction`` ("cv", "intent" or "safe"), ``observation``
+    ("full" or "paper"), ``window``, ``window_z``, ``connectivity``, ``max_steps``, ``no_hover``,
+    ``seed``, the method's options (``algo``, ``method``, ``encoder``, ``grpo``, ``discount``, ...:
+    the shaping's discount is the method's, as in the trainer) and the recording's (``episodes``,
+    ``checkpoint_every``, ...: only checked). None keeps a default. An unknown keyword, a value of
+    the wrong kind or a bad value raises :class:`gmaponet.InputError` (a ValueError) naming the
+    option, with the command's message.
 
     Seeding: after ``reset(seed=s)`` episode k (k = 0, 1, ... for the following resets) is the map
     the trainer run with ``--seed s`` draws for its episode k (its training map stream); the

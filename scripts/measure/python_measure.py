@@ -15,9 +15,10 @@ trainer's own replay of the same actions on the same episode of the same seed (t
 Trainer::replay: the collector the trainer learns from); the observations are compared byte for
 byte and the rewards exactly (float32, as the trainer records them).
 
-Plan time: `gmaponet plan --builtin paper-flight --planner P` and gmaponet.plan(builtin
-("paper-flight"), planner=P), alternating; both report the planner's own planning_ms (the
-planner's steady clock, as summary.json records it), compared by their medians.
+Plan time: `gmaponet plan --builtin paper-flight --planner P` and one gmaponet.plan(builtin
+("paper-flight"), planner=P) in a fresh interpreter, alternating, each a fresh process that plans
+once; both report the planner's own planning_ms (the planner's steady clock, as summary.json
+records it), compared by their medians. A third column plans again in this (warm) process.
 """
 
 import argparse
@@ -134,11 +135,23 @@ def equivalence_rows(gmaponet, seeds, episodes):
     return rows
 
 
+# One plan() in a fresh interpreter, as the command plans in a fresh process: the planner's
+# planning_ms, the length, and the call's wall time.
+FRESH_PLAN = (
+    "import json, sys, time\n"
+    "import gmaponet\n"
+    "s = gmaponet.builtin('paper-flight')\n"
+    "t0 = time.perf_counter()\n"
+    "r = gmaponet.plan(s, planner=sys.argv[1])\n"
+    "print(json.dumps([r.planning_ms, r.length_m, 1000 * (time.perf_counter() - t0)]))\n"
+)
+
+
 def plan_rows(gmaponet, exe, planners, runs):
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for planner in planners:
-            cli_ms, py_ms, py_call_ms = [], [], []
+            cli_ms, py_ms, py_call_ms, warm_ms = [], [], [], []
             scenario = gmaponet.builtin("paper-flight")
             for i in range(runs):
                 out = os.path.join(tmp, f"{planner}-{i}")
@@ -147,17 +160,20 @@ def plan_rows(gmaponet, exe, planners, runs):
                 with open(os.path.join(out, "summary.json")) as f:
                     summary = json.load(f)
                 cli_ms.append(summary["planning_ms"])
-                t0 = time.perf_counter()
-                r = gmaponet.plan(scenario, planner=planner)
-                py_call_ms.append(1000 * (time.perf_counter() - t0))
-                py_ms.append(r.planning_ms)
-                if r.length_m != summary["length_m"]:
-                    raise SystemExit(f"python_measure: {planner}: Python length {r.length_m} != CLI {summary['length_m']}")
+                fresh = subprocess.run([sys.executable, "-c", FRESH_PLAN, planner], check=True, capture_output=True,
+                                       text=True)
+                planning_ms, length_m, call_ms = json.loads(fresh.stdout)
+                py_ms.append(planning_ms)
+                py_call_ms.append(call_ms)
+                warm_ms.append(gmaponet.plan(scenario, planner=planner).planning_ms)
+                if length_m != summary["length_m"]:
+                    raise SystemExit(f"python_measure: {planner}: Python length {length_m} != CLI {summary['length_m']}")
             c, p = statistics.median(cli_ms), statistics.median(py_ms)
             rows.append({"planner": planner, "runs": runs, "cli_planning_ms": round(c, 2),
                          "python_planning_ms": round(p, 2), "ratio": round(p / c, 3),
                          "python_call_ms": round(statistics.median(py_call_ms), 2),
-                         "length_m": round(r.length_m, 1)})
+                         "python_warm_planning_ms": round(statistics.median(warm_ms), 2),
+                         "length_m": round(length_m, 1)})
     return rows
 
 
@@ -201,7 +217,7 @@ EQUIVALENCE_HEADER = ["environment", "seeds", "episodes (steps)", "observations 
 PIC_HEADER = ["benchmark (bench_astar)", "rounds", "without the module, CPU ms / iteration (median)",
               "position-independent, CPU ms / iteration (median)", "PIC / non-PIC", "ranges, ms (non-PIC; PIC)"]
 PLAN_HEADER = ["planner (paper-flight)", "runs", "CLI planning_ms, median", "Python planning_ms, median",
-               "Python / CLI", "Python plan() call, median ms (wall)"]
+               "Python / CLI", "Python plan() call, median ms (wall)", "Python, warm process: planning_ms, median"]
 
 
 def main():
@@ -229,7 +245,7 @@ def main():
     plan = plan_rows(gmaponet, a.gmaponet, a.planners.split(","), a.plan_runs)
     plan_md = write(a.out, "plan-time", plan, PLAN_HEADER, lambda r: [
         r["planner"], r["runs"], r["cli_planning_ms"], r["python_planning_ms"], f"**{r['ratio']}**",
-        r["python_call_ms"]])
+        r["python_call_ms"], r["python_warm_planning_ms"]])
     seeds = list(range(1, a.equivalence_seeds + 1))
     same = equivalence_rows(gmaponet, seeds, a.equivalence_episodes)
     same_md = write(a.out, "trainer-equivalence", same, EQUIVALENCE_HEADER, lambda r: [
@@ -290,11 +306,14 @@ Gymnasium interface). Target: at most 20 µs of overhead (median); the largest m
 ## plan() from Python against the command line
 
 Script: `scripts/measure/python.sh` (table `plan-time`). `gmaponet plan --builtin paper-flight
---planner P --out DIR` and `gmaponet.plan(gmaponet.builtin("paper-flight"), planner=P)`,
-alternating, each reporting the planner's own `planning_ms` (its steady clock, as `summary.json`
-records it; both paths run the same `cli::runPlanQuery`, and the script checks that both find the
-same length). Target: within 5 %; the largest measured difference is **{worst_plan} %**. The last
-column is the whole Python call (planning, validation, the result's arrays), wall clock.
+--planner P --out DIR` and `gmaponet.plan(gmaponet.builtin("paper-flight"), planner=P)` in a fresh
+`python3`, alternating: each a fresh process that plans once, and each reporting the planner's
+own `planning_ms` (its steady clock, as `summary.json` records it; both run the same
+`cli::runPlanQuery`, and the script checks that both find the same length). Target: within 5 %;
+the largest measured difference is **{worst_plan} %**. "plan() call" is the whole Python call
+(planning, validation, the result's arrays), wall clock. The last column plans again inside the
+measuring process, warm (its first call's costs already paid), for comparison: a fresh process
+plans slower than a warm one, the command as much as Python.
 
 {plan_table}
 
