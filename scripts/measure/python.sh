@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The tables of docs/results/python.md: the environment's step from Python against the C++ step
 # (median over 10^5 steps, three rounds); plan() from Python against `gmaponet plan`'s planner time
-# on paper-flight (astar and gmaponet, 15 runs each); the same episodes from Python and from the C++
+# on paper-flight (astar and gmaponet, 21 runs each); the same episodes from Python and from the C++
 # trainer (3 seeds x 4 episodes per environment, byte for byte); and what the module's
 # position-independent build costs the planners (bench_astar of this build against one configured
 # with -DGMAPONET_BUILD_PYTHON=OFF, den312d, 10 alternating rounds); then the page itself, with its
@@ -26,7 +26,7 @@ if [[ ! -f $module_dir/gmaponet/__init__.py ]]; then
   echo "python: no built module in $module_dir (build the _gmaponet target, or set PYTHON_MODULE_DIR)" >&2
   exit 77
 fi
-steps=100000 rounds=3 runs=15 planners=astar,gmaponet page=docs/results/python.md seeds=3 episodes=4 pic_rounds=10
+steps=100000 rounds=3 runs=21 planners=astar,gmaponet page=docs/results/python.md seeds=3 episodes=4 pic_rounds=10
 ((quick)) && steps=2000 rounds=1 runs=2 planners=astar page="" seeds=1 episodes=2 pic_rounds=1
 
 provenance="$raw/provenance.md"
