@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The tables of docs/results/python.md: the environment's step from Python against the C++ step
 # (median over 10^5 steps, three rounds); plan() from Python against `gmaponet plan`'s planner time
-# on paper-flight (astar and gmaponet, 21 runs each); the same episodes from Python and from the C++
+# on paper-flight (astar and gmaponet: warm, 6 alternating rounds of 10 plans in one process each;
+# and in fresh processes, 21 runs each); the same episodes from Python and from the C++
 # trainer (3 seeds x 4 episodes per environment, byte for byte); and what the module's
 # position-independent build costs the planners (bench_astar of this build against one configured
 # with -DGMAPONET_BUILD_PYTHON=OFF, den312d, 10 alternating rounds); then the page itself, with its
@@ -14,7 +15,7 @@
 # PYTHON_MODULE_DIR: the folder holding the built package gmaponet/ (default: python/ beside the
 # executable's folder, e.g. build/python). NOPIC_BENCH_DIR: the bench/ folder of a build configured
 # with -DGMAPONET_BUILD_PYTHON=OFF and bench_astar built (required in full mode). Writes
-# OUT_DIR/{env-step,plan-time,trainer-equivalence,pic-cost}.{csv,md}; see scripts/measure/lib.sh for
+# OUT_DIR/{env-step,plan-time-warm,plan-time,trainer-equivalence,pic-cost}.{csv,md}; see scripts/measure/lib.sh for
 # GMAPONET, BENCH_DIR and RUNNER.
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
@@ -27,7 +28,8 @@ if [[ ! -f $module_dir/gmaponet/__init__.py ]]; then
   exit 77
 fi
 steps=100000 rounds=3 runs=21 planners=astar,gmaponet page=docs/results/python.md seeds=3 episodes=4 pic_rounds=10
-((quick)) && steps=2000 rounds=1 runs=2 planners=astar page="" seeds=1 episodes=2 pic_rounds=1
+warm_rounds=6 warm_repeat=10
+((quick)) && steps=2000 rounds=1 runs=2 planners=astar page="" seeds=1 episodes=2 pic_rounds=1 warm_rounds=1 warm_repeat=2
 
 provenance="$raw/provenance.md"
 {
@@ -74,6 +76,6 @@ fi
 export PYTHONPATH="$module_dir"
 cpu_run "$raw/python_measure.txt" /usr/bin/python3 scripts/measure/python_measure.py \
   --out "$out" --gmaponet "$gmaponet" --steps "$steps" --rounds "$rounds" --plan-runs "$runs" \
-  --planners "$planners" --equivalence-seeds "$seeds" --equivalence-episodes "$episodes" \
+  --planners "$planners" --warm-rounds "$warm_rounds" --warm-repeat "$warm_repeat" --equivalence-seeds "$seeds" --equivalence-episodes "$episodes" \
   --pic-rounds "$pic_rounds" --raw "$raw" --page "$page" --provenance "$provenance"
 echo "python: tables written to $out (CPU ${cpu_s} s)" >&2

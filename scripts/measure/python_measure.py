@@ -148,11 +148,11 @@ FRESH_PLAN = (
 
 
 def plan_rows(gmaponet, exe, planners, runs):
+    """Fresh processes: `gmaponet plan` and one plan() in a fresh interpreter, alternating."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for planner in planners:
-            cli_ms, py_ms, py_call_ms, warm_ms = [], [], [], []
-            scenario = gmaponet.builtin("paper-flight")
+            cli_ms, py_ms, py_call_ms = [], [], []
             for i in range(runs):
                 out = os.path.join(tmp, f"{planner}-{i}")
                 subprocess.run([exe, "plan", "--builtin", "paper-flight", "--planner", planner, "--out", out],
@@ -165,15 +165,36 @@ def plan_rows(gmaponet, exe, planners, runs):
                 planning_ms, length_m, call_ms = json.loads(fresh.stdout)
                 py_ms.append(planning_ms)
                 py_call_ms.append(call_ms)
-                warm_ms.append(gmaponet.plan(scenario, planner=planner).planning_ms)
                 if length_m != summary["length_m"]:
                     raise SystemExit(f"python_measure: {planner}: Python length {length_m} != CLI {summary['length_m']}")
             c, p = statistics.median(cli_ms), statistics.median(py_ms)
             rows.append({"planner": planner, "runs": runs, "cli_planning_ms": round(c, 2),
                          "python_planning_ms": round(p, 2), "ratio": round(p / c, 3),
-                         "python_call_ms": round(statistics.median(py_call_ms), 2),
-                         "python_warm_planning_ms": round(statistics.median(warm_ms), 2),
-                         "length_m": round(length_m, 1)})
+                         "python_call_ms": round(statistics.median(py_call_ms), 2), "length_m": round(length_m, 1)})
+    return rows
+
+
+def warm_plan_rows(gmaponet, exe, planners, rounds, repeat):
+    """Warm processes: `gmaponet bench --builtin paper-flight --planners P --repeat K` (one process
+    planning K times, its CSV's time_ms) and K plan() calls in this process, alternating rounds."""
+    rows = []
+    scenario = gmaponet.builtin("paper-flight")
+    with tempfile.TemporaryDirectory() as tmp:
+        for planner in planners:
+            cli_ms, py_ms = [], []
+            for r in range(rounds):
+                out = os.path.join(tmp, f"{planner}-{r}.csv")
+                subprocess.run([exe, "bench", "--builtin", "paper-flight", "--planners", planner, "--repeat",
+                                str(repeat), "--out", out], check=True, capture_output=True)
+                with open(out) as f:
+                    runs = list(csv.DictReader(f))
+                if len(runs) != repeat or any(row["status"] != "success" for row in runs):
+                    raise SystemExit(f"python_measure: {planner}: gmaponet bench did not solve paper-flight {repeat} times")
+                cli_ms += [float(row["time_ms"]) for row in runs]
+                py_ms += [gmaponet.plan(scenario, planner=planner).planning_ms for _ in range(repeat)]
+            c, p = statistics.median(cli_ms), statistics.median(py_ms)
+            rows.append({"planner": planner, "plans": len(py_ms), "cli_planning_ms": round(c, 2),
+                         "python_planning_ms": round(p, 2), "ratio": round(p / c, 3)})
     return rows
 
 
@@ -217,7 +238,9 @@ EQUIVALENCE_HEADER = ["environment", "seeds", "episodes (steps)", "observations 
 PIC_HEADER = ["benchmark (bench_astar)", "rounds", "without the module, CPU ms / iteration (median)",
               "position-independent, CPU ms / iteration (median)", "PIC / non-PIC", "ranges, ms (non-PIC; PIC)"]
 PLAN_HEADER = ["planner (paper-flight)", "runs", "CLI planning_ms, median", "Python planning_ms, median",
-               "Python / CLI", "Python plan() call, median ms (wall)", "Python, warm process: planning_ms, median"]
+               "Python / CLI", "Python plan() call, median ms (wall)"]
+WARM_HEADER = ["planner (paper-flight), warm", "plans (rounds × repeats)", "`gmaponet bench` time_ms, median",
+               "Python plan() planning_ms, median", "Python / CLI"]
 
 
 def main():
@@ -228,6 +251,8 @@ def main():
     ap.add_argument("--rounds", type=int, required=True)
     ap.add_argument("--plan-runs", type=int, required=True)
     ap.add_argument("--planners", required=True)
+    ap.add_argument("--warm-rounds", type=int, required=True)
+    ap.add_argument("--warm-repeat", type=int, required=True)
     ap.add_argument("--equivalence-seeds", type=int, required=True)
     ap.add_argument("--equivalence-episodes", type=int, required=True)
     ap.add_argument("--pic-rounds", type=int, default=0,
@@ -245,13 +270,17 @@ def main():
     plan = plan_rows(gmaponet, a.gmaponet, a.planners.split(","), a.plan_runs)
     plan_md = write(a.out, "plan-time", plan, PLAN_HEADER, lambda r: [
         r["planner"], r["runs"], r["cli_planning_ms"], r["python_planning_ms"], f"**{r['ratio']}**",
-        r["python_call_ms"], r["python_warm_planning_ms"]])
+        r["python_call_ms"]])
+    warm = warm_plan_rows(gmaponet, a.gmaponet, a.planners.split(","), a.warm_rounds, a.warm_repeat)
+    warm_md = write(a.out, "plan-time-warm", warm, WARM_HEADER, lambda r: [
+        r["planner"], f"{r['plans']} ({a.warm_rounds} × {a.warm_repeat})", r["cli_planning_ms"],
+        r["python_planning_ms"], f"**{r['ratio']}**"])
     seeds = list(range(1, a.equivalence_seeds + 1))
     same = equivalence_rows(gmaponet, seeds, a.equivalence_episodes)
     same_md = write(a.out, "trainer-equivalence", same, EQUIVALENCE_HEADER, lambda r: [
         r["environment"], r["seeds"], f"{r['episodes']} ({r['steps']})", f"**{r['observations_identical']}** of "
         f"{r['episodes']}", f"**{r['rewards_identical']}** of {r['episodes']}"])
-    print(env_md + "\n" + plan_md + "\n" + same_md)
+    print(env_md + "\n" + plan_md + "\n" + warm_md + "\n" + same_md)
     pic_md = ""
     if a.pic_rounds:
         pic = pic_rows(a.raw, a.pic_rounds)
@@ -267,12 +296,14 @@ def main():
         with open(a.provenance) as f:
             provenance = f.read().strip()
         worst_env = max(r["overhead_median_us"] for r in env)
-        worst_plan = max(abs(r["ratio"] - 1) for r in plan)
+        worst_plan = max(abs(r["ratio"] - 1) for r in warm)
+        worst_fresh = max(abs(r["ratio"] - 1) for r in plan)
         page = PAGE.format(provenance=provenance, env_table=env_md.strip(), plan_table=plan_md.strip(),
                            same_table=same_md.strip(), same_episodes=sum(r["episodes"] for r in same),
                            same_steps=sum(r["steps"] for r in same), pic_table=pic_md.strip(),
                            worst_pic=f"{100 * (max(r['ratio'] for r in pic) - 1):+.1f}",
-                           worst_env=worst_env, worst_plan=f"{100 * worst_plan:.1f}")
+                           worst_env=worst_env, worst_plan=f"{100 * worst_plan:.1f}",
+                           worst_fresh=f"{100 * worst_fresh:.1f}", warm_table=warm_md.strip())
         with open(a.page, "w") as f:
             f.write(page)
         print(f"python_measure: wrote {a.page}", file=sys.stderr)
@@ -305,15 +336,25 @@ Gymnasium interface). Target: at most 20 µs of overhead (median); the largest m
 
 ## plan() from Python against the command line
 
-Script: `scripts/measure/python.sh` (table `plan-time`). `gmaponet plan --builtin paper-flight
---planner P --out DIR` and `gmaponet.plan(gmaponet.builtin("paper-flight"), planner=P)` in a fresh
-`python3`, alternating: each a fresh process that plans once, and each reporting the planner's
-own `planning_ms` (its steady clock, as `summary.json` records it; both run the same
-`cli::runPlanQuery`, and the script checks that both find the same length). Target: within 5 %;
-the largest measured difference is **{worst_plan} %**. "plan() call" is the whole Python call
-(planning, validation, the result's arrays), wall clock. The last column plans again inside the
-measuring process, warm (its first call's costs already paid), for comparison: a fresh process
-plans slower than a warm one, the command as much as Python.
+Script: `scripts/measure/python.sh` (tables `plan-time-warm` and `plan-time`). Both sides report
+the planner's own `planning_ms` (its steady clock, as `summary.json` and the bench CSV's `time_ms`
+record it); both run the same planner on the same scenario, and the script checks that both find
+the same length and the command solves every run.
+
+**Warm** (`plan-time-warm`, the target): `gmaponet bench --builtin paper-flight --planners P
+--repeat K`, one process planning K times, and K calls of `gmaponet.plan(scenario, planner=P)` in
+the measuring process, in alternating rounds. Target: within 5 %; the largest measured difference
+is **{worst_plan} %**.
+
+{warm_table}
+
+**Fresh processes** (`plan-time`): `gmaponet plan --builtin paper-flight --planner P --out DIR`
+and one `gmaponet.plan(...)` in a fresh `python3`, alternating, each a process that plans once.
+Here a plan pays its process's first-call costs (the search's memory touched for the first time,
+lazily bound library calls), which differ between the two programs: the largest difference is
+**{worst_fresh} %**, and A\* planning once in a fresh process takes about twice its warm time from
+either side. "plan() call" is the whole Python call (planning, validation, the result's arrays),
+wall clock.
 
 {plan_table}
 

@@ -61,7 +61,9 @@ case $area in
     tables=("scale-out.md|| the same sweep | wall, s (rounds) | CPU, s (user + sys) | reports |") ;;
   python)
     tables=("env-step.md|| environment | steps (× rounds) | C++ step, median µs | Python step, median µs |"
-      "plan-time.md|| planner (paper-flight) | runs | CLI planning_ms, median | Python planning_ms, median |") ;;
+      "plan-time.md|| planner (paper-flight) | runs | CLI planning_ms, median | Python planning_ms, median |"
+      "plan-time-warm.md|| planner (paper-flight), warm | plans (rounds × repeats) |"
+      "trainer-equivalence.md|| environment | seeds | episodes (steps) | observations identical, byte for byte |") ;;
   robustness)
     tables=("fuzz-campaign.md|| target | executions | wall s | exec/s | corpus files |") ;;
   *)
