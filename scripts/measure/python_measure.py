@@ -218,6 +218,16 @@ def pic_rows(raw, rounds):
     return rows
 
 
+def pic_verdict(rows):
+    """Whether each benchmark's PIC median lies within the non-PIC build's range of rounds."""
+    inside = all(float(r["nopic_range_ms"].split("–")[0]) <= r["pic_cpu_ms"] <= float(r["nopic_range_ms"].split("–")[1])
+                 for r in rows)
+    if inside:
+        return ("within the spread of the build without the module over its rounds: no cost measured, so the "
+                "module is built by default when pybind11 is found")
+    return "outside the spread of the build without the module over its rounds"
+
+
 def write(out, name, rows, header, cells):
     with open(os.path.join(out, name + ".csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -296,14 +306,20 @@ def main():
         with open(a.provenance) as f:
             provenance = f.read().strip()
         worst_env = max(r["overhead_median_us"] for r in env)
-        worst_plan = max(abs(r["ratio"] - 1) for r in warm)
-        worst_fresh = max(abs(r["ratio"] - 1) for r in plan)
+        def ratio_range(rows):
+            lo, hi = min(r["ratio"] for r in rows), max(r["ratio"] for r in rows)
+            return f"{lo:.3f}" if lo == hi else f"{lo:.3f}–{hi:.3f}"
+
+        cold = {r["planner"]: r["cli_planning_ms"] for r in plan}
+        warm_cli = {r["planner"]: r["cli_planning_ms"] for r in warm}
+        astar_cold = f"{cold['astar'] / warm_cli['astar']:.1f}" if "astar" in cold else "n/a"
         page = PAGE.format(provenance=provenance, env_table=env_md.strip(), plan_table=plan_md.strip(),
                            same_table=same_md.strip(), same_episodes=sum(r["episodes"] for r in same),
                            same_steps=sum(r["steps"] for r in same), pic_table=pic_md.strip(),
                            worst_pic=f"{100 * (max(r['ratio'] for r in pic) - 1):+.1f}",
-                           worst_env=worst_env, worst_plan=f"{100 * worst_plan:.1f}",
-                           worst_fresh=f"{100 * worst_fresh:.1f}", warm_table=warm_md.strip())
+                           pic_verdict=pic_verdict(pic),
+                           worst_env=worst_env, warm_range=ratio_range(warm), fresh_range=ratio_range(plan),
+                           astar_cold=astar_cold, warm_table=warm_md.strip())
         with open(a.page, "w") as f:
             f.write(page)
         print(f"python_measure: wrote {a.page}", file=sys.stderr)
@@ -343,17 +359,19 @@ the same length and the command solves every run.
 
 **Warm** (`plan-time-warm`, the target): `gmaponet bench --builtin paper-flight --planners P
 --repeat K`, one process planning K times, and K calls of `gmaponet.plan(scenario, planner=P)` in
-the measuring process, in alternating rounds. Target: within 5 %; the largest measured difference
-is **{worst_plan} %**.
+the measuring process, in alternating rounds. Target: Python at most 5 % slower; measured Python /
+CLI **{warm_range}**. `planning_ms` is a wall clock: on this shared machine (the load above) an A\*
+query of about 10 ms varies by tens of percent from run to run, so a ratio below 1 is that noise,
+not Python planning faster; the learned planner's 50 ms queries agree more closely.
 
 {warm_table}
 
 **Fresh processes** (`plan-time`): `gmaponet plan --builtin paper-flight --planner P --out DIR`
 and one `gmaponet.plan(...)` in a fresh `python3`, alternating, each a process that plans once.
 Here a plan pays its process's first-call costs (the search's memory touched for the first time,
-lazily bound library calls), which differ between the two programs: the largest difference is
-**{worst_fresh} %**, and A\* planning once in a fresh process takes about twice its warm time from
-either side. "plan() call" is the whole Python call (planning, validation, the result's arrays),
+lazily bound library calls), which differ between the two programs: Python / CLI
+**{fresh_range}**, and A\* planning once in a fresh process takes {astar_cold}× its warm time
+(the command's medians). "plan() call" is the whole Python call (planning, validation, the result's arrays),
 wall clock.
 
 {plan_table}
@@ -379,9 +397,8 @@ position-independent (`-fPIC`); a build without it compiles them as the executab
 gcc defaults to `-fPIE`). The same commit built both ways (`build/`, the default with the module,
 and `build-nopic/`, configured with `-DGMAPONET_BUILD_PYTHON=OFF`), and `bench_astar` of each
 (exact A* on the 320 problems of den312d, 2D 8-connected, 20 times per run), run alternately, the
-first build of a round alternating. CPU time per iteration as Google Benchmark reports it. The
-largest difference is **{worst_pic} %**, within the rounds' spread: the module is built by default
-when pybind11 is found.
+first build of a round alternating. CPU time per iteration as Google Benchmark reports it.
+Position-independent against not: **{worst_pic} %** (medians), {pic_verdict}.
 
 {pic_table}
 """
