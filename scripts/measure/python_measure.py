@@ -360,7 +360,7 @@ the same length and the command solves every run.
 **Warm** (`plan-time-warm`, the target): `gmaponet bench --builtin paper-flight --planners P
 --repeat K`, one process planning K times, and K calls of `gmaponet.plan(scenario, planner=P)` in
 the measuring process, in alternating rounds. Target: Python at most 5 % slower; measured Python /
-CLI **{warm_range}**. `planning_ms` is a wall clock: on this shared machine (the load above) an A\*
+CLI **{warm_range}**. `planning_ms` is a wall clock: on this machine under the load above an A\*
 query of about 10 ms varies by tens of percent from run to run, so a ratio below 1 is that noise,
 not Python planning faster; the learned planner's 50 ms queries agree more closely.
 
