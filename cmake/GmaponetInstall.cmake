@@ -32,6 +32,10 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # Debian's libtorch calls whichever libblas.so.3 is selected; OpenBLAS makes it ~15x faster than the
 # reference BLAS the plain dependency would bring (scripts/setup.sh).
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS libopenblas0-openmp)
+if(GMAPONET_BUILD_PYTHON)
+  # The Python module (under lib/python3.X/dist-packages) imports NumPy; the program does not need it.
+  set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libopenblas0-openmp, python3, python3-numpy")
+endif()
 set(CPACK_PACKAGE_DESCRIPTION
     "A learned planner (G-MAPONet: a GRPO-trained policy with graph and multi-head attention) with A*, APF and \
 OMPL baselines, trajectory optimisation (Ipopt, NLopt), delivery routing and closed-loop flights among moving \
