@@ -1,7 +1,9 @@
 // `gmaponet solve`: a delivery instance (depot, customers with loads, a fleet) solved end to end.
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +14,9 @@
 #include "core/export/flight_formats.hpp"
 #include "core/output_files.hpp"
 #include "delivery/delivery.hpp"
+#include "delivery/flown.hpp"
 #include "pipeline/planner_factory.hpp"
+#include "traffic/prediction.hpp"
 
 namespace gmaponet::cli {
 
@@ -41,7 +45,45 @@ struct SolveOptions {
   double max_delay_s = 1200.0;
   double delay_cost = 1.0;
   std::string out_dir;
+  // --fly: the solved plan flown in the closed loop.
+  bool fly = false;
+  int traffic = 0;
+  double deviation = 0.0;
+  double noncooperative = 0.2;
+  std::string fly_planner = "sipp";
+  std::string prediction = "safe";
+  std::string shield = "on";
+  std::uint64_t fly_seed = 1;
 };
+
+// The closed-loop options, checked before anything is computed.
+delivery::FlownSettings flownSettings(const SolveOptions& o) {
+  delivery::FlownSettings f;
+  if (o.traffic < 0) throw core::InputError("command line", "--traffic", "must be >= 0 (0: the map's own movers)");
+  f.traffic_movers = o.traffic;
+  if (!(o.deviation >= 0.0 && o.deviation <= 1.0))
+    throw core::InputError("command line", "--deviation", "must lie in [0, 1]");
+  f.deviation = o.deviation;
+  if (!(o.noncooperative >= 0.0 && o.noncooperative <= 1.0))
+    throw core::InputError("command line", "--noncooperative", "must lie in [0, 1]");
+  f.noncooperative = o.noncooperative;
+  try {
+    f.flight.prediction.model = traffic::parsePredictionModel(o.prediction);
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError("command line", "--prediction", e.what());
+  }
+  if (o.shield != "on" && o.shield != "off")
+    throw core::InputError("command line", "--shield", "must be 'on' or 'off', got '" + o.shield + "'");
+  f.shield = o.shield == "on";
+  f.planner = o.fly_planner;
+  try {
+    (void)pipeline::makePilot(f.planner, f.pilots);
+  } catch (const core::InputError& e) {
+    throw core::InputError("command line", "--fly-planner", e.what());
+  }
+  f.seed = o.fly_seed;
+  return f;
+}
 
 logistics::DeliveryInstance resolveInstance(const SolveOptions& o) {
   if (!o.instance_file.empty() == !o.cvrp_file.empty()) {
@@ -57,6 +99,10 @@ logistics::DeliveryInstance resolveInstance(const SolveOptions& o) {
   if (!(o.capacity_kg > 0.0)) throw core::InputError("command line", "--capacity-kg", "must be > 0");
   placement.fleet = {o.fleet, o.capacity_kg};
   return logistics::placeCvrpInstance(o.cvrp_file, scenario, placement);
+}
+
+bool geojsonIn(const std::vector<core::io::FlightFormat>& formats) {
+  return std::find(formats.begin(), formats.end(), core::io::FlightFormat::GeoJson) != formats.end();
 }
 
 int runSolve(const SolveOptions& o) {
@@ -96,7 +142,20 @@ int runSolve(const SolveOptions& o) {
     }
     throw core::InputError("command line", option, what);
   }
-  const logistics::DeliveryInstance instance = resolveInstance(o);
+  const delivery::FlownSettings fly = o.fly ? flownSettings(o) : delivery::FlownSettings{};
+  logistics::DeliveryInstance instance = resolveInstance(o);
+  if (o.fly && instance.scenario.world.grid().is2D()) {
+    throw core::InputError("command line", "--fly",
+                           "the fleet is flown in 3D (take-offs and landings in the column over the pad); " +
+                               instance.name + " is a 2D map");
+  }
+  if (o.fly && o.traffic > 0) {
+    try {
+      delivery::replaceTraffic(instance, o.traffic, o.fly_seed);
+    } catch (const std::exception& e) {
+      throw core::InputError("command line", "--traffic", e.what());
+    }
+  }
   s.planner_options = o.planner_options.resolve();
   o.planner_options.checkFits(instance.scenario.world.grid(), instance.name);
   if (!(s.separation_m > instance.scenario.uav.safety_radius_m)) {
@@ -115,6 +174,12 @@ int runSolve(const SolveOptions& o) {
   out.add("stops.csv", delivery::stopsCsv(instance));
   out.add("map_top.csv", delivery::mapTopCsv(instance.scenario.world));
   for (auto& [name, content] : delivery::deliveryFlightFiles(report, instance, formats)) out.add(name, content);
+  std::optional<delivery::FlownReport> flown;
+  if (o.fly) {
+    flown = delivery::flyDelivery(report, instance, s, fly);
+    for (auto& [name, content] : delivery::flownFiles(*flown, instance, geojsonIn(formats))) out.add(name, content);
+    out.add("flown.json", delivery::toJson(*flown, instance, s, fly).dump(1) + "\n");
+  }
   nlohmann::json summary = delivery::toJson(report, instance, s);
   std::vector<std::string> files = out.names();
   files.push_back("delivery.json");
@@ -146,7 +211,19 @@ int runSolve(const SolveOptions& o) {
   if (!formats.empty()) std::cout << ", " << exported << " sortie missions";
   std::cout << "\n  wrote " << o.out_dir << "/{instance.json,legs.csv,sorties.csv,fleet.csv,stops.csv,map_top.csv,"
             << (formats.empty() ? "" : "uav-*/sortie-*/...,") << "delivery.json}\n";
-  return report.status == delivery::DeliveryStatus::Solved ? 0 : 1;
+  bool flown_ok = true;
+  if (flown) {
+    const sim::FleetFlightResult& f = flown->flight;
+    flown_ok = f.collisions() == 0 && f.losses_of_separation == 0 && flown->completed;
+    std::cout << "  flown (" << fly.planner << ", " << flown->movers << " movers, deviation " << fly.deviation
+              << ", seed " << fly.seed << "): MTCR " << flown->flown.mtcr << " (planned " << flown->planned.mtcr
+              << "), makespan " << flown->makespan_flown_s << " s (planned " << flown->makespan_planned_s
+              << " s), min separation " << f.min_separation_m << " m own, " << f.min_separation_traffic_m
+              << " m traffic, " << f.losses_of_separation << " losses of separation, " << f.collisions()
+              << " collisions, " << flown->unserved.size() << " parcels undelivered; wrote " << o.out_dir
+              << "/{flown.json,flown/uav-*.csv" << (geojsonIn(formats) ? ",flown.geojson" : "") << "}\n";
+  }
+  return report.status == delivery::DeliveryStatus::Solved && flown_ok ? 0 : 1;
 }
 
 }  // namespace
@@ -186,6 +263,28 @@ CommandFn addSolveCommand(CLI::App& app) {
   cmd->add_option("--delay-cost", o->delay_cost, "Eq 32 seconds per second of departure delay when choosing")
       ->capture_default_str();
   cmd->add_option("--out", o->out_dir, "Output folder")->required();
+  auto* fly = cmd->add_flag("--fly", o->fly,
+                            "Fly the solved plan in the closed loop, every UAV at once through stochastic traffic "
+                            "(flown.json, flown/uav-U.csv)");
+  cmd->add_option("--traffic", o->traffic, "With --fly: procedural movers in place of the map's (0: the map's own)")
+      ->capture_default_str()
+      ->needs(fly);
+  cmd->add_option("--deviation", o->deviation, "With --fly: the movers' deviation level in [0, 1] (as in fly)")
+      ->capture_default_str()
+      ->needs(fly);
+  cmd->add_option("--noncooperative", o->noncooperative, "With --fly: share of movers that broadcast nothing")
+      ->capture_default_str()
+      ->needs(fly);
+  cmd->add_option("--fly-planner", o->fly_planner, "With --fly: every UAV's planner in the loop (as in fly)")
+      ->capture_default_str()
+      ->needs(fly);
+  cmd->add_option("--prediction", o->prediction, "With --fly: how movers are predicted: cv, intent or safe")
+      ->capture_default_str()
+      ->needs(fly);
+  cmd->add_option("--shield", o->shield, "With --fly: the safety layer, on or off")->capture_default_str()->needs(fly);
+  cmd->add_option("--fly-seed", o->fly_seed, "With --fly: seed of the traffic (and of the procedural movers)")
+      ->capture_default_str()
+      ->needs(fly);
   return [o] { return runSolve(*o); };
 }
 

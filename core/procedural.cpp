@@ -159,4 +159,25 @@ Scenario generateProcedural(const ProceduralSettings& s) {
                            " attempts (density too high?)");
 }
 
+std::vector<MovingObstacle> proceduralMovers(const VoxelGrid& grid, int count, double time_step_s, std::uint64_t seed,
+                                             const ProceduralSettings& settings) {
+  if (count < 0) throw std::invalid_argument("procedural.moving must be >= 0");
+  if (!(time_step_s > 0.0)) throw std::invalid_argument("procedural movers need a time step > 0");
+  ProceduralSettings s = settings;
+  s.nx = grid.nx();
+  s.ny = grid.ny();
+  s.nz = grid.nz();
+  s.cell_size_m = grid.cellSize();
+  s.moving = count;
+  s.validate();
+  Rng rng(seed);
+  std::vector<MovingObstacle> movers;
+  for (int attempt = 0; static_cast<int>(movers.size()) < count; ++attempt) {
+    if (attempt >= 100 * (count + 1)) throw std::runtime_error("no room for " + std::to_string(count) + " movers");
+    MovingObstacle m;
+    if (makeMover(grid, s, time_step_s, rng, m)) movers.push_back(std::move(m));
+  }
+  return movers;
+}
+
 }  // namespace gmaponet::core

@@ -3,6 +3,7 @@
 /// many maps and testing on unseen ones (the paper trains and tests on one fixed map).
 
 #include <cstdint>
+#include <vector>
 
 #include "core/grid_moves.hpp"
 #include "core/scenario.hpp"
@@ -31,5 +32,13 @@ struct ProceduralSettings {
 /// 8 in 2D, 26 in 3D) and, with moving obstacles, a space–time path with waiting exists.
 /// Throws std::runtime_error when no solvable map is found within max_attempts.
 Scenario generateProcedural(const ProceduralSettings& settings);
+
+/// `count` movers of the kind generateProcedural places (a box of 0.9 cells ping-ponging along an
+/// axis-aligned run of free cells, at `settings`' speeds in cells per `time_step_s`), for an existing
+/// map: traffic added to a given scenario. Only the speed fields of `settings` are read. The same
+/// arguments give the same movers. Throws std::invalid_argument on invalid speeds, a negative count or
+/// a non-positive time step, std::runtime_error when the map has no room for them.
+std::vector<MovingObstacle> proceduralMovers(const VoxelGrid& grid, int count, double time_step_s, std::uint64_t seed,
+                                             const ProceduralSettings& settings = {});
 
 }  // namespace gmaponet::core

@@ -4,10 +4,11 @@ add_library(gmaponet_delivery
   delivery.cpp
   delivery_report.cpp
   fleet.cpp
+  flown.cpp
   routing.cpp
   sortie.cpp
 )
 add_library(gmaponet::delivery ALIAS gmaponet_delivery)
-target_link_libraries(gmaponet_delivery PUBLIC gmaponet::pipeline gmaponet::logistics gmaponet::opt
+target_link_libraries(gmaponet_delivery PUBLIC gmaponet::pipeline gmaponet::sim gmaponet::traffic gmaponet::logistics gmaponet::opt
                                                gmaponet::baselines gmaponet::core)
 gmaponet_warnings(gmaponet_delivery)

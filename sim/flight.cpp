@@ -86,12 +86,21 @@ double closestApproach(const Vec3& a0, const Vec3& a1, const Vec3& c0, const Vec
   return std::min({distance(0.0), distance(1.0), f1, f2});
 }
 
-namespace {
-
 double threadCpuMs() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+void checkPlan(const std::vector<Cell>& plan, const Cell& agent, core::Connectivity conn, const std::string& pilot) {
+  if (plan.empty() || plan.front() != agent) {
+    throw std::invalid_argument("pilot " + pilot + " handed over a plan that does not start at the UAV's cell");
+  }
+  for (std::size_t i = 0; i + 1 < plan.size(); ++i) {
+    if (moveBetween(plan[i], plan[i + 1], conn) == nullptr) {
+      throw std::invalid_argument("pilot " + pilot + " handed over a plan with a step that is not a single move");
+    }
+  }
 }
 
 // The mover that makes the move collide by the rule of core::moveCollidesWithMovers: one whose box
@@ -114,6 +123,8 @@ std::size_t moverHit(const traffic::Traffic& traffic, const core::World& world, 
   }
   return 0;
 }
+
+namespace {
 
 CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& traffic, const core::VoxelGrid& grid,
                         core::MoverTimeline& real, core::Connectivity conn, std::size_t mover, int step,
@@ -145,17 +156,6 @@ CollisionReport explain(const traffic::Sensor& sensor, const traffic::Traffic& t
     }
   }
   return c;
-}
-
-void checkPlan(const std::vector<Cell>& plan, const Cell& agent, core::Connectivity conn, const std::string& pilot) {
-  if (plan.empty() || plan.front() != agent) {
-    throw std::invalid_argument("pilot " + pilot + " handed over a plan that does not start at the UAV's cell");
-  }
-  for (std::size_t i = 0; i + 1 < plan.size(); ++i) {
-    if (moveBetween(plan[i], plan[i + 1], conn) == nullptr) {
-      throw std::invalid_argument("pilot " + pilot + " handed over a plan with a step that is not a single move");
-    }
-  }
 }
 
 }  // namespace

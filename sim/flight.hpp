@@ -146,6 +146,20 @@ using FlightObserver = std::function<void(int step, const PilotInput& input, con
 FlightResult fly(const Mission& mission, const traffic::Traffic& traffic, Pilot& pilot, const FlightSettings& settings,
                  std::uint64_t seed, const FlightObserver& observer = {});
 
+/// Thread CPU time (CLOCK_THREAD_CPUTIME_ID), ms: the clock of the per-step budget.
+double threadCpuMs();
+
+/// Throws std::invalid_argument when `plan` (handed over by the pilot named `pilot`) does not start
+/// at `agent` or has a step that is not a single move of the connectivity.
+void checkPlan(const std::vector<core::Cell>& plan, const core::Cell& agent, core::Connectivity connectivity,
+               const std::string& pilot);
+
+/// The mover of `traffic` that makes `move` from `from` at t0 collide by the rule of
+/// core::moveCollidesWithMovers (its box covers the target or a bounding-box cell at arrival, else
+/// it swaps cells with the vehicle); 0 when none does.
+std::size_t moverHit(const traffic::Traffic& traffic, const core::World& world, const core::Cell& from,
+                     const core::Move& move, double t0_s);
+
 /// Closest distance, over one step, between a point moving linearly from a0 to a1 and a box moving
 /// linearly from c0 to c1 (half extents h), metres. Exact up to 1e-9 of the step: the distance from
 /// a point to a box is convex, and the offset between them is affine in time.
