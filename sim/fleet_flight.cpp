@@ -122,7 +122,7 @@ std::unique_ptr<traffic::Prediction> predictFor(const Day& day, const std::vecto
   std::vector<traffic::MoverEstimate> movers = me.sensor->movers();
   const double now = k * day.dt;
   for (std::size_t v = 0; v < st.size(); ++v) {
-    if (v == u || !offGround(st[v].phase) || !st[v].has_intent) continue;
+    if (!day.s.share_intents || v == u || !offGround(st[v].phase) || !st[v].has_intent) continue;
     traffic::MoverEstimate e;
     e.mover = day.traffic.movers.size() + v;
     e.position_m = st[v].intent.positionAt(now);
@@ -431,7 +431,8 @@ FleetFlightResult flyFleet(const core::World& truth, const traffic::Traffic& tra
   }
   const double dt = truth.timeStep();
   const double cs = grid.cellSize();
-  const double half = std::max(0.45 * cs, settings.separation_m - 0.55 * cs);
+  // Own boxes cover every cell within Chebyshev distance ceil(separation / cell) of their centre.
+  const double half = (std::ceil(settings.separation_m / cs - 1e-9) - 0.45) * cs;
   const Day day{truth,
                 traffic,
                 calibration,

@@ -11,9 +11,10 @@
 ///    conforms to its operational intent (the one operator knows its fleet's plans exactly), the
 ///    intent being the plan it last published — for a UAV earlier in the order, the plan it chose at
 ///    this step; for a later one, the plan of the step before. Their boxes have half side
-///    max(0.45 cells, separation − 0.55 cells), so that a cell outside a box keeps the separation
-///    from the UAV at its centre (a cell at Chebyshev distance d from it is overlapped when
-///    (d + 0.5) · cell > half side, d < separation / cell − 0.05);
+///    (m − 0.45) cells, m = ⌈separation / cell⌉, so that they cover every cell within Chebyshev
+///    distance m of the UAV: a cell outside keeps more than the separation at the steps, and
+///    two UAVs each moving one cell per step stay at least m cells apart in between (a box of one
+///    cell alone lets two UAVs on adjacent cells pass within 0.8 cells across a diagonal move);
 /// 3. decides with its pilot (the planner and, when wrapped, the safety layer of sim/shield.hpp),
 ///    budget and plan checks as in sim::fly;
 /// 4. publishes its intent: the held plan, one cell per step from now (a core::MotionMode::Timed
@@ -88,6 +89,9 @@ struct FleetFlightSettings {
   /// (planned take-offs, stop times and every recorded time). The third-party traffic's step k is its
   /// own step k (traffic/traffic.hpp), whatever the clock says.
   double start_s = 0.0;
+  /// Own UAVs publish their intents to each other (false: each flies as if alone among the
+  /// third-party traffic, the ablation that shows what the exchange buys).
+  bool share_intents = true;
 
   /// Throws std::invalid_argument naming the field.
   void validate() const;

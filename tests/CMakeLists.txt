@@ -93,6 +93,7 @@ gmaponet_test_suite(traffic_tests
 gmaponet_test_suite(sim_tests
   SOURCES
     sim/closed_loop_training_test.cpp
+    sim/fleet_flight_test.cpp
     sim/flight_test.cpp
     sim/safety_test.cpp
   LIBS gmaponet::sim gmaponet::pipeline)
@@ -132,7 +133,7 @@ gmaponet_test_suite(opt_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
-    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp cli/route_cli_test.cpp
+    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp cli/route_cli_test.cpp cli/solve_fly_cli_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json)
   # OMPL's log parser (Debian package ompl-demos, installed by scripts/setup.sh).
   find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
