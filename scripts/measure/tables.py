@@ -32,6 +32,7 @@ TABLES = {
     "cvrp-small": logistics.cvrp_small, "cvrp-x": logistics.cvrp_x, "solomon": logistics.solomon,
     "mtvrptwr": logistics.mtvrptwr,
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
+    "flown": logistics.flown,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,
     "safety": safety.safety, "safety-guard": safety.safety_guard, "scale-out": ops.scale_out, "fuzz-campaign": ops.fuzz_campaign,

@@ -168,3 +168,45 @@ def fleet(out, *specs):
     write(out, "fleet", ["instance, UAVs", "mode", "sorties", "F (eq 32)", "makespan s", "min separation m",
                          "conflicts air / pad", "delayed / rerouted", "ground delay s"], rows,
           ["status", "all_valid", "unresolved_sorties"], extra)
+
+
+def flown(out, *specs):
+    """LABEL=FLOWN.json,FLOWN.json,... (one flown.json per seed); LABEL is 'instance, UAVs|traffic'."""
+    rows, extra = [], []
+    for spec in specs:
+        label, paths = spec.split("=", 1)
+        runs = [read_json(p) for p in paths.split(",")]
+        for p, r in zip(paths.split(","), runs):
+            if "mtcr_flown" not in r:
+                raise InputError(f"{p}: no mtcr_flown (not solve --fly's flown.json)")
+        inst, traffic = label.split("|")
+        n = len(runs)
+        losses = [r["losses_of_separation"] for r in runs]
+        own = sum(r["own_collisions"] for r in runs)
+        other = sum(r["traffic_collisions"] for r in runs)
+        static = sum(r["static_collisions"] for r in runs)
+        planned = [r["mtcr_planned"] for r in runs]
+        flown_m = [r["mtcr_flown"] for r in runs]
+        drift = [f - p for f, p in zip(flown_m, planned)]
+        half = t_half_width(drift)
+        drift_text = f"{statistics.mean(drift):+.3f}" + ("" if math.isnan(half) else f" ± {half:.3f}")
+        sep = [r["min_separation_m"] for r in runs if r["min_separation_m"] is not None]
+        sep_t = [r["min_separation_traffic_m"] for r in runs if r["min_separation_traffic_m"] is not None]
+        unserved = [len(r["unserved"]) for r in runs]
+        rows.append([inst, traffic, n, f"{sum(losses)} ({sum(1 for x in losses if x > 0)} days)",
+                     f"{own} / {other} / {static}", f"{statistics.mean(planned):.3f}",
+                     f"{statistics.mean(flown_m):.3f}", drift_text,
+                     f"{statistics.mean(r['makespan_planned_s'] for r in runs):.0f} / "
+                     f"{statistics.mean(r['makespan_flown_s'] for r in runs):.0f}",
+                     "—" if not sep else f"{min(sep):.1f}", "—" if not sep_t else f"{min(sep_t):.1f}",
+                     f"{statistics.mean(unserved):.2f}", f"{sum(1 for r in runs if r['completed'])}/{n}"])
+        extra.append([statistics.mean(flown_m), statistics.mean(drift), half,
+                      statistics.mean(r["energy_planned"] for r in runs), statistics.mean(r["energy_flown"] for r in runs),
+                      statistics.mean(r["time_planned_s"] for r in runs), statistics.mean(r["time_flown_s"] for r in runs),
+                      sum(r["loss_of_separation_steps"] for r in runs)])
+    write(out, "flown", ["instance, UAVs", "traffic", "seeds", "losses of separation (own)",
+                         "collisions own / traffic / static", "MTCR planned", "MTCR flown", "flown − planned (95 % CI)",
+                         "makespan s planned / flown", "min separation own m", "min to traffic m",
+                         "undelivered per day", "days completed"], rows,
+          ["mtcr_flown_mean", "drift_mean", "drift_half_width", "energy_planned", "energy_flown", "time_planned_s",
+           "time_flown_s", "loss_steps"], extra)
