@@ -191,7 +191,7 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery study closed-loop safe-flight training scale-out robustness)
+  foreach(area planners trajectory routing delivery delivery-flown study closed-loop safe-flight training scale-out robustness)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})

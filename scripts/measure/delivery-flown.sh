@@ -3,13 +3,13 @@
 # (A-n32-k5 on paper-flight, data/vrp/delivery/A-n32-k5-deadlines.json) with 3 and 5 UAVs, through
 # 20 procedural movers at deviation 1 (20 % silent), every UAV flown by sipp with the `safe`
 # prediction and the safety layer, one day per seed (seeds 1 … SEEDS, default 20); and the same
-# plans flown among the map's two announced movers at deviation 0 (the reference that separates
-# what the traffic costs from what the closed loop's grid flight costs). QUICK=1: 3 UAVs, 4 movers,
-# one seed, and the reference with one seed.
+# plans flown among the map's two announced movers at deviation 0, seeds 1 … REF_SEEDS (default 5;
+# the reference that separates what the traffic costs from what the closed loop's grid flight
+# costs). QUICK=1: 3 UAVs, 4 movers, one seed, and the reference with one seed.
 #
 #   scripts/measure/delivery-flown.sh [--quick] OUT_DIR
 #
-# Writes OUT_DIR/flown.{csv,md}; see scripts/measure/lib.sh for GMAPONET, RUNNER. SEEDS: days per row.
+# Writes OUT_DIR/flown.{csv,md}; see scripts/measure/lib.sh for GMAPONET, RUNNER.
 set -euo pipefail
 # shellcheck source=scripts/measure/lib.sh
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -17,10 +17,11 @@ measure_init delivery-flown "$@"
 cd "$measure_root"
 
 seeds=${SEEDS:-20}
+ref_seeds=${REF_SEEDS:-5}
 movers=20
 uav_counts=(3 5)
 if ((quick)); then
-  seeds=1 movers=4 uav_counts=(3)
+  seeds=1 ref_seeds=1 movers=4 uav_counts=(3)
 fi
 base=data/vrp/delivery/A-n32-k5-deadlines.json
 rows=()
@@ -33,10 +34,10 @@ d = json.load(open(src))
 d["fleet"]["count"] = uavs
 json.dump(d, open(dst, "w"), indent=1)
 EOF
-  for run in "traffic:$movers:1" "reference:0:0"; do
-    IFS=: read -r kind n dev <<<"$run"
+  for run in "traffic:$movers:1:$seeds" "reference:0:0:$ref_seeds"; do
+    IFS=: read -r kind n dev days <<<"$run"
     flown=()
-    for ((seed = 1; seed <= seeds; seed++)); do
+    for ((seed = 1; seed <= days; seed++)); do
       dir="$raw/$kind-u$uavs-s$seed"
       # exit 1: a collision, a loss of separation or an unfinished day; the table shows which.
       OK_CODES="0 1" cpu_run "$dir.txt" "$gmaponet" solve --instance "$file" --fly --traffic "$n" \

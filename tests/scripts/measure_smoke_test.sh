@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A measurement script of scripts/measure/ in quick mode: it must finish, and write every table of
 # its page as a non-empty CSV and a Markdown table whose header is the page's (the page, in
-# docs/results/, must show a table with that header too).
+# docs/results/, must show a table with that header too; AREA.md, or the page a case names in
+# page_area when a second script shares a page).
 #
 #   tests/scripts/measure_smoke_test.sh GMAPONET SOURCE_DIR AREA [BENCH_DIR]
 #
@@ -46,6 +47,9 @@ case $area in
     tables=("-end-to-end.md|| instance | router | smooth | F (eq 32) |"
       "deadlines.md|| instance | lateness weight | UAVs | MTCR | late s (sum) | F (eq 32) |"
       "fleet.md|| instance, UAVs | mode | sorties | F (eq 32) | makespan s | min separation m |") ;;
+  delivery-flown)
+    page_area=delivery
+    tables=("flown.md|| instance, UAVs | traffic | seeds | losses of separation (own) | collisions own / traffic / static |") ;;
   study)
     tables=("study-tables.md|| algorithm | NE | FRV paper-obs | FRV full-obs | FRV (paper) |"
       "study-tables.md|| claim | verdict | ours: effect [95 % CI] | the paper |") ;;
@@ -88,7 +92,7 @@ if ((rc != 0)); then
 fi
 seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 
-page="$src/docs/results/$area.md"
+page="$src/docs/results/${page_area:-$area}.md"
 [[ -f $page ]] || { echo "FAIL: $page is missing"; exit 1; }
 for t in "${tables[@]}"; do
   file=${t%%|*} header=${t#*|} on_page=1
