@@ -67,6 +67,7 @@ struct UavState {
   int hold_until = -1;     // after the drop: the step the next leg starts
   bool arrived = false;    // the current stop reached once (its leg closed)
   bool fresh_leg = true;   // the pilot has not flown this leg yet
+  bool map_changed = false;  // its sensor saw a new static obstacle at this step
   core::Trajectory leg;    // the leg being flown
   core::MovingObstacle intent;
   bool has_intent = false;
@@ -89,10 +90,20 @@ struct Day {
   double reach_speed;
   Vec3 depot_m;
   Vec3 own_half;
+  int column_floor;  // the lowest cell of the column over the pad (its cells up to the depot cell)
   std::uint64_t seed;
   // The schedule's clock at step k.
   double clock(int k) const { return s.start_s + k * dt; }
 };
+
+// The column from the pad to the depot cell, as one box: what a UAV taking off or landing occupies.
+Vec3 columnMiddle(const Day& day) { return (day.s.pad_m + day.depot_m) * 0.5; }
+Vec3 columnHalf(const Day& day) {
+  return day.own_half + Vec3(0.0, 0.0, 0.5 * std::abs(day.depot_m.z() - day.s.pad_m.z()));
+}
+bool inColumn(const Day& day, const Cell& c) {
+  return c.x == day.s.depot.x && c.y == day.s.depot.y && c.z >= day.column_floor && c.z <= day.s.depot.z;
+}
 
 Vec3 columnAt(const Day& day, int climbed) {
   const double f = std::clamp(static_cast<double>(climbed) / day.slot_steps, 0.0, 1.0);
@@ -127,7 +138,8 @@ std::unique_ptr<traffic::Prediction> predictFor(const Day& day, const std::vecto
     e.mover = day.traffic.movers.size() + v;
     e.position_m = st[v].intent.positionAt(now);
     e.velocity_mps = st[v].intent.velocityAt(now);
-    e.half_extent_m = day.own_half;
+    const bool column = st[v].phase == FleetPhase::TakeOff || st[v].phase == FleetPhase::Landing;
+    e.half_extent_m = column ? columnHalf(day) : day.own_half;
     e.cooperative = true;
     e.intent = &st[v].intent;
     e.conforming = true;
@@ -147,15 +159,19 @@ bool padFree(const std::vector<UavState>& st, std::size_t u, int k) {
   return true;
 }
 
-// No other own UAV is in the depot cell, or plans to be, over the take-off.
+// No other own UAV is in the column (the depot cell and the cells under it), or plans to be, over
+// the take-off.
 bool depotFree(const Day& day, const std::vector<UavState>& st, std::size_t u, int k) {
   const double cs = day.truth.grid().cellSize();
   for (std::size_t v = 0; v < st.size(); ++v) {
     if (v == u || st[v].phase != FleetPhase::Air) continue;
-    if (st[v].cell == day.s.depot) return false;
+    if (inColumn(day, st[v].cell)) return false;
     if (!st[v].has_intent) continue;
-    for (int i = 0; i <= day.slot_steps + 1; ++i) {
-      if (st[v].intent.overlapsCell(day.s.depot, cs, (k + i) * day.dt)) return false;
+    for (int z = day.column_floor; z <= day.s.depot.z; ++z) {
+      const Cell c{day.s.depot.x, day.s.depot.y, z};
+      for (int i = 0; i <= day.slot_steps + 1; ++i) {
+        if (st[v].intent.overlapsCell(c, cs, (k + i) * day.dt)) return false;
+      }
     }
   }
   return true;
@@ -200,7 +216,7 @@ struct Stepper {
     me.column_step = 0;
     recordOf(u).takeoff_s = now;
     recordOf(u).drop_s.assign(next.stops.size(), std::numeric_limits<double>::quiet_NaN());
-    me.intent = hoverIntent(day.depot_m, k * day.dt, day.own_half);
+    me.intent = hoverIntent(columnMiddle(day), k * day.dt, columnHalf(day));
     me.has_intent = true;
     ++out.uavs[u].intents_published;
     out.uavs[u].track.push_back({k, me.pos, FleetPhase::TakeOff, me.sortie, -1});
@@ -286,7 +302,7 @@ struct Stepper {
       rec.drop_s[static_cast<std::size_t>(me.stop)] = rec.return_s;
       me.phase = FleetPhase::Landing;
       me.column_step = 0;
-      me.intent = hoverIntent(day.depot_m, k * day.dt, day.own_half);
+      me.intent = hoverIntent(columnMiddle(day), k * day.dt, columnHalf(day));
       ++out.uavs[u].intents_published;
       landing(u, k);
       return true;
@@ -321,7 +337,7 @@ struct Stepper {
     in.step = k;
     in.max_steps = day.max_steps;
     in.held_plan = &me.plan;
-    in.map_changed = false;
+    in.map_changed = me.map_changed;
     in.budget_ms = day.s.flight.time_per_step_ms;
     in.seed = traffic::mixSeed(day.seed, static_cast<std::uint64_t>(k) * 64 + u);
     if (me.fresh_leg) {
@@ -378,7 +394,7 @@ struct Stepper {
 
   void step(std::size_t u, int k) {
     UavState& me = st[u];
-    me.sensor->sense(k, me.pos);
+    me.map_changed = me.sensor->sense(k, me.pos);
     if (offGround(me.phase)) out.uavs[u].track.push_back({k, me.pos, me.phase, me.sortie, -1});
     switch (me.phase) {
       case FleetPhase::Ground:
@@ -447,6 +463,7 @@ FleetFlightResult flyFleet(const core::World& truth, const traffic::Traffic& tra
                 traffic::reachSpeedMps(truth, settings.flight.prediction),
                 grid.center(settings.depot),
                 Vec3::Constant(half),
+                std::max(0, grid.cellAt(settings.pad_m).z),
                 seed};
   FleetFlightResult out;
   out.uavs.resize(plans.size());

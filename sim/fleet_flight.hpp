@@ -28,11 +28,13 @@
 /// turnaround_s − 2 · pad_slot_s before (the turnaround holds the landing, the reload and the
 /// take-off). A UAV behind its schedule therefore shifts every later sortie; nothing is ever moved
 /// earlier than planned. The pad is one: a take-off starts only while no other UAV takes off or
-/// lands, and the depot cell holds no other own UAV; it lasts pad_slot_s (rounded up to steps) in the
+/// lands; it lasts pad_slot_s (rounded up to steps) in the
 /// column under the depot cell, and the UAV enters the depot cell once its own prediction says the
 /// cell is clear (else it waits in the column). Back at the depot cell after its last stop, it lands
 /// once the pad is free (hovering there until then); the landing lasts pad_slot_s. While in the
-/// column (taking off or landing) a UAV publishes a hover at the depot cell. At a stop the UAV drops
+/// column (taking off or landing) a UAV publishes one box over the whole column, the depot cell and
+/// the grid cells under it (which the other UAVs could otherwise fly into), and a take-off waits
+/// while another UAV is in, or plans to enter, one of those cells. At a stop the UAV drops
 /// the parcel on arrival, or when the stop's earliest time comes (hovering until then), and hovers
 /// `hold_s` before the next leg.
 ///
