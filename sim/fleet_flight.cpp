@@ -470,6 +470,7 @@ FleetFlightResult flyFleet(const core::World& truth, const traffic::Traffic& tra
   std::vector<UavState> st(plans.size());
   for (std::size_t u = 0; u < plans.size(); ++u) {
     st[u].pos = settings.pad_m;
+    st[u].ready_s = settings.start_s;  // ready when the day starts
     st[u].sensor = std::make_unique<traffic::Sensor>(truth, traffic, settings.flight.sensing);
     out.uavs[u].sorties.resize(plans[u].size());
   }
