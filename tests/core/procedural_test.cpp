@@ -57,5 +57,24 @@ TEST(Procedural, RejectsNonsense) {
   EXPECT_THROW(generateProcedural(s), std::invalid_argument);
 }
 
+// Movers added to an existing map: as many as asked, on its free cells, the same for the same seed.
+TEST(Procedural, MoversForAGivenMap) {
+  VoxelGrid grid(20, 20, 4, 10.0);
+  for (int z = 0; z < 4; ++z) grid.setOccupied({10, 10, z});
+  const auto a = proceduralMovers(grid, 6, 1.0, 5);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(a, proceduralMovers(grid, 6, 1.0, 5));
+  EXPECT_NE(a, proceduralMovers(grid, 6, 1.0, 6));
+  for (const MovingObstacle& m : a) {
+    ASSERT_EQ(m.waypoints_m.size(), 2u);
+    for (const Vec3& w : m.waypoints_m) EXPECT_FALSE(grid.occupied(grid.cellAt(w)));
+    EXPECT_GT(m.speed_mps, 0.0);
+    EXPECT_LE(m.speed_mps, 10.0 + 1e-9);  // at most one cell per step
+  }
+  EXPECT_TRUE(proceduralMovers(grid, 0, 1.0, 5).empty());
+  EXPECT_THROW(proceduralMovers(grid, -1, 1.0, 5), std::invalid_argument);
+  EXPECT_THROW(proceduralMovers(grid, 2, 0.0, 5), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace gmaponet::core
