@@ -3,6 +3,7 @@
 add_library(gmaponet_sim
   campaign.cpp
   continuous_judge.cpp
+  fleet_flight.cpp
   flight.cpp
   hindsight.cpp
   pilots.cpp

@@ -95,6 +95,7 @@ gmaponet_test_suite(sim_tests
   SOURCES
     sim/closed_loop_training_test.cpp
     sim/continuous_judge_test.cpp
+    sim/fleet_flight_test.cpp
     sim/flight_test.cpp
     sim/safety_test.cpp
   LIBS gmaponet::sim gmaponet::pipeline)
@@ -134,7 +135,7 @@ gmaponet_test_suite(opt_tests
 
 if(TARGET gmaponet)
   gmaponet_test_suite(cli_tests
-    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp cli/route_cli_test.cpp
+    SOURCES cli/cli_test.cpp cli/bench_cli_test.cpp cli/stop_test.cpp cli/route_cli_test.cpp cli/solve_fly_cli_test.cpp
     LIBS gmaponet::core nlohmann_json::nlohmann_json)
   # OMPL's log parser (Debian package ompl-demos, installed by scripts/setup.sh).
   find_program(OMPL_BENCHMARK_STATISTICS ompl_benchmark_statistics)
@@ -192,8 +193,8 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery study closed-loop safe-flight continuous-flight training scale-out
-               robustness python)
+  foreach(area planners trajectory routing delivery delivery-flown study closed-loop safe-flight continuous-flight
+               training scale-out robustness python)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})

@@ -33,6 +33,7 @@ TABLES = {
     "cvrp-small": logistics.cvrp_small, "cvrp-x": logistics.cvrp_x, "solomon": logistics.solomon,
     "mtvrptwr": logistics.mtvrptwr,
     "end-to-end": logistics.end_to_end, "deadlines": logistics.deadlines, "fleet": logistics.fleet,
+    "flown": logistics.flown,
     "shipped": learning.shipped, "ablation": learning.ablation, "paper-2d": learning.paper_2d,
     "closed-loop-training": learning.closed_loop_training, "families": learning.families, "study": learning.study,
     "continuous-judgement": continuous.continuous_judgement, "continuous-contacts": continuous.continuous_contacts,
