@@ -193,7 +193,8 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery delivery-flown study closed-loop safe-flight continuous-flight
+  foreach(area planners trajectory routing delivery delivery-flown study closed-loop safe-flight safe-flight-campaign
+               continuous-flight training scale-out robustness python)
                training scale-out robustness python)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
