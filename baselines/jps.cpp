@@ -152,6 +152,7 @@ struct Jps::Memory {
   PackedLines rows;
   PackedLines cols;
   std::vector<std::uint8_t> source;
+  std::uint64_t revision = 0;  // core::VoxelGrid::revision() of the grid `source` was last found equal to (0: none)
   int nx = -1;
   int ny = -1;
   // Node memory over every cell, reused between queries: g, the parent jump point and a stamp (the
@@ -170,9 +171,16 @@ struct Jps::Memory {
   std::vector<std::int16_t> run[4];
 
   void assignGrid(const core::VoxelGrid& grid) {
+    // The same grid object, unchanged since: constant time (the byte comparison below reads every
+    // cell, which on large maps cost more than the search itself).
+    if (grid.revision() == revision) return;
     const std::size_t n = grid.cellCount();
     const std::uint8_t* occ = grid.occupancyData();
-    if (grid.nx() == nx && grid.ny() == ny && source.size() == n && std::memcmp(source.data(), occ, n) == 0) return;
+    if (grid.nx() == nx && grid.ny() == ny && source.size() == n && std::memcmp(source.data(), occ, n) == 0) {
+      revision = grid.revision();
+      return;
+    }
+    revision = 0;  // until the rebuild below is complete
     nx = grid.nx();
     ny = grid.ny();
     source.assign(occ, occ + n);
@@ -189,6 +197,7 @@ struct Jps::Memory {
       lines->behind.forcedFrom(lines->free, -1);
     }
     buildRuns();
+    revision = grid.revision();
   }
 
   // The straight jumps of every cell, from the far end of each line backwards (the jump from a cell

@@ -1,6 +1,7 @@
 #include "core/voxel_grid.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,49 @@ VoxelGrid::VoxelGrid(int nx, int ny, int nz, double cell_size_m)
   occupancy_.assign(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz), 0);
 }
 
+std::uint64_t VoxelGrid::nextRevision() {
+  static std::atomic<std::uint64_t> counter{1};  // 0 is never drawn: a cache that holds no grid can use it
+  return counter.fetch_add(1, std::memory_order_relaxed);
+}
+
+VoxelGrid::VoxelGrid(const VoxelGrid& other)
+    : nx_(other.nx_), ny_(other.ny_), nz_(other.nz_), cell_size_m_(other.cell_size_m_), occupancy_(other.occupancy_) {}
+
+VoxelGrid::VoxelGrid(VoxelGrid&& other) noexcept
+    : nx_(other.nx_),
+      ny_(other.ny_),
+      nz_(other.nz_),
+      cell_size_m_(other.cell_size_m_),
+      occupancy_(std::move(other.occupancy_)),
+      revision_(other.revision_) {
+  other.occupancy_.clear();
+  other.revision_ = nextRevision();
+}
+
+VoxelGrid& VoxelGrid::operator=(const VoxelGrid& other) {
+  if (this == &other) return *this;
+  nx_ = other.nx_;
+  ny_ = other.ny_;
+  nz_ = other.nz_;
+  cell_size_m_ = other.cell_size_m_;
+  occupancy_ = other.occupancy_;
+  revision_ = nextRevision();
+  return *this;
+}
+
+VoxelGrid& VoxelGrid::operator=(VoxelGrid&& other) noexcept {
+  if (this == &other) return *this;
+  nx_ = other.nx_;
+  ny_ = other.ny_;
+  nz_ = other.nz_;
+  cell_size_m_ = other.cell_size_m_;
+  occupancy_ = std::move(other.occupancy_);
+  revision_ = other.revision_;
+  other.occupancy_.clear();
+  other.revision_ = nextRevision();
+  return *this;
+}
+
 Cell VoxelGrid::cellOf(std::size_t index) const {
   const auto sx = static_cast<std::size_t>(nx_);
   const auto sxy = sx * static_cast<std::size_t>(ny_);
@@ -28,6 +72,7 @@ Cell VoxelGrid::cellOf(std::size_t index) const {
 void VoxelGrid::setOccupied(const Cell& c, bool occupied) {
   if (!inBounds(c)) throw std::out_of_range("cell outside the grid");
   occupancy_[index(c)] = occupied ? 1 : 0;
+  revision_ = nextRevision();
 }
 
 std::size_t VoxelGrid::occupiedCount() const {

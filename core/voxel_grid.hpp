@@ -17,6 +17,13 @@ class VoxelGrid {
   VoxelGrid() = default;
   /// Throws std::invalid_argument when a dimension is not positive or the cell size is not > 0.
   VoxelGrid(int nx, int ny, int nz, double cell_size_m);
+  /// A copy holds the same cells under a fresh revision(); a move keeps the revision, and the grid
+  /// moved from gets a fresh one.
+  VoxelGrid(const VoxelGrid& other);
+  VoxelGrid(VoxelGrid&& other) noexcept;
+  VoxelGrid& operator=(const VoxelGrid& other);
+  VoxelGrid& operator=(VoxelGrid&& other) noexcept;
+  ~VoxelGrid() = default;
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -42,7 +49,13 @@ class VoxelGrid {
   /// The occupancy bytes in index() order (non-zero: blocked), cellCount() of them: for planners
   /// that keep a derived copy of the grid and must tell whether a grid is the one they hold.
   const std::uint8_t* occupancyData() const { return occupancy_.data(); }
+  /// Changes revision().
   void setOccupied(const Cell& c, bool occupied = true);
+  /// Names this grid's cells as they are now: a value from one process-wide counter, drawn afresh at
+  /// every construction, copy and setOccupied(), so an unchanged revision means unchanged cells
+  /// (equal grids may still have different revisions). Lets a planner that keeps a derived copy of
+  /// the grid recognise it in constant time before it compares the bytes of occupancyData().
+  std::uint64_t revision() const { return revision_; }
   std::size_t occupiedCount() const;
 
   /// Centre of a cell in the local frame, metres.
@@ -65,6 +78,9 @@ class VoxelGrid {
   int nz_ = 0;
   double cell_size_m_ = 1.0;
   std::vector<std::uint8_t> occupancy_;
+  std::uint64_t revision_ = nextRevision();  ///< see revision()
+
+  static std::uint64_t nextRevision();
 };
 
 }  // namespace gmaponet::core

@@ -34,6 +34,7 @@ gmaponet_test_suite(core_tests
     core/scenario_test.cpp
     core/uav_objective_test.cpp
     core/validator_test.cpp
+    core/voxel_grid_test.cpp
     core/validator_fault_injection_test.cpp
     core/export_formats_test.cpp
     core/export_geo_test.cpp

@@ -240,6 +240,27 @@ TEST(Jps, AChangedGridOfTheSameSizeIsRepacked) {
   EXPECT_NEAR(detour.length_m, 7.0 + 2.0 * std::sqrt(2.0), 1e-12);
 }
 
+// A world replaced in place between queries (the same object and address, another grid) is
+// repacked, and answering the same world again reuses the packed copy with the same answers.
+TEST(Jps, AWorldReplacedInPlaceIsRepacked) {
+  core::VoxelGrid g(10, 3, 1, 1.0);
+  core::World world(g);
+  baselines::Jps jps;
+  const core::PlanQuery q{{0, 1, 0}, {9, 1, 0}};
+  ASSERT_TRUE(jps.plan(world, q));
+  EXPECT_DOUBLE_EQ(jps.plan(world, q).length_m, 9.0);
+  for (int y = 0; y < 3; ++y)
+    if (y != 2) g.setOccupied({5, y, 0});
+  world = core::World(g);
+  const auto detour = jps.plan(world, q);
+  ASSERT_TRUE(detour);
+  EXPECT_NEAR(detour.length_m, 7.0 + 2.0 * std::sqrt(2.0), 1e-12);
+  g.setOccupied({5, 2, 0});
+  world = core::World(g);
+  EXPECT_EQ(jps.plan(world, q).status, PlanStatus::NoPath);
+  EXPECT_EQ(jps.plan(world, q).status, PlanStatus::NoPath);
+}
+
 TEST(Jps, RefusesWhatItCannotSearch) {
   const core::World cube(core::VoxelGrid(4, 4, 4, 1.0));
   const auto r3 = baselines::Jps().plan(cube, {{0, 0, 0}, {3, 3, 3}});
