@@ -25,3 +25,10 @@ gmaponet_warnings(bench_ompl)
 add_executable(bench_jps jps_bench.cpp)
 target_link_libraries(bench_jps PRIVATE gmaponet::baselines CLI11::CLI11)
 gmaponet_warnings(bench_jps)
+
+# `cmake --build build --target bench_scaling && build/bench/bench_scaling --help`: one stage at one
+# size (grid queries, the trajectory stage, the policy), CPU time and peak memory, for
+# scripts/measure/scaling.sh.
+add_executable(bench_scaling scaling_bench.cpp)
+target_link_libraries(bench_scaling PRIVATE gmaponet::pipeline CLI11::CLI11)
+gmaponet_warnings(bench_scaling)

@@ -34,6 +34,8 @@ packages=(
   # Sharded sweeps (scripts/slurm/, scripts/parallel/): a single-node Slurm on localhost for the
   # Slurm end-to-end test (tests/scripts/slurm_test.sh), and GNU parallel for the local recipe.
   slurm-wlm munge parallel
+  # scripts/measure/scaling.sh: /usr/bin/time for the peak resident memory of each command.
+  time
 )
 
 missing=()

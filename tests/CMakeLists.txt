@@ -191,12 +191,14 @@ if(TARGET gmaponet)
   if(TARGET bench_astar)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
-  foreach(area planners trajectory routing delivery study closed-loop safe-flight training scale-out robustness)
+  foreach(area planners trajectory routing delivery study closed-loop safe-flight training scale-out robustness scaling)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
     set_tests_properties(MeasureScript.${area} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS measure)
   endforeach()
+  # scaling.sh starts about 40 processes (one per stage, size and repeat): 20 s of CPU, more on a loaded machine.
+  set_tests_properties(MeasureScript.scaling PROPERTIES TIMEOUT 300)
 endif()
 
 # The peers' length check (bench/peers/compare.py) with planted mismatches, and the peer script

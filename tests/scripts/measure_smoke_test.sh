@@ -62,6 +62,16 @@ case $area in
   python)
     tables=("env-step.md|| environment | steps (× rounds) | C++ step, median µs | Python step, median µs |"
       "plan-time.md|| planner (paper-flight) | runs | CLI planning_ms, median | Python planning_ms, median |") ;;
+  scaling)
+    need_bench=1
+    tables=("grid-2d.md|| map | cells | queries | A* median query | JPS median query | JPS / A* |"
+      "grid-3d.md|| map | cells | queries | A* median query | A* expansions (median) |"
+      "smoothing.md|| waypoints | Ipopt CPU (iterations, status) | Ipopt peak memory (solve's own) |"
+      "fly-step.md|| movers | decisions | decision, median (thread CPU) | command CPU per decision |"
+      "policy.md|| map | cells | episodes | decisions / episode (median) | CPU per decision |"
+      "router.md|| instance | customers | best known |"
+      "solve.md|| customers | UAVs | command CPU |"
+      "fits.md|| stage | curve | against | sizes | exponent (95 % CI over repeats) | repeats |") ;;
   robustness)
     tables=("fuzz-campaign.md|| target | executions | wall s | exec/s | corpus files |") ;;
   *)
@@ -108,4 +118,9 @@ for md in "$tmp/out"/*.md; do
   case $(basename "$md") in paired.md) continue ;; study-tables.md) csv="$tmp/out/study.csv" ;; esac
   [[ -s $csv && $(wc -l <"$csv") -ge 2 ]] || { echo "FAIL: $(basename "$csv") is missing or has no row"; exit 1; }
 done
+# scaling.sh draws one log-log figure per stage.
+if [[ $area == scaling ]]; then
+  figures=$(find "$tmp/out" -maxdepth 1 -name 'scaling-*.png' -size +1k | wc -l)
+  ((figures == 7)) || { echo "FAIL: scaling.sh drew $figures figures, not 7 (one per stage)"; exit 1; }
+fi
 echo "scripts/measure/$area.sh --quick: $(ls "$tmp/out"/*.md | wc -l) tables in ${seconds} s"
