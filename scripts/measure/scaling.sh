@@ -11,7 +11,7 @@
 #   router    HGS on CVRPLIB X instances and seeded X-style instances against customers, at a fixed CPU time
 #   solve     `gmaponet solve` against customers and against UAVs
 # Every timing is CPU time: thread CPU time inside bench_scaling, user + sys of the command
-# otherwise (lib.sh's cpu_run), decision CPU as `gmaponet fly` reports it. About 35 minutes of one
+# otherwise (lib.sh's cpu_run), decision CPU as `gmaponet fly` reports it. About 25 minutes of one
 # core in full; QUICK=1 runs two tiny sizes of every stage with two repeats (seconds).
 #
 #   scripts/measure/scaling.sh [--quick] OUT_DIR
@@ -154,10 +154,11 @@ done
 fit router "$out" "$raw/router" "$router_s"
 fi
 
-# solve against customers (the first k customers of X-n106-k14 on paper-3d, 3 UAVs) and against
-# UAVs (40 customers, 1 to 8 UAVs): one run each (the run is deterministic), CPU time and peak memory.
+# solve against customers (the first k customers of X-n106-k14 on a 24×24×6 procedural map: 100 m
+# cells, room for 80 drop points, which paper-3d has not; 3 UAVs) and against
+# UAVs (20 customers, 1 to 8 UAVs): one run each (the run is deterministic), CPU time and peak memory.
 if stage solve; then
-customers=(5 10 20 40 80) fleets=(1 2 4 8) at=40
+customers=(5 10 20 40 80) fleets=(1 2 4 8) at=20
 ((quick)) && customers=(3 5) fleets=(1 2) at=5
 mkdir -p "$raw/solve"
 for k in "${customers[@]}" "$at"; do
@@ -166,12 +167,12 @@ for k in "${customers[@]}" "$at"; do
 done
 for k in "${customers[@]}"; do
   d="$raw/solve/c$k-u3"
-  peak_run "$d.txt" "$gmaponet" solve --cvrp "$raw/solve/X-n106-first$k.vrp" --builtin paper-3d --fleet 3 --out "$d"
+  peak_run "$d.txt" "$gmaponet" solve --cvrp "$raw/solve/X-n106-first$k.vrp" --procedural 24x24x6 --fleet 3 --out "$d"
   echo "customers,$k,3,$cpu_s,$peak_kb" >"$d.cpu"
 done
 for u in "${fleets[@]}"; do
   d="$raw/solve/c$at-u$u"
-  peak_run "$d.txt" "$gmaponet" solve --cvrp "$raw/solve/X-n106-first$at.vrp" --builtin paper-3d --fleet "$u" --out "$d"
+  peak_run "$d.txt" "$gmaponet" solve --cvrp "$raw/solve/X-n106-first$at.vrp" --procedural 24x24x6 --fleet "$u" --out "$d"
   echo "uavs,$at,$u,$cpu_s,$peak_kb" >"$d.cpu"
 done
 fit solve "$out" "$raw/solve"

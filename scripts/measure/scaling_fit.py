@@ -316,7 +316,7 @@ def solve(out, raw):
                      ms_text(float(s["planning_ms"])), kb_text(r["peak"]), sig(float(s["F"]), 5), len(s["sorties"]),
                      s["status"]])
     write(out, "solve", head, body)
-    save_series(out, "solve", "solve (paper-3d, Ipopt legs)", items)
+    save_series(out, "solve", "solve (24×24×6 procedural map, A* + Ipopt legs)", items)
 
 
 def figures(out):
