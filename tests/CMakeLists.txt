@@ -35,6 +35,7 @@ gmaponet_test_suite(core_tests
     core/scenario_test.cpp
     core/uav_objective_test.cpp
     core/validator_test.cpp
+    core/voxel_grid_test.cpp
     core/validator_fault_injection_test.cpp
     core/export_formats_test.cpp
     core/export_geo_test.cpp
@@ -194,13 +195,14 @@ if(TARGET gmaponet)
     set(GMAPONET_BENCH_DIR "$<TARGET_FILE_DIR:bench_astar>")
   endif()
   foreach(area planners trajectory routing delivery delivery-flown study closed-loop safe-flight safe-flight-campaign
-               continuous-flight training scale-out robustness python)
-               training scale-out robustness python)
+               continuous-flight training scale-out robustness python scaling)
     add_test(NAME MeasureScript.${area}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/measure_smoke_test.sh $<TARGET_FILE:gmaponet>
                      ${PROJECT_SOURCE_DIR} ${area} ${GMAPONET_BENCH_DIR})
     set_tests_properties(MeasureScript.${area} PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS measure)
   endforeach()
+  # scaling.sh starts about 40 processes (one per stage, size and repeat): 20 s of CPU, more on a loaded machine.
+  set_tests_properties(MeasureScript.scaling PROPERTIES TIMEOUT 300)
 endif()
 
 # The peers' length check (bench/peers/compare.py) with planted mismatches, and the peer script
