@@ -65,13 +65,12 @@ std::vector<Cell> leastRisk(const core::World& world, const traffic::Prediction&
   // the moves whose first step alone is worse than the best found are never continued.
   struct Candidate {
     double r1;
-    const core::Move* m;
     Cell to;
   };
   std::vector<Candidate> first;
   for (const core::Move& m : movesWithWait(conn)) {
     Cell to;
-    if (legal(at, m, to)) first.push_back({risk.moveRisk(at, m, 1), &m, to});
+    if (legal(at, m, to)) first.push_back({risk.moveRisk(at, m, 1), to});
   }
   std::stable_sort(first.begin(), first.end(), [](const Candidate& a, const Candidate& b) { return a.r1 < b.r1; });
   std::vector<Cell> plan;

@@ -18,8 +18,10 @@
 ///    check and whose continuation passes the nominal one;
 /// 2. the held fallback's next move, when it still passes the conservative one-step check;
 /// 3. a move that passes the conservative one-step check only;
-/// 4. the proposed or nearest-goal move verified against the nominal occupancy alone (the graceful
-///    degradation that keeps the UAV from freezing where nothing is certain);
+/// 4. where nothing is certain, the move of least estimated collision risk over it and its best
+///    next move (traffic/risk.hpp: the calibration's own errors; ShieldSettings::least_risk), or,
+///    without it, the proposed or nearest-goal move verified against the nominal occupancy alone
+///    (the graceful degradation that keeps the UAV from freezing);
 /// 5. when nothing passes, the move whose arrival keeps the largest distance from the predicted boxes.
 /// The replacement is flown with its continuation as the held plan, so a planner that keeps plans
 /// replans from there.

@@ -16,10 +16,11 @@
 /// - `intent`: a conforming cooperative mover follows its operational intent from where its
 ///   conformance monitor places it on it (traffic/intent.hpp); the others constant velocity.
 /// - `safe`: `intent` with calibrated uncertainty. Over the first `guard_steps` steps, the box of a
-///   mover is grown by a radius r(k) (per axis, metres) such that its realised centre lies within
-///   r(k) of the prediction, in every axis, with probability ≥ 1 − δ: split-conformal quantiles of
-///   the prediction errors on seeded rollouts of the traffic model (traffic/calibration.hpp), one
-///   radius per model (intent, constant velocity) and step. Over the first `reach_steps` steps, a
+///   mover is grown to a set that holds its realised centre with probability ≥ 1 − δ, from
+///   split-conformal quantiles of the prediction errors on seeded rollouts of the traffic model
+///   (traffic/calibration.hpp): by default a directional set per forecast class ([lo, hi] along the
+///   nominal direction × a radius across it), or one isotropic radius per model (intent, constant
+///   velocity) and step (`directional` false). Over the first `reach_steps` steps, a
 ///   mover whose velocity is unknown (a silent mover at its first sighting) or that left its intent
 ///   also holds its speed-bounded reachable set: the box around its current centre grown by
 ///   v_max · t, which contains every position it can reach (a first sighting reaches every cell its
