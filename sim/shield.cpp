@@ -82,7 +82,7 @@ std::vector<Cell> leastRisk(const core::World& world, const traffic::Prediction&
     for (const core::Move& m2 : movesWithWait(conn)) {
       Cell to2;
       if (!legal(c.to, m2, to2)) continue;
-      const double r = risk.moveRisk(c.to, m2, 2);
+      const double r = risk.moveRisk(c.to, m2, 2, r2);
       if (r < r2) {
         r2 = r;
         next = to2;

@@ -80,7 +80,7 @@ LocalRisk::LocalRisk(const Prediction& prediction, const core::Cell& centre)
   }
 }
 
-double LocalRisk::moveRisk(const core::Cell& from, const core::Move& m, int step) const {
+double LocalRisk::moveRisk(const core::Cell& from, const core::Move& m, int step, double cap) const {
   if (step < 1 || step > kOffsetSteps) throw std::invalid_argument("LocalRisk: step must be 1 or 2");
   if (std::abs(from.x - centre_.x) > 1 || std::abs(from.y - centre_.y) > 1 || std::abs(from.z - centre_.z) > 1) {
     throw std::invalid_argument("LocalRisk: the move must start within one cell of the centre");
@@ -104,8 +104,13 @@ double LocalRisk::moveRisk(const core::Cell& from, const core::Move& m, int step
     for (std::size_t j = 0; j < n; ++j) {
       const bool hit = (after[j] & arrival) != 0 || (moving && (after[j] & at_from) != 0 && (before[j] & at_to) != 0);
       hits += hit ? 1 : 0;
+      // The hits so far bound the risk from below: stop once it reaches the cap.
+      if ((j & 63) == 63 && 1.0 - clear * (1.0 - static_cast<double>(hits) / static_cast<double>(n)) >= cap) {
+        return 1.0 - clear * (1.0 - static_cast<double>(hits) / static_cast<double>(n));
+      }
     }
     clear *= 1.0 - static_cast<double>(hits) / static_cast<double>(n);
+    if (1.0 - clear >= cap) return 1.0 - clear;  // every further mover only adds risk
   }
   return 1.0 - clear;
 }

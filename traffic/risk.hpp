@@ -33,8 +33,9 @@ class LocalRisk {
 
   /// The estimated probability that the move `from` → from + m, flown from step `step` − 1 to
   /// `step`, meets a known mover. `from` within one cell of the centre (every axis), `step` 1 or 2.
-  /// Throws std::invalid_argument otherwise.
-  double moveRisk(const core::Cell& from, const core::Move& m, int step) const;
+  /// Throws std::invalid_argument otherwise. `cap` (≤ 1): once the risk is known to reach it, the
+  /// count stops and some value ≥ cap is returned (a comparison against a best-so-far needs no more).
+  double moveRisk(const core::Cell& from, const core::Move& m, int step, double cap = 2.0) const;
 
  private:
   __extension__ typedef unsigned __int128 Mask;  ///< one bit per cell of the 5 × 5 × 5 neighbourhood
