@@ -151,24 +151,41 @@ class WanderingPilot : public Pilot {
   std::mt19937_64 rng_;
 };
 
+// One seeded episode of the safety layer's tests: 14 × 14 × 4 with 40 movers at deviation 1, 20 %
+// silent, the `safe` prediction calibrated, at most 60 steps.
+struct WanderingEpisode {
+  core::Scenario sc;
+  FlightSettings fs;
+  traffic::Traffic tracks;
+  traffic::Calibration cal;
+  Mission mission;
+  explicit WanderingEpisode(std::uint64_t seed) : sc(test::proceduralScenario(14, 14, 4, 40, 60 + seed)) {
+    fs.max_steps = 60;
+    const traffic::DeviationSettings dev = traffic::DeviationSettings::fromLevel(1.0, 0.2);
+    tracks = traffic::simulateTraffic(sc.world, dev, 60, seed);
+    cal = traffic::calibrate(sc.world, dev, fs.prediction, 0.5, 60, seed);
+    mission = {sc.name, &sc.world, sc.start, sc.goal, &cal};
+  }
+  WanderingEpisode(const WanderingEpisode&) = delete;  // the mission points into it
+  WanderingEpisode& operator=(const WanderingEpisode&) = delete;
+};
+
+// The cell a decision flies to next: the held plan's or the new plan's second cell, else a hover.
+Cell flownCell(const PilotInput& in, const PilotDecision& d) {
+  const std::vector<Cell>& plan = d.keep ? *in.held_plan : d.plan;
+  return plan.size() > 1 ? plan[1] : in.agent;
+}
+
 // The safety layer never flies a move its prediction forbids while some move is allowed, and it
 // makes a planner that ignores the movers collide less.
 TEST(Shield, NeverFliesAMoveItsPredictionForbids) {
   int decisions = 0, vetoed = 0, collisions_with = 0, collisions_without = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const core::Scenario sc = test::proceduralScenario(14, 14, 4, 40, 60 + seed);
-    FlightSettings fs;
-    fs.max_steps = 60;
-    const traffic::DeviationSettings dev = traffic::DeviationSettings::fromLevel(1.0, 0.2);
-    const traffic::Traffic t = traffic::simulateTraffic(sc.world, dev, 60, seed);
-    const traffic::Calibration cal = traffic::calibrate(sc.world, dev, fs.prediction, 0.5, 60, seed);
-    Mission mission{sc.name, &sc.world, sc.start, sc.goal};
-    mission.calibration = &cal;
-    const core::Connectivity conn = fs.connectivityFor(sc.world.grid());
+    const WanderingEpisode e(seed);
+    const core::Connectivity conn = e.fs.connectivityFor(e.sc.world.grid());
     ShieldedPilot shielded(std::make_unique<WanderingPilot>(seed), {});
-    const FlightResult f = fly(mission, t, shielded, fs, 1, [&](int, const PilotInput& in, const PilotDecision& d) {
-      const Cell next = d.keep ? (in.held_plan->size() > 1 ? (*in.held_plan)[1] : in.agent)
-                               : (d.plan.size() > 1 ? d.plan[1] : in.agent);
+    const FlightResult f = fly(e.mission, e.tracks, shielded, e.fs, 1, [&](int, const PilotInput& in, const PilotDecision& d) {
+      const Cell next = flownCell(in, d);
       // (a) When some move is verified over the lookahead against the conservative occupancy, the
       // flown one is; (b) when some move is clear for one step of the nominal prediction, the flown
       // one is (the conservative boxes contain the nominal ones, so every stage of the layer keeps it).
@@ -189,7 +206,7 @@ TEST(Shield, NeverFliesAMoveItsPredictionForbids) {
       vetoed += d.vetoed ? 1 : 0;
     });
     WanderingPilot bare(seed);
-    const FlightResult g = fly(mission, t, bare, fs, 1);
+    const FlightResult g = fly(e.mission, e.tracks, bare, e.fs, 1);
     collisions_with += f.end == FlightEnd::MoverCollision ? 1 : 0;
     collisions_without += g.end == FlightEnd::MoverCollision ? 1 : 0;
   }
@@ -203,22 +220,14 @@ TEST(Shield, NeverFliesAMoveItsPredictionForbids) {
 TEST(Shield, WhereNothingIsCertainItFliesTheLeastRiskMove) {
   int uncertain = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const core::Scenario sc = test::proceduralScenario(14, 14, 4, 40, 60 + seed);
-    FlightSettings fs;
-    fs.max_steps = 60;
-    const traffic::DeviationSettings dev = traffic::DeviationSettings::fromLevel(1.0, 0.2);
-    const traffic::Traffic t = traffic::simulateTraffic(sc.world, dev, 60, seed);
-    const traffic::Calibration cal = traffic::calibrate(sc.world, dev, fs.prediction, 0.5, 60, seed);
-    Mission mission{sc.name, &sc.world, sc.start, sc.goal};
-    mission.calibration = &cal;
-    const core::Connectivity conn = fs.connectivityFor(sc.world.grid());
+    const WanderingEpisode e(seed);
+    const core::Connectivity conn = e.fs.connectivityFor(e.sc.world.grid());
     ShieldedPilot shielded(std::make_unique<WanderingPilot>(seed), {});
-    (void)fly(mission, t, shielded, fs, 1, [&](int, const PilotInput& in, const PilotDecision& d) {
+    (void)fly(e.mission, e.tracks, shielded, e.fs, 1, [&](int, const PilotInput& in, const PilotDecision& d) {
       if (d.safety_level != 4) return;
       ASSERT_TRUE(in.prediction->hasRiskModel());
       ++uncertain;
-      const Cell next = d.keep ? (in.held_plan->size() > 1 ? (*in.held_plan)[1] : in.agent)
-                               : (d.plan.size() > 1 ? d.plan[1] : in.agent);
+      const Cell next = flownCell(in, d);
       const traffic::LocalRisk risk(*in.prediction, in.agent);
       const core::VoxelGrid& grid = in.world->grid();
       const auto blocked = [&](const Cell& c) { return grid.occupied(c); };

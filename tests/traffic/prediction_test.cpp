@@ -6,34 +6,20 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/procedural.hpp"
 #include "traffic/calibration.hpp"
 #include "traffic/intent.hpp"
 #include "traffic/prediction.hpp"
 #include "traffic/sensing.hpp"
 #include "traffic/traffic.hpp"
+#include "tests/traffic/traffic_test_util.hpp"
 
 namespace gmaponet::traffic {
 namespace {
 
 using core::Vec3;
 
-core::Scenario scenario(int nx, int ny, int nz, int moving, std::uint64_t seed) {
-  core::ProceduralSettings s;
-  s.nx = nx;
-  s.ny = ny;
-  s.nz = nz;
-  s.moving = moving;
-  s.density = 0.15;
-  s.seed = seed;
-  return core::generateProcedural(s);
-}
-
-SensingSettings everywhere() {
-  SensingSettings s;
-  s.radius_cells = 1e6;  // silent movers seen everywhere: the property tests see every mover
-  return s;
-}
+using test::everywhere;
+using test::scenario;
 
 TEST(Prediction, ModelNamesParseAndBadOnesAreRefused) {
   for (PredictionModel m : {PredictionModel::ConstantVelocity, PredictionModel::Intent, PredictionModel::Safe}) {

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/procedural.hpp"
 #include "core/reachability.hpp"
 #include "traffic/calibration.hpp"
 #include "traffic/prediction.hpp"
 #include "traffic/risk.hpp"
 #include "traffic/sensing.hpp"
 #include "traffic/traffic.hpp"
+#include "tests/traffic/traffic_test_util.hpp"
 
 namespace gmaponet::traffic {
 namespace {
@@ -20,16 +20,8 @@ namespace {
 using core::Cell;
 using core::Vec3;
 
-core::Scenario scenario(int nx, int ny, int nz, int moving, std::uint64_t seed) {
-  core::ProceduralSettings s;
-  s.nx = nx;
-  s.ny = ny;
-  s.nz = nz;
-  s.moving = moving;
-  s.density = 0.15;
-  s.seed = seed;
-  return core::generateProcedural(s);
-}
+using test::everywhere;
+using test::scenario;
 
 bool inSet(const PredictionSet& s, double along, double cross) {
   return along >= s.along_lo_m && along <= s.along_hi_m && cross <= s.cross_m;
@@ -151,9 +143,7 @@ TEST(LocalRisk, EqualsTheBruteForceShareOfSamples) {
   PredictionSettings ps;
   const Calibration cal = calibrate(sc.world, dev, ps, 0.5, 60, 3, 2);
   ASSERT_EQ(cal.offsetSamples(ForecastClass::ConstantVelocity), kMaxOffsetSamples);
-  SensingSettings ss;
-  ss.radius_cells = 1e6;
-  Sensor sensor(sc.world, t, ss);
+  Sensor sensor(sc.world, t, everywhere());
   const core::VoxelGrid& grid = sc.world.grid();
   const core::Connectivity conn = core::defaultConnectivity(grid);
   std::vector<core::Move> moves{core::Move{}};
