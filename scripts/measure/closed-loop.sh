@@ -36,14 +36,10 @@ read -r -a sizes <<<"${SIZES:-16x16x6 32x32x8}"
 read -r -a levels <<<"${LEVELS:-0 1}"
 read -r -a budgets <<<"${BUDGETS-5 2}"
 
-fly() {  # DIR fly-options...: one gmaponet fly run, skipped when DIR/summary.json exists
+fly() {  # DIR fly-options...: one gmaponet fly run (fly_run), skipped when DIR/summary.json exists
   local dir=$1
   shift
-  [[ -f $dir/summary.json ]] && return 0
-  echo "closed-loop: $*" >&2
-  # exit 1: no flight of the run arrived (a family every planner fails); its table shows that.
-  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --policy "$policy" "$@" \
-    "${fly_extra[@]}" --out "$dir"
+  fly_run "$dir" --policy "$policy" "$@" "${fly_extra[@]}"
 }
 
 summaries=()

@@ -26,14 +26,11 @@ if ((quick)); then
   size=16x16x6 movers=10 episodes=2
 fi
 
-fly() {  # DIR fly-options...: one gmaponet fly run, skipped when DIR/summary.json exists
+fly() {  # DIR fly-options...: one gmaponet fly run (fly_run), skipped when DIR/summary.json exists
   local dir=$1
   shift
-  [[ -f $dir/summary.json ]] && return 0
-  echo "continuous-flight: $*" >&2
-  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --no-paths \
-    --procedural "$size" --moving "$movers" --count "$episodes" --time-per-step-ms "$budget" \
-    --deviation 1 --noncooperative 0.2 "$@" "${fly_extra[@]}" --out "$dir"
+  fly_run "$dir" --no-paths --procedural "$size" --moving "$movers" --count "$episodes" \
+    --time-per-step-ms "$budget" --deviation 1 --noncooperative 0.2 "$@" "${fly_extra[@]}"
 }
 
 safe="$out/$size-m$movers-d1-silent0.2-safe-shield"

@@ -103,6 +103,17 @@ cpu_run() {
   fi
 }
 
+# fly_run DIR FLY-OPTIONS...: one `gmaponet fly` run on the procedural maps of the flight pages
+# (density 0.2, map seeds 1000.., traffic seeds 1..: common random numbers) into DIR, skipped when
+# DIR/summary.json exists. Exit 1 (no flight of the run arrived, which its table shows) is accepted.
+fly_run() {
+  local dir=$1
+  shift
+  [[ -f $dir/summary.json ]] && return 0
+  echo "$measure_name: $*" >&2
+  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 "$@" --out "$dir"
+}
+
 # table NAME INPUTS...: OUT/NAME.csv and OUT/NAME.md from the raw outputs (scripts/measure/tables.py).
 table() {
   local name=$1

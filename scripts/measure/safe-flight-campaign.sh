@@ -33,13 +33,10 @@ if ((quick)); then
   sizes=16x16x6 movers=10 deviations=1 episodes=2 budgets=0
 fi
 
-fly() {  # DIR BUDGET fly-options...: one gmaponet fly run, skipped when DIR/summary.json exists
+fly() {  # DIR BUDGET fly-options...: one gmaponet fly run (fly_run), skipped when DIR/summary.json exists
   local dir=$1 budget=$2
   shift 2
-  [[ -f $dir/summary.json ]] && return 0
-  echo "safe-flight-campaign: $*" >&2
-  OK_CODES="0 1" cpu_run "$dir.out" "$gmaponet" fly --density 0.2 --map-seed 1000 --seed 1 --no-paths \
-    --count "$episodes" --noncooperative 0.2 --time-per-step-ms "$budget" "$@" --out "$dir"
+  fly_run "$dir" --no-paths --count "$episodes" --noncooperative 0.2 --time-per-step-ms "$budget" "$@"
 }
 
 # Every family at 2 ms: one run per map size, its families the movers × deviations.
