@@ -54,11 +54,14 @@ const Move* moveBetween(const Cell& from, const Cell& to, Connectivity connectiv
   return nullptr;
 }
 
+bool moveStaticallyLegal(const core::VoxelGrid& grid, const Cell& from, const Move& m) {
+  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
+  return grid.inBounds({from.x + m.dx, from.y + m.dy, from.z + m.dz}) && core::moveLegal(from, m, blocked);
+}
+
 bool moveClear(const core::VoxelGrid& grid, core::MoverTimeline& movers, const Cell& from, const Move& m,
                double t0_s) {
-  const Cell to{from.x + m.dx, from.y + m.dy, from.z + m.dz};
-  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
-  return grid.inBounds(to) && core::moveLegal(from, m, blocked) && !core::moveCollidesWithMovers(movers, from, m, t0_s);
+  return moveStaticallyLegal(grid, from, m) && !core::moveCollidesWithMovers(movers, from, m, t0_s);
 }
 
 const std::vector<core::Move>& movesWithWait(core::Connectivity conn) {

@@ -89,6 +89,10 @@ std::unique_ptr<Pilot> makeRrtStarPilot(const PilotOptions& options);           
 /// null when no single move connects them.
 const core::Move* moveBetween(const core::Cell& from, const core::Cell& to, core::Connectivity connectivity);
 
+/// True when `move` from `from` stays on `grid` and is legal there (core::moveLegal): the static
+/// half of moveClear.
+bool moveStaticallyLegal(const core::VoxelGrid& grid, const core::Cell& from, const core::Move& move);
+
 /// True when `move` from `from` at time t0 stays on `grid`, is legal there (core::moveLegal) and
 /// meets no mover of `movers` (core::moveCollidesWithMovers).
 bool moveClear(const core::VoxelGrid& grid, core::MoverTimeline& movers, const core::Cell& from,

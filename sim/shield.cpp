@@ -55,11 +55,9 @@ std::vector<Cell> leastRisk(const core::World& world, const traffic::Prediction&
                             const Cell& want, core::Connectivity conn, const Heuristic& h) {
   constexpr double kTie = 1e-9;
   const traffic::LocalRisk risk(prediction, at);
-  const core::VoxelGrid& grid = world.grid();
-  const auto blocked = [&](const Cell& c) { return grid.occupied(c); };
   const auto legal = [&](const Cell& from, const core::Move& m, Cell& to) {
     to = {from.x + m.dx, from.y + m.dy, from.z + m.dz};
-    return grid.inBounds(to) && core::moveLegal(from, m, blocked);
+    return moveStaticallyLegal(world.grid(), from, m);
   };
   // The first step's risk of every legal move, lowest first: a continuation only adds risk, so
   // the moves whose first step alone is worse than the best found are never continued.
@@ -189,11 +187,10 @@ PilotDecision ShieldedPilot::decide(const PilotInput& in) {
     } else {
       for (const auto& mo : world.movers()) boxes.push_back({mo.positionAt(world.timeStep()), mo.half_extent_m});
     }
-    const auto blocked = [&](const Cell& c) { return world.grid().occupied(c); };
     double far = -1.0;
     for (const core::Move& m : movesWithWait(conn)) {
       const Cell to{in.agent.x + m.dx, in.agent.y + m.dy, in.agent.z + m.dz};
-      if (!world.grid().inBounds(to) || !core::moveLegal(in.agent, m, blocked)) continue;
+      if (!moveStaticallyLegal(world.grid(), in.agent, m)) continue;
       double clearance = std::numeric_limits<double>::infinity();
       const core::Vec3 p = world.grid().center(to);
       for (const auto& b : boxes) {
